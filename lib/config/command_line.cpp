@@ -1,0 +1,68 @@
+#include "config/command_line.h"
+
+#include <algorithm>
+
+namespace pbvs {
+
+CommandLine::CommandLine(int argc, const char* const* argv,
+                         const std::vector<std::string>& value_flags,
+                         const std::vector<std::string>& switch_flags) {
+  auto contains = [](const std::vector<std::string>& list, const std::string& name) {
+    return std::find(list.begin(), list.end(), name) != list.end();
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0 || arg == "--") {
+      positional_.push_back(arg);
+      continue;
+    }
+    std::string name = arg.substr(2), value;
+    const size_t equals = name.find('=');
+    const bool inline_value = equals != std::string::npos;
+    if (inline_value) {
+      value = name.substr(equals + 1);
+      name = name.substr(0, equals);
+    }
+    if (contains(switch_flags, name)) {
+      if (inline_value) throw CommandLineError("--" + name + ": expected no value, received '" + value + "'");
+      values_[name] = "true";
+    } else if (contains(value_flags, name)) {
+      if (!inline_value) {
+        if (i + 1 >= argc) throw CommandLineError("--" + name + ": expected a value, received nothing");
+        value = argv[++i];
+      }
+      values_[name] = value;
+    } else {
+      std::string known;
+      for (const auto& f : value_flags) known += " --" + f;
+      for (const auto& f : switch_flags) known += " --" + f;
+      throw CommandLineError("unknown option '" + arg + "': expected one of" + known);
+    }
+  }
+}
+
+bool CommandLine::Has(const std::string& flag) const { return values_.count(flag) > 0; }
+
+std::string CommandLine::Get(const std::string& flag, const std::string& default_value) const {
+  const auto it = values_.find(flag);
+  return it == values_.end() ? default_value : it->second;
+}
+
+int CommandLine::GetInt(const std::string& flag, int default_value, int min_value) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return default_value;
+  size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size() || value < min_value) {
+    throw CommandLineError("--" + flag + ": expected an integer >= " + std::to_string(min_value) +
+                           ", received '" + it->second + "'");
+  }
+  return value;
+}
+
+}  // namespace pbvs

@@ -1,0 +1,34 @@
+#pragma once
+// A small command-line parser shared by every process: `--name value`, `--name=value`,
+// boolean `--name`, positional arguments, and a clear error for anything unknown.
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pbvs {
+
+class CommandLineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class CommandLine {
+ public:
+  // `value_flags` take a value, `switch_flags` do not (names without the leading --).
+  CommandLine(int argc, const char* const* argv, const std::vector<std::string>& value_flags,
+              const std::vector<std::string>& switch_flags);
+
+  bool Has(const std::string& flag) const;
+  std::string Get(const std::string& flag, const std::string& default_value) const;
+  // Parses an integer; throws CommandLineError "--flag: expected ..., received ...".
+  int GetInt(const std::string& flag, int default_value, int min_value) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+}  // namespace pbvs

@@ -1,0 +1,107 @@
+#include "config/estimator_config.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace pbvs {
+
+DecoupledEstimatorOptions LoadEstimatorOptions(const std::string& path) {
+  return LoadEstimatorOptions(YamlReader::FromFile(path));
+}
+
+DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
+  reader.RejectUnknownKeys({"initialization", "target_plane_height", "rough", "pose_ekf",
+                            "model_ekf", "model_update_interval", "min_parallax_deg",
+                            "init_min_parallax_deg", "rough_initial_model_std",
+                            "midpoint_initial_model_std", "model_converged_std",
+                            "lost_timeout"});
+  DecoupledEstimatorOptions o;
+  const std::string init = reader.GetString("initialization", "rough");
+  if (init == "rough") {
+    o.initialization = InitializationMethod::kRough;
+  } else if (init == "midpoint") {
+    o.initialization = InitializationMethod::kMidpoint;
+  } else {
+    reader.Fail("initialization", "'rough' or 'midpoint'", "'" + init + "'");
+  }
+  o.target_plane_height = reader.GetDouble("target_plane_height", o.target_plane_height);
+  o.model_update_interval = reader.GetInt("model_update_interval", o.model_update_interval);
+  o.min_parallax_deg = reader.GetDouble("min_parallax_deg", o.min_parallax_deg);
+  o.init_min_parallax_deg = reader.GetDouble("init_min_parallax_deg", o.init_min_parallax_deg);
+  o.rough_initial_model_std =
+      reader.GetDouble("rough_initial_model_std", o.rough_initial_model_std);
+  o.midpoint_initial_model_std =
+      reader.GetDouble("midpoint_initial_model_std", o.midpoint_initial_model_std);
+  o.model_converged_std = reader.GetDouble("model_converged_std", o.model_converged_std);
+  o.lost_timeout = reader.GetDouble("lost_timeout", o.lost_timeout);
+  if (reader.Has("rough")) {
+    const YamlReader rough = reader.Child("rough");
+    rough.RejectUnknownKeys({"roll_step_deg", "refine_roll"});
+    o.rough.roll_step_deg = rough.GetDouble("roll_step_deg", o.rough.roll_step_deg);
+    o.rough.refine_roll = rough.GetBool("refine_roll", o.rough.refine_roll);
+  }
+  if (reader.Has("pose_ekf")) {
+    const YamlReader pose = reader.Child("pose_ekf");
+    pose.RejectUnknownKeys({"pixel_std", "linear_acceleration_psd", "angular_acceleration_psd",
+                            "initial_position_std", "initial_angle_std",
+                            "initial_linear_rate_std", "initial_angular_rate_std",
+                            "min_features", "gate_chi2"});
+    PoseEkfOptions& p = o.pose_ekf;
+    p.pixel_std = pose.GetDouble("pixel_std", p.pixel_std);
+    p.process_noise.linear_acceleration_psd =
+        pose.GetDouble("linear_acceleration_psd", p.process_noise.linear_acceleration_psd);
+    p.process_noise.angular_acceleration_psd =
+        pose.GetDouble("angular_acceleration_psd", p.process_noise.angular_acceleration_psd);
+    p.initial_position_std = pose.GetDouble("initial_position_std", p.initial_position_std);
+    p.initial_angle_std = pose.GetDouble("initial_angle_std", p.initial_angle_std);
+    p.initial_linear_rate_std =
+        pose.GetDouble("initial_linear_rate_std", p.initial_linear_rate_std);
+    p.initial_angular_rate_std =
+        pose.GetDouble("initial_angular_rate_std", p.initial_angular_rate_std);
+    p.min_features = pose.GetInt("min_features", p.min_features);
+    p.gate_chi2 = pose.GetDouble("gate_chi2", p.gate_chi2);
+  }
+  if (reader.Has("model_ekf")) {
+    const YamlReader model = reader.Child("model_ekf");
+    model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise"});
+    o.model_ekf.frame_noise = model.GetBool("frame_noise", o.model_ekf.frame_noise);
+    o.model_ekf.measurement_noise_scale =
+        model.GetDouble("measurement_noise_scale", o.model_ekf.measurement_noise_scale);
+  }
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("", "valid estimator options", e.what());
+  }
+  return o;
+}
+
+std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
+  std::ostringstream out;
+  out << "initialization: "
+      << (o.initialization == InitializationMethod::kRough ? "rough" : "midpoint") << "\n"
+      << "target_plane_height: " << o.target_plane_height << "\n"
+      << "model_update_interval: " << o.model_update_interval << "\n"
+      << "min_parallax_deg: " << o.min_parallax_deg << "\n"
+      << "init_min_parallax_deg: " << o.init_min_parallax_deg << "\n"
+      << "rough_initial_model_std: " << o.rough_initial_model_std << "\n"
+      << "midpoint_initial_model_std: " << o.midpoint_initial_model_std << "\n"
+      << "model_converged_std: " << o.model_converged_std << "\n"
+      << "lost_timeout: " << o.lost_timeout << "\n"
+      << "rough: {roll_step_deg: " << o.rough.roll_step_deg
+      << ", refine_roll: " << (o.rough.refine_roll ? "true" : "false") << "}\n"
+      << "pose_ekf: {pixel_std: " << o.pose_ekf.pixel_std
+      << ", linear_acceleration_psd: " << o.pose_ekf.process_noise.linear_acceleration_psd
+      << ", angular_acceleration_psd: " << o.pose_ekf.process_noise.angular_acceleration_psd
+      << ", initial_position_std: " << o.pose_ekf.initial_position_std
+      << ", initial_angle_std: " << o.pose_ekf.initial_angle_std
+      << ", initial_linear_rate_std: " << o.pose_ekf.initial_linear_rate_std
+      << ", initial_angular_rate_std: " << o.pose_ekf.initial_angular_rate_std
+      << ", min_features: " << o.pose_ekf.min_features
+      << ", gate_chi2: " << o.pose_ekf.gate_chi2 << "}\n"
+      << "model_ekf: {measurement_noise_scale: " << o.model_ekf.measurement_noise_scale
+      << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false") << "}\n";
+  return out.str();
+}
+
+}  // namespace pbvs

@@ -1,0 +1,190 @@
+#include "estimation/decoupled_estimator.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "target/target_frame.h"
+
+namespace pbvs {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+void RequirePositive(double value, const char* name) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: " << name << ": expected a finite number > 0, received "
+        << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+bool AllFound(const View& view) {
+  for (size_t j = 0; j < view.found.size(); ++j) {
+    if (!view.found[j] || !view.uv_px.col(j).allFinite()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* ToString(EstimatorStatus status) {
+  switch (status) {
+    case EstimatorStatus::kInitialising: return "INITIALISING";
+    case EstimatorStatus::kTracking: return "TRACKING";
+    case EstimatorStatus::kLost: return "LOST";
+  }
+  return "UNKNOWN";
+}
+
+void DecoupledEstimatorOptions::Validate() const {
+  if (!std::isfinite(target_plane_height)) {
+    throw std::invalid_argument("decoupled estimator: target_plane_height: expected a finite "
+                                "number, received NaN or infinity");
+  }
+  rough.Validate();
+  pose_ekf.Validate();
+  model_ekf.Validate();
+  if (model_update_interval < 1) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: model_update_interval: expected >= 1 frame, received "
+        << model_update_interval;
+    throw std::invalid_argument(msg.str());
+  }
+  RequirePositive(min_parallax_deg, "min_parallax_deg");
+  RequirePositive(init_min_parallax_deg, "init_min_parallax_deg");
+  RequirePositive(rough_initial_model_std, "rough_initial_model_std");
+  RequirePositive(midpoint_initial_model_std, "midpoint_initial_model_std");
+  RequirePositive(model_converged_std, "model_converged_std");
+  RequirePositive(lost_timeout, "lost_timeout");
+}
+
+DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const TargetLayout& layout,
+                                       const Pose& X_EC,
+                                       const DecoupledEstimatorOptions& options)
+    : camera_(camera),
+      layout_(layout),
+      X_EC_(X_EC),
+      options_(options),
+      pose_ekf_(camera, X_EC, options.pose_ekf),
+      model_ekf_(layout, options.model_ekf) {
+  options_.Validate();
+}
+
+bool DecoupledEstimator::model_converged() const {
+  if (!model_ekf_.initialized()) return false;
+  return model_ekf_.covariance().diagonal().maxCoeff() <
+         options_.model_converged_std * options_.model_converged_std;
+}
+
+EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
+  const int p = layout_.num_points();
+  if (view.uv_px.cols() != p || static_cast<int>(view.found.size()) != p) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: expected " << p << " features per frame, received "
+        << view.uv_px.cols() << " positions and " << view.found.size() << " flags";
+    throw std::invalid_argument(msg.str());
+  }
+  if (!view.X_BE.matrix().allFinite()) {
+    throw std::invalid_argument("decoupled estimator: expected a finite X_BE, received NaN");
+  }
+  if (last_utime_ != 0 && view.utime <= last_utime_) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: expected frames in time order, received utime "
+        << view.utime << " after " << last_utime_;
+    throw std::invalid_argument(msg.str());
+  }
+  EstimatorFrameReport report;
+  if (!initialized()) {
+    last_utime_ = view.utime;
+    TryInitialize(view, &report);
+    return report;
+  }
+  pose_ekf_.Predict(1e-6 * static_cast<double>(view.utime - last_utime_));
+  last_utime_ = view.utime;
+  const PoseUpdateResult update = pose_ekf_.Update(view.uv_px, view.found, model_points_O_);
+  report.pose_updated = update.updated;
+  report.num_features_used = update.num_used;
+  report.num_features_gated = update.num_gated;
+  if (update.updated) {
+    status_ = EstimatorStatus::kTracking;
+    last_pose_update_utime_ = view.utime;
+  } else if (1e-6 * static_cast<double>(view.utime - last_pose_update_utime_) >
+             options_.lost_timeout) {
+    status_ = EstimatorStatus::kLost;
+  }
+  history_.push_back(view);
+  while (static_cast<int>(history_.size()) > options_.model_update_interval + 1) {
+    history_.pop_front();
+  }
+  ++frames_since_init_;
+  if (frames_since_init_ % options_.model_update_interval == 0) MaybeUpdateModel(&report);
+  return report;
+}
+
+bool DecoupledEstimator::TryInitialize(const View& view, EstimatorFrameReport* report) {
+  if (options_.initialization == InitializationMethod::kRough) {
+    if (!AllFound(view)) return false;
+    const Pose X_BC = view.X_BE * X_EC_;
+    double depth = 0.0;
+    RoughEstimate rough;
+    try {
+      depth = TablePlaneDepth(X_BC, options_.target_plane_height);
+      rough = EstimateRough(camera_, layout_, view.uv_px, X_EC_, depth, options_.rough);
+    } catch (const std::domain_error&) {
+      return false;  // degenerate view: wait for a better one
+    }
+    InitializeFrom(rough.points_O, rough.X_EO, options_.rough_initial_model_std, view);
+  } else {
+    if (!midpoint_anchor_) {
+      if (AllFound(view)) midpoint_anchor_ = view;
+      return false;
+    }
+    ModelMeasurement measurement;
+    std::string why;
+    if (!AllFound(view) ||
+        !BuildModelMeasurement(camera_, layout_, X_EC_, *midpoint_anchor_, view,
+                               options_.pose_ekf.pixel_std,
+                               options_.init_min_parallax_deg * kDegToRad, &measurement, &why)) {
+      return false;
+    }
+    // The midpoint model (eq. 9) in the frame of eq. (8); AllFound means every point is in.
+    const TargetFrame frame = EstablishTargetFrame(layout_, measurement.points_E);
+    InitializeFrom(frame.points_O, frame.X_AO, options_.midpoint_initial_model_std, view);
+  }
+  report->initialized_now = true;
+  return true;
+}
+
+void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO,
+                                        double model_std, const View& view) {
+  const int n = layout_.num_free();
+  model_ekf_.Initialize(layout_.ModelVectorFromPoints(points_O),
+                        model_std * model_std * Eigen::MatrixXd::Identity(n, n));
+  model_points_O_ = model_ekf_.points_O();
+  ++model_version_;
+  pose_ekf_.Initialize(PoseVectorFromPose(X_EO));
+  status_ = EstimatorStatus::kTracking;
+  last_pose_update_utime_ = view.utime;
+  history_.clear();
+  history_.push_back(view);
+  frames_since_init_ = 0;
+}
+
+void DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
+  if (static_cast<int>(history_.size()) < options_.model_update_interval + 1) return;
+  report->model_update_attempted = true;
+  ModelMeasurement measurement;
+  if (!BuildModelMeasurement(camera_, layout_, X_EC_, history_.front(), history_.back(),
+                             options_.pose_ekf.pixel_std, options_.min_parallax_deg * kDegToRad,
+                             &measurement, &report->model_skip_reason)) {
+    return;
+  }
+  report->model_update = model_ekf_.Update(measurement);
+  report->model_updated = true;
+  model_points_O_ = model_ekf_.points_O();
+  ++model_version_;
+}
+
+}  // namespace pbvs

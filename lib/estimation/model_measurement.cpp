@@ -1,0 +1,141 @@
+#include "estimation/model_measurement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "estimation/midpoint.h"
+#include "target/target_frame.h"
+
+namespace pbvs {
+
+bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layout,
+                           const Pose& X_EC, const View& previous, const View& current,
+                           double pixel_std, double min_parallax, ModelMeasurement* measurement,
+                           std::string* why) {
+  const int p = layout.num_points();
+  for (const View* view : {&previous, &current}) {
+    if (view->uv_px.cols() != p || static_cast<int>(view->found.size()) != p) {
+      std::ostringstream msg;
+      msg << "model measurement: expected " << p << " features per view, received "
+          << view->uv_px.cols() << " positions and " << view->found.size() << " flags";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  auto seen_in_both = [&](int j) {
+    return previous.found[j] && current.found[j] && previous.uv_px.col(j).allFinite() &&
+           current.uv_px.col(j).allFinite();
+  };
+  for (const int j : {layout.origin_index(), layout.axis_index(), layout.plane_index()}) {
+    if (!seen_in_both(j)) {
+      *why = "frame feature " + std::to_string(layout.labels()[j]) + " missing from a view";
+      return false;
+    }
+  }
+  // Eq. (4) and (6): both cameras in the current end-effector frame E_k.
+  const Pose X_EkC_current = X_EC;
+  const Pose X_EkC_previous = current.X_BE.inverse() * previous.X_BE * X_EC;
+  Eigen::Matrix3Xd points_E = Eigen::Matrix3Xd::Zero(3, p);
+  std::vector<Matrix3> covariances(p, Matrix3::Zero());
+  std::vector<bool> triangulated(p, false);
+  ModelMeasurement result;
+  result.min_parallax = M_PI;
+  try {
+    for (int j = 0; j < p; ++j) {
+      if (!seen_in_both(j)) continue;
+      const TriangulatedPoint point =
+          TriangulateMidpoint(camera, X_EkC_previous, previous.uv_px.col(j), X_EkC_current,
+                              current.uv_px.col(j), pixel_std);
+      points_E.col(j) = point.p_A;
+      covariances[j] = point.covariance;
+      triangulated[j] = true;
+      result.min_parallax = std::min(result.min_parallax, point.parallax);
+      result.max_gap = std::max(result.max_gap, point.gap);
+    }
+  } catch (const std::domain_error& e) {
+    *why = e.what();
+    return false;
+  }
+  if (result.min_parallax < min_parallax) {
+    std::ostringstream msg;
+    msg << "parallax " << result.min_parallax * 180.0 / M_PI << " deg below the threshold "
+        << min_parallax * 180.0 / M_PI << " deg";
+    *why = msg.str();
+    return false;
+  }
+  try {
+    // Missing non-frame points do not affect the frame (eq. 8 uses origin, axis, plane).
+    result.X_EO = EstablishTargetFrame(layout, points_E).X_AO;
+  } catch (const std::domain_error& e) {
+    *why = e.what();
+    return false;
+  }
+  for (int j = 0; j < p; ++j) {
+    if (triangulated[j] && j != layout.origin_index()) result.point_indices.push_back(j);
+  }
+  result.points_E = points_E;
+  result.triangulated = triangulated;
+  result.point_covariances = covariances;
+  const int m = static_cast<int>(result.point_indices.size());
+  result.p_E.resize(3 * m);
+  result.covariance = Eigen::MatrixXd::Zero(3 * m, 3 * m);
+  for (int k = 0; k < m; ++k) {
+    const int j = result.point_indices[k];
+    result.p_E.segment<3>(3 * k) = points_E.col(j);
+    result.covariance.block<3, 3>(3 * k, 3 * k) = covariances[j];
+  }
+  *measurement = std::move(result);
+  return true;
+}
+
+Eigen::VectorXd ModelOutput(const TargetLayout& layout, const Pose& X_EO,
+                            const Eigen::VectorXd& beta_O,
+                            const std::vector<int>& point_indices) {
+  const Eigen::Matrix3Xd points_O = layout.PointsFromModelVector(beta_O);
+  Eigen::VectorXd output(3 * point_indices.size());
+  for (size_t k = 0; k < point_indices.size(); ++k) {
+    output.segment<3>(3 * k) = X_EO * points_O.col(point_indices[k]);
+  }
+  return output;
+}
+
+Eigen::MatrixXd ModelOutputJacobian(const TargetLayout& layout, const Pose& X_EO,
+                                    const std::vector<int>& point_indices) {
+  // F is linear in beta_O: each free coordinate is one column of R_EO on its point's rows.
+  const int m = static_cast<int>(point_indices.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * m, layout.num_free());
+  const std::vector<int>& free_rows = layout.free_rows();
+  for (int i = 0; i < layout.num_free(); ++i) {
+    const int point = free_rows[i] / 3, axis = free_rows[i] % 3;
+    const auto it = std::find(point_indices.begin(), point_indices.end(), point);
+    if (it == point_indices.end()) continue;
+    H.block<3, 1>(3 * static_cast<int>(it - point_indices.begin()), i) =
+        X_EO.linear().col(axis);
+  }
+  return H;
+}
+
+Eigen::MatrixXd ModelResidualCovariance(const TargetLayout& layout,
+                                        const ModelMeasurement& measurement,
+                                        const Eigen::VectorXd& beta_O) {
+  // r = P_j - X_EO(P) p_O,j(beta) for the measured j: dr/dP = [selection] - d(X_EO p_O,j)/dP,
+  // and cov(r) = (dr/dP) Sigma_P (dr/dP)^T with Sigma_P block diagonal.
+  const Eigen::Matrix3Xd points_O = layout.PointsFromModelVector(beta_O);
+  const int m = static_cast<int>(measurement.point_indices.size());
+  const int p = layout.num_points();
+  Eigen::MatrixXd G(3 * m, 3 * p);
+  for (int k = 0; k < m; ++k) {
+    const int j = measurement.point_indices[k];
+    G.middleRows<3>(3 * k) =
+        -TargetFramePointJacobian(layout, measurement.points_E, points_O.col(j));
+    G.block<3, 3>(3 * k, 3 * j) += Matrix3::Identity();
+  }
+  Eigen::MatrixXd G_Sigma(3 * m, 3 * p);
+  for (int j = 0; j < p; ++j) {
+    G_Sigma.middleCols<3>(3 * j) = G.middleCols<3>(3 * j) * measurement.point_covariances[j];
+  }
+  return G_Sigma * G.transpose();
+}
+
+}  // namespace pbvs

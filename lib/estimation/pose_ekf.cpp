@@ -1,0 +1,151 @@
+#include "estimation/pose_ekf.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+#include "geometry/roll_pitch_yaw.h"
+
+namespace pbvs {
+namespace {
+
+void RequirePositive(double value, const char* name, bool allow_zero = false) {
+  if (!std::isfinite(value) || value < 0.0 || (!allow_zero && value == 0.0)) {
+    std::ostringstream msg;
+    msg << "pose EKF: " << name << ": expected a finite number " << (allow_zero ? ">=" : ">")
+        << " 0, received " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+}  // namespace
+
+void PoseEkfOptions::Validate() const {
+  RequirePositive(pixel_std, "pixel_std");
+  process_noise.Validate();
+  RequirePositive(initial_position_std, "initial_position_std");
+  RequirePositive(initial_angle_std, "initial_angle_std");
+  RequirePositive(initial_linear_rate_std, "initial_linear_rate_std");
+  RequirePositive(initial_angular_rate_std, "initial_angular_rate_std");
+  RequirePositive(gate_chi2, "gate_chi2", true);
+  if (min_features < 3) {
+    std::ostringstream msg;
+    msg << "pose EKF: min_features: expected >= 3 (6 pose unknowns), received " << min_features;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+PoseEkf::PoseEkf(const PinholeCamera& camera, const Pose& X_EC, const PoseEkfOptions& options)
+    : measurement_model_(camera, X_EC), options_(options) {
+  options_.Validate();
+}
+
+void PoseEkf::Initialize(const PoseVector& W_EO, const PoseVector& W_EO_dot) {
+  PoseCovariance P = PoseCovariance::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const double pose_std = i < 3 ? options_.initial_position_std : options_.initial_angle_std;
+    const double rate_std =
+        i < 3 ? options_.initial_linear_rate_std : options_.initial_angular_rate_std;
+    P(PositionIndexOf(i), PositionIndexOf(i)) = pose_std * pose_std;
+    P(RateIndexOf(i), RateIndexOf(i)) = rate_std * rate_std;
+  }
+  Initialize(PoseStateFrom(W_EO, W_EO_dot), P);
+}
+
+void PoseEkf::Initialize(const PoseState& x, const PoseCovariance& P) {
+  if (!x.allFinite() || !P.allFinite()) {
+    throw std::invalid_argument("pose EKF: expected a finite initial state and covariance, "
+                                "received NaN or infinity");
+  }
+  x_ = x;
+  P_ = P;
+  initialized_ = true;
+}
+
+void PoseEkf::Predict(double dt) {
+  if (!initialized_) throw std::logic_error("pose EKF: Predict before Initialize");
+  if (!std::isfinite(dt) || dt < 0.0) {
+    std::ostringstream msg;
+    msg << "pose EKF: prediction step: expected dt >= 0 s, received " << dt;
+    throw std::invalid_argument(msg.str());
+  }
+  const PoseCovariance A = PoseTransitionMatrix(dt);
+  x_ = A * x_;
+  P_ = A * P_ * A.transpose() + PoseProcessCovariance(dt, options_.process_noise);
+}
+
+PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,
+                                 const Eigen::Matrix3Xd& points_O) {
+  if (!initialized_) throw std::logic_error("pose EKF: Update before Initialize");
+  const int p = static_cast<int>(points_O.cols());
+  if (uv_px.cols() != p || static_cast<int>(found.size()) != p) {
+    std::ostringstream msg;
+    msg << "pose EKF update: expected " << p << " features (the model's), received "
+        << uv_px.cols() << " positions and " << found.size() << " flags";
+    throw std::invalid_argument(msg.str());
+  }
+  PoseUpdateResult result;
+  std::vector<int> used;
+  for (int j = 0; j < p; ++j) {
+    if (found[j] && uv_px.col(j).allFinite()) used.push_back(j);
+  }
+  const double r = options_.pixel_std * options_.pixel_std;
+  Eigen::VectorXd predicted;
+  Eigen::MatrixXd H;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (static_cast<int>(used.size()) < options_.min_features) {
+      result.num_gated = static_cast<int>(result.gated.size());
+      return result;
+    }
+    measurement_model_.PredictWithJacobian(x_, points_O, used, &predicted, &H);
+    if (pass == 1 || options_.gate_chi2 <= 0.0) break;
+    // Gate each feature on its own 2x2 innovation covariance, then redo the prediction
+    // with the survivors.
+    const Eigen::MatrixXd PHt = P_ * H.transpose();
+    std::vector<int> kept;
+    for (int k = 0; k < static_cast<int>(used.size()); ++k) {
+      const Eigen::Matrix2d S_k =
+          H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
+      const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
+      if (nu.dot(S_k.ldlt().solve(nu)) > options_.gate_chi2) {
+        result.gated.push_back(used[k]);
+      } else {
+        kept.push_back(used[k]);
+      }
+    }
+    if (kept.size() == used.size()) break;
+    used = kept;
+  }
+  result.num_gated = static_cast<int>(result.gated.size());
+  const int m = static_cast<int>(used.size());
+  Eigen::VectorXd z(2 * m);
+  for (int k = 0; k < m; ++k) z.segment<2>(2 * k) = uv_px.col(used[k]);
+  const Eigen::VectorXd innovation = z - predicted;
+  // K = P H^T (R + H P H^T)^-1 (section IV).
+  const Eigen::MatrixXd PHt = P_ * H.transpose();
+  Eigen::MatrixXd S = H * PHt;
+  S.diagonal().array() += r;
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  const Eigen::Matrix<double, kPoseStateSize, Eigen::Dynamic> K =
+      S_ldlt.solve(PHt.transpose()).transpose();
+  x_ += K * innovation;
+  // Joseph form keeps P symmetric positive definite despite rounding.
+  const PoseCovariance I_KH = PoseCovariance::Identity() - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  for (const int i : {kPhi, kTheta, kPsi}) x_[i] = WrapAngle(x_[i]);
+  result.updated = true;
+  result.num_used = m;
+  result.innovation_rms_px = std::sqrt(innovation.squaredNorm() / (2 * m));
+  return result;
+}
+
+PoseVector PoseEkf::pose_std() const {
+  PoseVector s;
+  for (int i = 0; i < 6; ++i) s[i] = std::sqrt(P_(PositionIndexOf(i), PositionIndexOf(i)));
+  return s;
+}
+
+}  // namespace pbvs

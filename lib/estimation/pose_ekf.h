@@ -1,0 +1,70 @@
+#pragma once
+// The pose EKF of the paper's section IV: 12 states (pose_state.h), constant-velocity
+// propagation (pose_process_model.h), update on the 2p image coordinates through the pinhole
+// output equation (pose_measurement_model.h) with the current target model.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimation/pose_measurement_model.h"
+#include "estimation/pose_process_model.h"
+#include "estimation/pose_state.h"
+
+namespace pbvs {
+
+struct PoseEkfOptions {
+  double pixel_std = 0.5;          // px, the measurement noise R_k = pixel_std^2 I
+  PoseProcessNoise process_noise;
+  double initial_position_std = 0.02;   // m
+  double initial_angle_std = 0.35;      // rad
+  double initial_linear_rate_std = 0.05;   // m/s
+  double initial_angular_rate_std = 0.3;   // rad/s
+  int min_features = 3;            // fewer: predict only
+  // Per-feature chi-square gate on the normalised innovation (2 dof); 0 disables it.
+  double gate_chi2 = 0.0;
+  void Validate() const;
+};
+
+struct PoseUpdateResult {
+  bool updated = false;       // false: too few usable features, predict only
+  int num_used = 0;           // features that entered the update
+  int num_gated = 0;          // features rejected by the innovation gate
+  std::vector<int> gated;     // their model indices
+  double innovation_rms_px = 0.0;
+};
+
+class PoseEkf {
+ public:
+  PoseEkf(const PinholeCamera& camera, const Pose& X_EC, const PoseEkfOptions& options);
+
+  void Initialize(const PoseVector& W_EO, const PoseVector& W_EO_dot = PoseVector::Zero());
+  void Initialize(const PoseState& x, const PoseCovariance& P);
+  bool initialized() const { return initialized_; }
+
+  // x_{k,k-1} = A2 x_{k-1,k-1}, P_{k,k-1} = A2 P A2^T + Q_{k-1}. Predict and Update throw
+  // std::logic_error before Initialize.
+  void Predict(double dt);
+  // The measurement update with the features flagged in `found` (uv_px: 2 x p, layout
+  // order) and the model points_O (3 x p).
+  PoseUpdateResult Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,
+                          const Eigen::Matrix3Xd& points_O);
+
+  const PoseState& state() const { return x_; }
+  const PoseCovariance& covariance() const { return P_; }
+  PoseVector pose() const { return PoseVectorOf(x_); }
+  Pose X_EO() const { return PoseFromVector(pose()); }
+  // Per-axis std of [X Y Z phi theta psi].
+  PoseVector pose_std() const;
+  const PoseMeasurementModel& measurement_model() const { return measurement_model_; }
+  const PoseEkfOptions& options() const { return options_; }
+
+ private:
+  PoseMeasurementModel measurement_model_;
+  PoseEkfOptions options_;
+  PoseState x_ = PoseState::Zero();
+  PoseCovariance P_ = PoseCovariance::Identity();
+  bool initialized_ = false;
+};
+
+}  // namespace pbvs

@@ -1,0 +1,121 @@
+#include "experiment/scenario.h"
+
+#include <cmath>
+#include <string>
+
+#include "config/estimator_config.h"
+
+namespace pbvs {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+CameraView LoadView(const YamlReader& reader) {
+  reader.RejectUnknownKeys({"camera_position", "yaw_deg"});
+  CameraView view;
+  view.camera_position_B = reader.GetVector("camera_position", 3);
+  view.yaw = kDegToRad * reader.GetDouble("yaw_deg", 0.0);
+  return view;
+}
+
+void RequirePositive(const YamlReader& reader, const std::string& key, double value) {
+  if (!(value > 0.0)) reader.Fail(key, "a number > 0", std::to_string(value));
+}
+
+}  // namespace
+
+Pose CameraView::X_BC() const {
+  const Matrix3 R_BC = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() *
+                       Eigen::AngleAxisd(M_PI, Vector3::UnitX()).toRotationMatrix();
+  return MakePose(R_BC, camera_position_B);
+}
+
+Scenario LoadScenario(const std::string& path) {
+  const YamlReader reader = YamlReader::FromFile(path);
+  reader.RejectUnknownKeys({"name", "description", "kind", "camera", "robot", "target",
+                            "estimator", "world", "noise", "trials", "seed", "two_view",
+                            "dekf"});
+  Scenario s;
+  s.file = path;
+  s.name = reader.GetString("name");
+  s.description = reader.GetString("description", "");
+  const std::string kind = reader.GetString("kind");
+  if (kind == "two_view") {
+    s.kind = ScenarioKind::kTwoView;
+  } else if (kind == "dekf") {
+    s.kind = ScenarioKind::kDecoupledEkf;
+  } else {
+    reader.Fail("kind", "'two_view' or 'dekf'", "'" + kind + "'");
+  }
+  s.camera = LoadCameraConfig(reader.GetPath("camera"));
+  s.robot = LoadRobotConfig(reader.GetPath("robot"));
+  s.target = LoadTargetConfig(reader.GetPath("target"));
+  s.estimator = LoadEstimatorOptions(reader.GetPath("estimator"));
+
+  const YamlReader world = reader.Child("world");
+  world.RejectUnknownKeys({"X_BO"});
+  s.X_BO = world.GetPose("X_BO");
+
+  s.pixel_noise_std = s.camera.pixel_noise_std;
+  s.encoder_resolution = s.robot.encoder_resolution;
+  if (reader.Has("noise")) {
+    const YamlReader noise = reader.Child("noise");
+    noise.RejectUnknownKeys({"pixel_std", "encoder_resolution"});
+    s.pixel_noise_std = noise.GetDouble("pixel_std", s.pixel_noise_std);
+    s.encoder_resolution = noise.GetDouble("encoder_resolution", s.encoder_resolution);
+    if (s.pixel_noise_std < 0.0) {
+      noise.Fail("pixel_std", "a std >= 0 px", std::to_string(s.pixel_noise_std));
+    }
+    if (s.encoder_resolution < 0.0) {
+      noise.Fail("encoder_resolution", "a step >= 0 rad", std::to_string(s.encoder_resolution));
+    }
+  }
+  s.trials = reader.GetInt("trials", 1);
+  if (s.trials < 1) reader.Fail("trials", "at least 1", std::to_string(s.trials));
+  const int seed = reader.GetInt("seed", 1);
+  if (seed < 0) reader.Fail("seed", "an integer >= 0", std::to_string(seed));
+  s.seed = static_cast<uint64_t>(seed);
+
+  if (s.kind == ScenarioKind::kTwoView) {
+    const YamlReader two_view = reader.Child("two_view");
+    two_view.RejectUnknownKeys({"views"});
+    const std::vector<YamlReader> views = two_view.Sequence("views");
+    if (views.size() != 2) {
+      two_view.Fail("views", "exactly 2 views (k = 1, k = 2)", std::to_string(views.size()));
+    }
+    for (const YamlReader& view : views) s.views.push_back(LoadView(view));
+  } else {
+    const YamlReader dekf = reader.Child("dekf");
+    dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation"});
+    s.duration = dekf.GetDouble("duration", s.duration);
+    s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
+    RequirePositive(dekf, "duration", s.duration);
+    RequirePositive(dekf, "camera_rate", s.camera_rate);
+    const YamlReader motion = dekf.Child("motion");
+    motion.RejectUnknownKeys({"center", "radii", "period", "yaw_deg"});
+    s.motion.center_B = motion.GetVector("center", 3);
+    s.motion.radii = motion.GetVector("radii", 2);
+    s.motion.period = motion.GetDouble("period");
+    s.motion.yaw = kDegToRad * motion.GetDouble("yaw_deg", 0.0);
+    RequirePositive(motion, "period", s.motion.period);
+    if (dekf.Has("evaluation")) {
+      const YamlReader evaluation = dekf.Child("evaluation");
+      evaluation.RejectUnknownKeys(
+          {"converge_rms", "converge_within", "final_rms", "pose_error_after"});
+      ScenarioEvaluation& e = s.evaluation;
+      e.converge_rms = evaluation.GetDouble("converge_rms", e.converge_rms);
+      e.converge_within = evaluation.GetDouble("converge_within", e.converge_within);
+      e.final_rms = evaluation.GetDouble("final_rms", e.final_rms);
+      e.pose_error_after = evaluation.GetDouble("pose_error_after", e.pose_error_after);
+      RequirePositive(evaluation, "converge_rms", e.converge_rms);
+      RequirePositive(evaluation, "final_rms", e.final_rms);
+      if (e.pose_error_after >= s.duration) {
+        evaluation.Fail("pose_error_after", "a time before the end of the run (duration)",
+                        std::to_string(e.pose_error_after));
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace pbvs

@@ -1,0 +1,158 @@
+#pragma once
+// Library-side twins of the LCM messages in lcm_types/: plain structs in SI units with
+// monogram frame names (DESIGN.md "Frames and notation"), free of any LCM header, so the
+// estimator, tracker and controller never see an LCM struct. The translators
+// (lcm_bridge/*_translators.h) convert and validate at the bus boundary. Units and frames of
+// every field are documented once, in the .lcm file of the same message.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/pose.h"
+
+namespace pbvs {
+
+// ---- ROBOT_STATUS / ROBOT_COMMAND / SIM_ROBOT_TRUTH (robot_status_t, robot_command_t,
+// sim_robot_truth_t) ----
+
+// Joint-space state of the arm at one instant.
+struct JointState {
+  int64_t utime = 0;          // us; encoder read time
+  Eigen::VectorXd position;   // rad, measured
+  Eigen::VectorXd velocity;   // rad/s, estimated; same size as position
+};
+
+// Values match robot_status_t::MODE_*.
+enum class RobotMode : int8_t { kIdle = 0, kHolding = 1, kTracking = 2, kFault = 3 };
+
+// Bits of RobotStatus::fault_flags; values match robot_status_t::FAULT_*.
+inline constexpr int32_t kRobotFaultNone = 0;
+inline constexpr int32_t kRobotFaultJointLimitClamped = 1;
+inline constexpr int32_t kRobotFaultCommandStale = 2;
+inline constexpr int32_t kRobotFaultCommandRejected = 4;
+inline constexpr int32_t kRobotFaultAllFlags =
+    kRobotFaultJointLimitClamped | kRobotFaultCommandStale | kRobotFaultCommandRejected;
+
+struct RobotStatus {
+  JointState joints;                   // joints.utime is the message utime
+  Eigen::VectorXd commanded_position;  // rad; same size as joints.position
+  RobotMode mode = RobotMode::kIdle;
+  int32_t fault_flags = kRobotFaultNone;  // bitmask of kRobotFault*
+  int64_t commands_received = 0;
+  int64_t commands_rejected = 0;
+  int64_t commands_clamped = 0;
+  int64_t commands_stale = 0;
+  int64_t last_command_utime = 0;  // us; 0 if no command accepted yet
+};
+
+struct RobotCommand {
+  int64_t utime = 0;         // us; publish time
+  int64_t source_utime = 0;  // us; utime of the measurement it was computed from
+  Eigen::VectorXd position;  // rad
+  Eigen::VectorXd velocity;  // rad/s feed-forward; same size as position
+};
+
+// The sim's true joint angles (SIM_* channels: sim and evaluation tools only).
+struct SimRobotTruth {
+  int64_t utime = 0;         // us
+  Eigen::VectorXd position;  // rad
+};
+
+// ---- CAMERA_IMAGE (image_t) ----
+
+// 8-bit grey image, row-major with no row padding: pixel (u, v) is pixels[v * width + u].
+struct GrayImage {
+  int64_t utime = 0;  // us; exposure time
+  int64_t seq = 0;    // camera frame sequence number
+  int width = 0;      // pixels
+  int height = 0;     // pixels
+  std::vector<uint8_t> pixels;  // width * height bytes
+};
+
+// ---- IMAGE_FEATURES / FEATURE_PREDICTION (image_features_t) ----
+
+struct ImageFeature {
+  int label = 0;
+  Vector2 uv = Vector2::Zero();  // pixels, image frame I (u right, v down)
+  bool found = false;
+  // pixels; search window half size for predictions, 0 for measurements.
+  Vector2 window_half_size = Vector2::Zero();
+  // pixels; predicted std of uv, 0 if unknown.
+  Vector2 std_px = Vector2::Zero();
+};
+
+struct FeatureFrame {
+  int64_t utime = 0;          // us; exposure time of the image
+  int64_t publish_utime = 0;  // us
+  int64_t image_seq = 0;      // GrayImage::seq of that image
+  std::vector<ImageFeature> features;  // labels unique
+};
+
+// ---- TARGET_POSE / TARGET_MODEL (target_pose_t, target_model_t) ----
+
+// Values match target_pose_t::STATUS_*.
+enum class PoseEstimateStatus : int8_t { kInitialising = 0, kTracking = 1, kLost = 2 };
+
+struct PoseEstimate {
+  int64_t utime = 0;          // us; exposure time of the image it includes
+  int64_t publish_utime = 0;  // us
+  PoseEstimateStatus status = PoseEstimateStatus::kInitialising;
+  int model_version = 0;
+  Pose X_EO = Pose::Identity();  // target O in the end-effector frame E
+  // d/dt of the pose vector W = [X Y Z phi theta psi] (m/s, rad/s), indexed by
+  // PoseVectorIndex (kPx ... kPsi).
+  PoseVector velocity = PoseVector::Zero();
+  PoseVector std = PoseVector::Zero();  // per-axis std of W (m, rad)
+  int num_features_used = 0;
+};
+
+struct ModelEstimate {
+  int64_t utime = 0;          // us; exposure time of the latest image used
+  int64_t publish_utime = 0;  // us
+  std::vector<int> labels;    // unique; column i of points_O and std_O is labels[i]
+  Eigen::Matrix3Xd points_O;  // m, target frame O
+  Eigen::Matrix3Xd std_O;     // m, per-axis std in O
+  int update_count = 0;
+  int model_version = 0;
+  bool converged = false;
+  // The features that define O (DESIGN.md): origin, +x axis, xy-plane.
+  int origin_label = 0;
+  int axis_label = 0;
+  int plane_label = 0;
+};
+
+// ---- PBVS_STATUS (servo_status_t) ----
+
+// Values match servo_status_t::MODE_*.
+enum class ServoMode : int8_t { kWait = 0, kExcite = 1, kServo = 2, kConverged = 3, kHold = 4 };
+
+struct ServoStatus {
+  int64_t utime = 0;          // us; utime of the pose estimate acted on
+  int64_t publish_utime = 0;  // us
+  ServoMode mode = ServoMode::kWait;
+  // PBVS error e = [t, theta*u] of X_E*E = X_EO_desired * X_EO^-1, both in E* (m, rad).
+  Vector3 error_translation = Vector3::Zero();
+  Vector3 error_theta_u = Vector3::Zero();
+  double error_translation_norm = 0.0;  // m
+  double error_rotation_norm = 0.0;     // rad
+  Pose X_EO_desired = Pose::Identity();
+  std::string message;
+};
+
+// ---- SIM_TRUTH (sim_truth_t; sim and evaluation tools only) ----
+
+struct SimTruth {
+  int64_t utime = 0;  // us; exposure time
+  int64_t image_seq = 0;
+  Pose X_EO = Pose::Identity();  // true target pose in E
+  Pose X_BC = Pose::Identity();  // true camera pose in the base B
+  std::vector<int> labels;       // unique; column i of points_O / uv is labels[i]
+  Eigen::Matrix3Xd points_O;     // m, true model in O
+  Eigen::Matrix2Xd uv;           // pixels, true projections in I (0 when behind the camera)
+  std::vector<bool> visible;     // centre in front of the camera and inside the image
+};
+
+}  // namespace pbvs

@@ -1,0 +1,69 @@
+#include "lcm_bridge/servo_translators.h"
+
+#include "lcm_bridge/field_checks.h"
+
+namespace pbvs {
+namespace {
+
+using lcm_bridge_internal::CheckEnumValue;
+using lcm_bridge_internal::CheckFiniteArray;
+using lcm_bridge_internal::CheckNonNegative;
+using lcm_bridge_internal::PoseFromFields;
+using lcm_bridge_internal::PoseToFields;
+
+static_assert(static_cast<int>(ServoMode::kWait) == servo_status_t::MODE_WAIT);
+static_assert(static_cast<int>(ServoMode::kExcite) == servo_status_t::MODE_EXCITE);
+static_assert(static_cast<int>(ServoMode::kServo) == servo_status_t::MODE_SERVO);
+static_assert(static_cast<int>(ServoMode::kConverged) == servo_status_t::MODE_CONVERGED);
+static_assert(static_cast<int>(ServoMode::kHold) == servo_status_t::MODE_HOLD);
+
+void CheckServoStatus(const servo_status_t& message) {
+  CheckNonNegative("servo_status_t.utime", message.utime);
+  CheckNonNegative("servo_status_t.publish_utime", message.publish_utime);
+  CheckEnumValue("servo_status_t.mode", message.mode,
+                 {"MODE_WAIT", "MODE_EXCITE", "MODE_SERVO", "MODE_CONVERGED", "MODE_HOLD"});
+  CheckFiniteArray("servo_status_t.error_translation", message.error_translation, 3);
+  CheckFiniteArray("servo_status_t.error_theta_u", message.error_theta_u, 3);
+  CheckFiniteArray("servo_status_t.error_translation_norm", &message.error_translation_norm, 1,
+                   /* non_negative = */ true);
+  CheckFiniteArray("servo_status_t.error_rotation_norm", &message.error_rotation_norm, 1,
+                   /* non_negative = */ true);
+  CheckFiniteArray("servo_status_t.desired_p_EO", message.desired_p_EO, 3);
+  CheckFiniteArray("servo_status_t.desired_rpy_EO", message.desired_rpy_EO, 3);
+}
+
+}  // namespace
+
+ServoStatus FromLcm(const servo_status_t& message) {
+  CheckServoStatus(message);
+  ServoStatus status;
+  status.utime = message.utime;
+  status.publish_utime = message.publish_utime;
+  status.mode = static_cast<ServoMode>(message.mode);
+  status.error_translation = Eigen::Map<const Vector3>(message.error_translation);
+  status.error_theta_u = Eigen::Map<const Vector3>(message.error_theta_u);
+  status.error_translation_norm = message.error_translation_norm;
+  status.error_rotation_norm = message.error_rotation_norm;
+  status.X_EO_desired = PoseFromFields("servo_status_t.desired_p_EO", message.desired_p_EO,
+                                       "servo_status_t.desired_rpy_EO", message.desired_rpy_EO);
+  status.message = message.message;
+  return status;
+}
+
+servo_status_t ToLcm(const ServoStatus& status) {
+  servo_status_t message;
+  message.utime = status.utime;
+  message.publish_utime = status.publish_utime;
+  message.mode = static_cast<int8_t>(status.mode);
+  Eigen::Map<Vector3>(message.error_translation) = status.error_translation;
+  Eigen::Map<Vector3>(message.error_theta_u) = status.error_theta_u;
+  message.error_translation_norm = status.error_translation_norm;
+  message.error_rotation_norm = status.error_rotation_norm;
+  PoseToFields("ServoStatus.X_EO_desired", status.X_EO_desired, message.desired_p_EO,
+               message.desired_rpy_EO);
+  message.message = status.message;
+  CheckServoStatus(message);
+  return message;
+}
+
+}  // namespace pbvs

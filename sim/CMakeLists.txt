@@ -1,0 +1,1 @@
+# Simulated robot and camera processes arrive with the simulation issue.

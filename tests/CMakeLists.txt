@@ -1,0 +1,11 @@
+# Unit tests mirror lib/ (lib/a/b.h -> tests/a/b_test.cpp) and build into one gtest binary;
+# ctest lists every test case on its own.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB_RECURSE PBVS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(pbvs_unit_tests ${PBVS_TEST_SOURCES})
+target_include_directories(pbvs_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pbvs_unit_tests PRIVATE pbvs GTest::gtest GTest::gtest_main)
+target_compile_definitions(pbvs_unit_tests PRIVATE
+  PBVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBVS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(pbvs_unit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,130 @@
+#include "estimation/model_ekf.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include "test_support/paper_target.h"
+#include "test_support/synthetic_scene.h"
+#include "test_support/test_checks.h"
+
+namespace pbvs {
+namespace {
+
+using test::PaperLayout;
+using test::PaperModelVector;
+using test::SyntheticScene;
+
+// Exact measurements from view pairs 0.6 rad apart on the orbit, with the covariance of
+// `pixel_std` pixel noise.
+ModelMeasurement ExactMeasurement(const SyntheticScene& scene, int pair, double pixel_std) {
+  const double phase = 0.3 * pair;
+  const View previous = scene.ViewFrom(scene.OrbitX_BC(phase), 1);
+  const View current = scene.ViewFrom(scene.OrbitX_BC(phase + 0.6, 0.08, 0.22), 2);
+  ModelMeasurement measurement;
+  std::string why;
+  EXPECT_TRUE(BuildModelMeasurement(scene.camera(), PaperLayout(), scene.X_EC(), previous,
+                                    current, pixel_std, 0.0, &measurement, &why))
+      << why;
+  return measurement;
+}
+
+Eigen::VectorXd WrongStart() {
+  Eigen::VectorXd error(9);
+  error << 0.02, -0.02, 0.02, -0.02, 0.02, 0.02, -0.02, -0.02, 0.02;  // 2 cm each
+  return PaperModelVector() + error;
+}
+
+Eigen::MatrixXd PriorCovariance(double std) {
+  return std * std * Eigen::MatrixXd::Identity(9, 9);
+}
+
+TEST(ModelEkfTest, ConvergesToTheTrueModelWithExactMeasurements) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02));
+  double last_error = (ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+  for (int pair = 0; pair < 10; ++pair) {
+    const ModelUpdateResult result = ekf.Update(ExactMeasurement(scene, pair, 0.5));
+    const double error = (ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+    EXPECT_LT(error, last_error) << "update " << pair;
+    last_error = error;
+    EXPECT_EQ(result.dof, 12);
+    EXPECT_GE(result.nis, 0.0);
+  }
+  EXPECT_EQ(ekf.num_updates(), 10);
+  // With 0.5 px assumed noise the prior keeps a pull that shrinks like 1 / updates.
+  EXPECT_LT(last_error, 2e-5);
+  EXPECT_LT((ekf.points_O() - test::PaperPointsO()).cwiseAbs().maxCoeff(), 2e-5);
+}
+
+TEST(ModelEkfTest, ConvergesToTheTrueModelExactlyWhenTheMeasurementIsTrusted) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02));
+  for (int pair = 0; pair < 3; ++pair) ekf.Update(ExactMeasurement(scene, pair, 1e-3));
+  EXPECT_LT((ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ModelEkfTest, CovarianceShrinksAndStaysSymmetricPositiveDefinite) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02));
+  ekf.Update(ExactMeasurement(scene, 0, 0.5));
+  const Eigen::MatrixXd P1 = ekf.covariance();
+  ekf.Update(ExactMeasurement(scene, 1, 0.5));
+  const Eigen::MatrixXd& P2 = ekf.covariance();
+  EXPECT_EQ(P2, P2.transpose());
+  EXPECT_EQ(P2.llt().info(), Eigen::Success);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_LT(P1(i, i), 0.02 * 0.02);
+    EXPECT_LT(P2(i, i), P1(i, i));
+  }
+  // points_std mirrors the diagonal in point layout, zero where the frame fixes a zero.
+  const Eigen::Matrix3Xd std_O = ekf.points_std();
+  EXPECT_NEAR(std_O(0, 0), std::sqrt(P2(0, 0)), 1e-15);
+  EXPECT_NEAR(std_O(1, 3), std::sqrt(P2(8, 8)), 1e-15);
+  EXPECT_EQ(std_O(1, 0), 0.0);
+  EXPECT_EQ(std_O.col(4).norm(), 0.0);
+}
+
+TEST(ModelEkfTest, UnmeasuredPointKeepsItsEstimate) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02));
+  const View previous = scene.ViewFrom(scene.OrbitX_BC(0.0), 1);
+  View current = scene.ViewFrom(scene.OrbitX_BC(0.6), 2);
+  current.found[2] = false;  // feature 3
+  ModelMeasurement measurement;
+  std::string why;
+  ASSERT_TRUE(BuildModelMeasurement(scene.camera(), PaperLayout(), scene.X_EC(), previous,
+                                    current, 0.5, 0.0, &measurement, &why))
+      << why;
+  ekf.Update(measurement);
+  // beta indices 4..6 are X3 Y3 Z3.
+  EXPECT_EQ(ekf.beta_O().segment<3>(4), WrongStart().segment<3>(4));
+  EXPECT_LT((ekf.beta_O().head<4>() - PaperModelVector().head<4>()).cwiseAbs().maxCoeff(),
+            1e-4);
+}
+
+TEST(ModelEkfTest, MisuseThrows) {
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
+  EXPECT_FALSE(ekf.initialized());
+  EXPECT_THROW(ekf.Update(ModelMeasurement{}), std::logic_error);
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ekf.Initialize(Eigen::VectorXd::Zero(8), PriorCovariance(0.02)); },
+      {"expected a model vector of 9", "received 8"});
+  Eigen::VectorXd beta = PaperModelVector();
+  beta[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ekf.Initialize(beta, PriorCovariance(0.02)), std::invalid_argument);
+  ModelEkfOptions options;
+  options.measurement_noise_scale = 0.0;
+  EXPECT_THROW(ModelEkf(PaperLayout(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pbvs
