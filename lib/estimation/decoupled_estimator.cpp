@@ -89,13 +89,14 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   if (!view.X_BE.matrix().allFinite()) {
     throw std::invalid_argument("decoupled estimator: expected a finite X_BE, received NaN");
   }
-  if (last_utime_ != 0 && view.utime <= last_utime_) {
+  if (has_frame_ && view.utime <= last_utime_) {
     std::ostringstream msg;
     msg << "decoupled estimator: expected frames in time order, received utime "
         << view.utime << " after " << last_utime_;
     throw std::invalid_argument(msg.str());
   }
   EstimatorFrameReport report;
+  has_frame_ = true;
   if (!initialized()) {
     last_utime_ = view.utime;
     TryInitialize(view, &report);

@@ -90,6 +90,7 @@ class DecoupledEstimator {
   std::deque<View> history_;         // the last N + 1 views
   std::optional<View> midpoint_anchor_;
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  bool has_frame_ = false;
   int64_t last_utime_ = 0;
   int64_t last_pose_update_utime_ = 0;
   int64_t frames_since_init_ = 0;

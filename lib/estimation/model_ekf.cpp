@@ -84,7 +84,7 @@ ModelUpdateResult ModelEkf::Update(const ModelMeasurement& z) {
   // Joseph form: P = (I - KH) P (I - KH)^T + K R K^T, then symmetrise.
   const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P_.rows(), P_.cols()) - K * H;
   P_ = I_KH * P_ * I_KH.transpose() + K * R * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  P_ = (0.5 * (P_ + P_.transpose())).eval();  // eval: P_.transpose() aliases P_
   ++num_updates_;
   ModelUpdateResult result;
   result.innovation_rms = std::sqrt(innovation.squaredNorm() / innovation.size());

@@ -88,8 +88,14 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
   }
   PoseUpdateResult result;
   std::vector<int> used;
+  // A feature whose model point the current pose puts behind the camera has no prediction
+  // to compare with (a diverged pose): leave it out rather than fail.
+  const Pose X_CO = measurement_model_.X_EC().inverse() * X_EO();
   for (int j = 0; j < p; ++j) {
-    if (found[j] && uv_px.col(j).allFinite()) used.push_back(j);
+    if (found[j] && uv_px.col(j).allFinite() &&
+        (X_CO * points_O.col(j)).z() >= PinholeCamera::kMinDepth) {
+      used.push_back(j);
+    }
   }
   const double r = options_.pixel_std * options_.pixel_std;
   Eigen::VectorXd predicted;
@@ -134,7 +140,7 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
   // Joseph form keeps P symmetric positive definite despite rounding.
   const PoseCovariance I_KH = PoseCovariance::Identity() - K * H;
   P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
+  P_ = (0.5 * (P_ + P_.transpose())).eval();  // eval: P_.transpose() aliases P_
   for (const int i : {kPhi, kTheta, kPsi}) x_[i] = WrapAngle(x_[i]);
   result.updated = true;
   result.num_used = m;

@@ -47,8 +47,7 @@ TrialRecord RunTrial(const Scenario& scenario, const ViewSimulator& simulator,
   int64_t last_utime = 0;
   double last_bad_time = 0.0;  // the last time the model RMS was at or above converge_rms
   for (size_t i = 0; i < trajectory.size(); ++i) {
-    // utime 0 means "no frame yet" to the estimator, so the clock starts at one period.
-    const int64_t utime = static_cast<int64_t>(i + 1) * frame_period_us;
+    const int64_t utime = static_cast<int64_t>(i) * frame_period_us;
     const double t = static_cast<double>(i) / scenario.camera_rate;
     const SimulatedFrame frame = simulator.Simulate(utime, trajectory[i], &rng);
     const EstimatorFrameReport report = estimator.ProcessFrame(frame.view);

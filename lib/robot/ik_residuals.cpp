@@ -55,7 +55,8 @@ IkResidual FlangePoseResidual(const SerialArm& arm, const Pose& X_BE_desired,
   residual.value.tail<3>() = rotation_weight * phi;
   residual.jacobian.resize(6, arm.num_joints());
   residual.jacobian.topRows<3>() = J.topRows<3>();
-  residual.jacobian.bottomRows<3>() = rotation_weight * InverseLeftJacobian(phi) * J.bottomRows<3>();
+  residual.jacobian.bottomRows<3>() =
+      rotation_weight * InverseLeftJacobian(phi) * J.bottomRows<3>();
   residual.position_error = residual.value.head<3>().norm();
   residual.rotation_error = phi.norm();
   return residual;

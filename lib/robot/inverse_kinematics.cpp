@@ -5,6 +5,8 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <Eigen/Cholesky>
 

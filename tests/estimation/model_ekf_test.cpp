@@ -53,7 +53,8 @@ TEST(ModelEkfTest, ConvergesToTheTrueModelWithExactMeasurements) {
     const double error = (ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
     EXPECT_LT(error, last_error) << "update " << pair;
     last_error = error;
-    EXPECT_EQ(result.dof, 12);
+    // With the frame's noise in R_k only the 9 free residual components remain.
+    EXPECT_EQ(result.dof, 9);
     EXPECT_GE(result.nis, 0.0);
   }
   EXPECT_EQ(ekf.num_updates(), 10);

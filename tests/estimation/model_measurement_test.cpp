@@ -102,6 +102,53 @@ TEST_F(BuildModelMeasurementTest, ExactViewsGiveExactPointsAndPose) {
   EXPECT_LT(measurement.max_gap, 1e-10);
 }
 
+TEST_F(BuildModelMeasurementTest, ResidualCovarianceMatchesMonteCarlo) {
+  // The residual P^Ek - F(W_EO, beta_O) at the true model, with W_EO from the same noisy
+  // triangulated points (eq. 8), against ModelResidualCovariance.
+  const double sigma = 0.5;
+  const View previous = ViewAt(0.0, 1);
+  const View current = ViewAt(0.6, 2);
+  ModelMeasurement exact;
+  std::string why;
+  ASSERT_TRUE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), previous, current,
+                                    sigma, 0.0, &exact, &why))
+      << why;
+  const Eigen::MatrixXd predicted = ModelResidualCovariance(layout_, exact, PaperModelVector());
+  ASSERT_EQ(predicted.rows(), 12);
+  std::mt19937 rng(64);
+  std::normal_distribution<double> noise(0.0, sigma);
+  const int n = 2000;
+  Eigen::MatrixXd residuals(12, n);
+  for (int i = 0; i < n; ++i) {
+    View noisy_previous = previous, noisy_current = current;
+    for (int k = 0; k < noisy_previous.uv_px.size(); ++k) {
+      noisy_previous.uv_px.data()[k] += noise(rng);
+      noisy_current.uv_px.data()[k] += noise(rng);
+    }
+    ModelMeasurement measurement;
+    ASSERT_TRUE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), noisy_previous,
+                                      noisy_current, sigma, 0.0, &measurement, &why))
+        << why;
+    residuals.col(i) = measurement.p_E - ModelOutput(layout_, measurement.X_EO,
+                                                     PaperModelVector(),
+                                                     measurement.point_indices);
+  }
+  const Eigen::VectorXd mean = residuals.rowwise().mean();
+  const Eigen::MatrixXd centred = residuals.colwise() - mean;
+  const Eigen::MatrixXd sample = centred * centred.transpose() / (n - 1);
+  EXPECT_LT((sample - predicted).norm(), 0.15 * predicted.norm())
+      << "sample\n" << sample << "\npredicted\n" << predicted;
+  for (int k = 0; k < 4; ++k) {
+    const double sample_trace = sample.block<3, 3>(3 * k, 3 * k).trace();
+    const double predicted_trace = predicted.block<3, 3>(3 * k, 3 * k).trace();
+    EXPECT_NEAR(sample_trace / predicted_trace, 1.0, 0.15) << "point " << k;
+  }
+  // The frame noise matters: the points' own covariance alone is far smaller for point 3.
+  const double point_only_trace = exact.covariance.block<3, 3>(6, 6).trace();
+  const double residual_trace = predicted.block<3, 3>(6, 6).trace();
+  EXPECT_GT(residual_trace, 1.5 * point_only_trace);
+}
+
 TEST_F(BuildModelMeasurementTest, CovarianceIsBlockDiagonalFromThePixelNoise) {
   const View previous = ViewAt(0.0, 1);
   const View current = ViewAt(0.6, 2);
@@ -119,7 +166,9 @@ TEST_F(BuildModelMeasurementTest, CovarianceIsBlockDiagonalFromThePixelNoise) {
     EXPECT_LT((measurement.covariance.block<3, 3>(3 * a, 3 * a) - point.covariance).norm(),
               1e-12 * point.covariance.norm());
     for (int b = 0; b < 4; ++b) {
-      if (b != a) EXPECT_EQ((measurement.covariance.block<3, 3>(3 * a, 3 * b).norm()), 0.0);
+      if (b != a) {
+        EXPECT_EQ((measurement.covariance.block<3, 3>(3 * a, 3 * b).norm()), 0.0);
+      }
     }
   }
 }

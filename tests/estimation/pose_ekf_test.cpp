@@ -76,12 +76,14 @@ PoseEkf ConvergedFilter(const ConstantVelocityTruth& truth, int frames,
 
 TEST(PoseEkfTest, ConvergesToTheTruthFromAPerturbedStartWithExactPixels) {
   const ConstantVelocityTruth truth;
-  const int frames = 300;
+  // Exact pixels of the filter's own motion model: the error falls to rounding level
+  // (~1e-10 m after 25 frames, ~1e-16 m after 50); 100 frames leave a wide margin.
+  const int frames = 100;
   const PoseEkf ekf = ConvergedFilter(truth, frames);
   const PoseVector truth_now = truth.W(frames - 1);
-  EXPECT_LT(PositionError(ekf.pose(), truth_now), 1e-6);
-  EXPECT_LT(AngleError(ekf.pose(), truth_now), 1e-5);
-  EXPECT_LT((PoseRatesOf(ekf.state()) - truth.W_dot()).norm(), 1e-3);
+  EXPECT_LT(PositionError(ekf.pose(), truth_now), 1e-9);
+  EXPECT_LT(AngleError(ekf.pose(), truth_now), 1e-8);
+  EXPECT_LT((PoseRatesOf(ekf.state()) - truth.W_dot()).norm(), 1e-7);
   // Covariance stays symmetric positive definite and has shrunk.
   EXPECT_EQ(ekf.covariance(), ekf.covariance().transpose());
   EXPECT_EQ(ekf.covariance().llt().info(), Eigen::Success);

@@ -98,6 +98,31 @@ TEST(EstablishTargetFrameTest, SixPointTargetWithFrameFeaturesAnywhereInTheOrder
   EXPECT_LT((frame.points_O - points_O).cwiseAbs().maxCoeff(), 1e-12);
 }
 
+TEST(TargetFramePointJacobianTest, MatchesFiniteDifferencesOfEstablishTargetFrame) {
+  const TargetLayout layout = PaperLayout();
+  std::mt19937 rng(26);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix3Xd points_A = Transform(test::RandomPose(&rng), PaperPointsO());
+    for (int j = 0; j < 5; ++j) {
+      const Vector3 p_O = PaperPointsO().col(j) + Vector3(0.01, -0.02, 0.015);  // off-plane
+      const Eigen::MatrixXd analytic = TargetFramePointJacobian(layout, points_A, p_O);
+      ASSERT_EQ(analytic.rows(), 3);
+      ASSERT_EQ(analytic.cols(), 15);
+      const Eigen::VectorXd stacked = Eigen::Map<const Eigen::VectorXd>(points_A.data(), 15);
+      const Eigen::MatrixXd numerical = test::NumericalJacobian(
+          [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+            const Eigen::Matrix3Xd moved = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, 5);
+            return EstablishTargetFrame(layout, moved).X_AO * p_O;
+          },
+          stacked, 1e-7);
+      EXPECT_LT((analytic - numerical).cwiseAbs().maxCoeff(), 1e-6)
+          << "analytic\n" << analytic << "\nnumerical\n" << numerical;
+      // Points 2 and 3 do not define the frame.
+      EXPECT_EQ(analytic.middleCols(3, 6).norm(), 0.0);
+    }
+  }
+}
+
 TEST(EstablishTargetFrameTest, CoincidentOriginAndAxisThrow) {
   Eigen::Matrix3Xd points = PaperPointsO();
   points.col(0) = points.col(4);  // feature 1 on feature 5

@@ -1,0 +1,213 @@
+#include "estimation/decoupled_estimator.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_support/paper_target.h"
+#include "test_support/synthetic_scene.h"
+#include "test_support/test_checks.h"
+
+namespace pbvs {
+namespace {
+
+using test::ExpectThrowWithMessage;
+using test::PaperLayout;
+using test::SyntheticScene;
+
+constexpr double kRate = 30.0;                // Hz
+constexpr int64_t kFramePeriodUs = 33333;     // 1 / 30 s
+
+// The camera orbits the target at ~0.25 m, looking at it, with a slow height wobble.
+Pose OrbitAt(const SyntheticScene& scene, int k) {
+  const double t = k / kRate;
+  return scene.OrbitX_BC(0.5 * t, 0.08, 0.24 + 0.02 * std::sin(0.7 * t));
+}
+View FrameAt(const SyntheticScene& scene, int k) {
+  return scene.ViewFrom(OrbitAt(scene, k), (k + 1) * kFramePeriodUs);
+}
+
+// For exact pixels the assumed pixel noise only sets how fast the (wrong) rough prior is
+// forgotten: 0.05 px lets a handful of model updates reach 1e-6 m.
+DecoupledEstimatorOptions NoiseFreeOptions() {
+  DecoupledEstimatorOptions options;
+  options.target_plane_height = 0.0;
+  options.pose_ekf.pixel_std = 0.05;
+  options.model_update_interval = 30;
+  return options;
+}
+
+double ModelError(const DecoupledEstimator& estimator, const SyntheticScene& scene) {
+  return (estimator.points_O() - scene.points_O()).cwiseAbs().maxCoeff();
+}
+
+TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesFromTheRoughStart) {
+  const SyntheticScene scene;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kInitialising);
+  EXPECT_FALSE(estimator.initialized());
+
+  const EstimatorFrameReport first = estimator.ProcessFrame(FrameAt(scene, 0));
+  ASSERT_TRUE(first.initialized_now);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
+  const double rough_error = ModelError(estimator, scene);
+  EXPECT_GT(rough_error, 1e-3);  // the rough model is planar: Z2, Z3 are off by cm
+  EXPECT_EQ(estimator.points_O().row(2).norm(), 0.0);
+
+  int model_updates = 0;
+  const int frames = 8 * 30 + 1;
+  for (int k = 1; k < frames; ++k) {
+    const EstimatorFrameReport report = estimator.ProcessFrame(FrameAt(scene, k));
+    EXPECT_TRUE(report.pose_updated) << "frame " << k;
+    EXPECT_EQ(report.num_features_used, 5);
+    EXPECT_EQ(report.model_update_attempted, k % 30 == 0) << "frame " << k;
+    if (report.model_update_attempted) {
+      EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip_reason;
+    }
+    if (report.model_updated) ++model_updates;
+  }
+  EXPECT_EQ(model_updates, 8);
+  EXPECT_EQ(estimator.model_version(), 1 + 8);
+  EXPECT_EQ(estimator.model_ekf().num_updates(), 8);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
+  EXPECT_LT(ModelError(estimator, scene), 1e-6);
+  EXPECT_TRUE(estimator.model_converged());
+  // With the converged model the pose EKF follows the true relative pose.
+  const View last = FrameAt(scene, frames - 1);
+  EXPECT_LT(test::TranslationError(estimator.X_EO(), scene.X_EO(last)), 1e-5);
+  EXPECT_LT(test::RotationError(estimator.X_EO(), scene.X_EO(last)), 2e-4);
+  EXPECT_EQ(estimator.last_utime(), last.utime);
+}
+
+TEST(DecoupledEstimatorTest, MidpointInitialisationIsExactForExactViews) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.initialization = InitializationMethod::kMidpoint;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  int k = 0;
+  for (; k < 300 && !estimator.initialized(); ++k) {
+    const EstimatorFrameReport report = estimator.ProcessFrame(FrameAt(scene, k));
+    if (!report.initialized_now) {
+      EXPECT_EQ(estimator.status(), EstimatorStatus::kInitialising);
+    }
+  }
+  ASSERT_TRUE(estimator.initialized());
+  // The first frame is the anchor; initialisation waits for init_min_parallax_deg (5 deg) of
+  // ray angle, about 20 frames of this orbit, not a single frame.
+  EXPECT_GT(k, 5);
+  EXPECT_LT(ModelError(estimator, scene), 1e-9);
+  EXPECT_LT(test::TranslationError(estimator.X_EO(), scene.X_EO(FrameAt(scene, k - 1))), 1e-9);
+  EXPECT_LT(test::RotationError(estimator.X_EO(), scene.X_EO(FrameAt(scene, k - 1))), 1e-8);
+}
+
+TEST(DecoupledEstimatorTest, OutOfOrderOrRepeatedUtimeThrowsAndChangesNothing) {
+  const SyntheticScene scene;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  for (int k = 0; k < 5; ++k) estimator.ProcessFrame(FrameAt(scene, k));
+  const PoseState state = estimator.pose_ekf().state();
+  const int64_t last_utime = estimator.last_utime();
+  View older = FrameAt(scene, 2);
+  ExpectThrowWithMessage<std::invalid_argument>([&] { estimator.ProcessFrame(older); },
+                                                {"expected frames in time order"});
+  EXPECT_THROW(estimator.ProcessFrame(FrameAt(scene, 4)), std::invalid_argument);
+  EXPECT_EQ(estimator.pose_ekf().state(), state);
+  EXPECT_EQ(estimator.last_utime(), last_utime);
+  EXPECT_NO_THROW(estimator.ProcessFrame(FrameAt(scene, 5)));
+}
+
+TEST(DecoupledEstimatorTest, WrongFeatureCountThrows) {
+  const SyntheticScene scene;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  View view = FrameAt(scene, 0);
+  view.uv_px.conservativeResize(2, 4);
+  view.found.pop_back();
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { estimator.ProcessFrame(view); },
+      {"expected 5 features per frame", "received 4 positions and 4 flags"});
+  view = FrameAt(scene, 0);
+  view.found.push_back(true);
+  EXPECT_THROW(estimator.ProcessFrame(view), std::invalid_argument);
+  view = FrameAt(scene, 0);
+  view.X_BE.matrix()(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(estimator.ProcessFrame(view), std::invalid_argument);
+  EXPECT_FALSE(estimator.initialized());
+}
+
+TEST(DecoupledEstimatorTest, RoughStartWaitsForACompleteUsableView) {
+  const SyntheticScene scene;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  View missing = FrameAt(scene, 0);
+  missing.found[2] = false;
+  EXPECT_FALSE(estimator.ProcessFrame(missing).initialized_now);
+  // Below the table plane the optical axis cannot meet it: no rough estimate.
+  View below = FrameAt(scene, 1);
+  below.X_BE.translation().z() -= 1.0;
+  EXPECT_FALSE(estimator.ProcessFrame(below).initialized_now);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kInitialising);
+  EXPECT_TRUE(estimator.ProcessFrame(FrameAt(scene, 2)).initialized_now);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
+}
+
+TEST(DecoupledEstimatorTest, LostAfterTheTimeoutWithoutUpdatesAndBackToTracking) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.lost_timeout = 0.5;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  int k = 0;
+  for (; k < 10; ++k) estimator.ProcessFrame(FrameAt(scene, k));
+  ASSERT_EQ(estimator.status(), EstimatorStatus::kTracking);
+  // Two features only: predict-only frames. Frame i is (i + 1) / 30 s after the last update,
+  // so the 0.5 s timeout passes at i = 15.
+  for (int i = 0; i < 20; ++i, ++k) {
+    View view = FrameAt(scene, k);
+    for (int j = 2; j < 5; ++j) view.found[j] = false;
+    const EstimatorFrameReport report = estimator.ProcessFrame(view);
+    EXPECT_FALSE(report.pose_updated);
+    EXPECT_EQ(estimator.status(),
+              i < 15 ? EstimatorStatus::kTracking : EstimatorStatus::kLost)
+        << "predict-only frame " << i;
+  }
+  EXPECT_TRUE(estimator.ProcessFrame(FrameAt(scene, k)).pose_updated);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
+}
+
+TEST(DecoupledEstimatorTest, SmallMotionSkipsModelUpdatesWithAReason) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.model_update_interval = 3;  // 0.1 s of orbit: well under 2 deg of parallax
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  estimator.ProcessFrame(FrameAt(scene, 0));
+  EstimatorFrameReport report;
+  for (int k = 1; k <= 3; ++k) report = estimator.ProcessFrame(FrameAt(scene, k));
+  EXPECT_TRUE(report.model_update_attempted);
+  EXPECT_FALSE(report.model_updated);
+  EXPECT_NE(report.model_skip_reason.find("parallax"), std::string::npos)
+      << report.model_skip_reason;
+  EXPECT_EQ(estimator.model_version(), 1);
+}
+
+TEST(DecoupledEstimatorTest, InvalidOptionsThrow) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.model_update_interval = 0;
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options); },
+      {"model_update_interval"});
+  options = NoiseFreeOptions();
+  options.lost_timeout = -1.0;
+  EXPECT_THROW(DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options),
+               std::invalid_argument);
+}
+
+TEST(EstimatorStatusTest, ToStringNamesEachStatus) {
+  EXPECT_STREQ(ToString(EstimatorStatus::kInitialising), "INITIALISING");
+  EXPECT_STREQ(ToString(EstimatorStatus::kTracking), "TRACKING");
+  EXPECT_STREQ(ToString(EstimatorStatus::kLost), "LOST");
+}
+
+}  // namespace
+}  // namespace pbvs
