@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "config/command_line.h"
+#include "config/estimator_config.h"
 #include "config/yaml_reader.h"
 #include "experiment/dekf_experiment.h"
 #include "experiment/report.h"
@@ -52,12 +53,16 @@ int main(int argc, char** argv) {
                 << cli.positional().size() << " arguments\n\n" << kUsage;
       return 2;
     }
+    const bool quiet = cli.Has("quiet");
     pbvs::Scenario scenario = pbvs::LoadScenario(pbvs::FindScenarioFile(cli.positional()[0]));
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
     scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
-    const bool quiet = cli.Has("quiet");
     std::cerr << "pbvs_experiment: scenario '" << scenario.name << "' from " << scenario.file
-              << ", " << scenario.trials << " trials from seed " << scenario.seed << "\n";
+              << ", " << scenario.trials << " trials from seed " << scenario.seed << ", "
+              << scenario.target.labels.size() << " features, pixel noise "
+              << scenario.pixel_noise_std << " px, encoder step " << scenario.encoder_resolution
+              << " rad\n";
+    if (!quiet) std::cerr << "estimator options:\n" << pbvs::EstimatorOptionsToYaml(scenario.estimator);
     const int report_every = std::max(1, scenario.trials / 10);
     auto progress = [&](int done, int total) {
       if (!quiet && (done % report_every == 0 || done == total)) {
