@@ -28,8 +28,8 @@ add_compile_options(-Wall -Wextra)
 
 add_subdirectory(lcm_types)
 add_subdirectory(lib)
-add_subdirectory(app)
 add_subdirectory(sim)
+add_subdirectory(app)
 
 if(PBVS_BUILD_TESTS)
   enable_testing()

@@ -6,6 +6,9 @@ file(GLOB_RECURSE PBVS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(pbvs_unit_tests ${PBVS_TEST_SOURCES})
 target_include_directories(pbvs_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pbvs_unit_tests PRIVATE pbvs GTest::gtest GTest::gtest_main)
+if(TARGET pbvs_sim)
+  target_link_libraries(pbvs_unit_tests PRIVATE pbvs_sim)
+endif()
 target_compile_definitions(pbvs_unit_tests PRIVATE
   PBVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBVS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(pbvs_unit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,81 @@
+#include "runtime/process.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+
+namespace pbvs {
+namespace {
+
+std::atomic<bool> g_shutdown{false};
+
+void OnSignal(int) { g_shutdown.store(true); }
+
+int64_t ClockUtime(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+}  // namespace
+
+std::string ResolveLcmUrl(const CommandLine& cli) {
+  if (cli.Has("lcm-url")) return cli.Get("lcm-url", "");
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  return env != nullptr ? std::string(env) : std::string();
+}
+
+void InstallShutdownHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool ShutdownRequested() { return g_shutdown.load(); }
+void RequestShutdown() { g_shutdown.store(true); }
+
+int64_t NowUtime() { return ClockUtime(CLOCK_REALTIME); }
+int64_t MonotonicUtime() { return ClockUtime(CLOCK_MONOTONIC); }
+
+std::string DefaultConfigPath(const std::string& file) {
+  const std::string local = "config/" + file;
+  if (std::ifstream(local).good()) return local;
+#ifdef PBVS_SOURCE_DIR
+  const std::string source = std::string(PBVS_SOURCE_DIR) + "/config/" + file;
+  if (std::ifstream(source).good()) return source;
+#endif
+  return local;
+}
+
+int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
+               const std::function<int(const CommandLine&, const std::string&)>& body) {
+  std::vector<std::string> value_flags = spec.value_flags;
+  value_flags.push_back("config");
+  value_flags.push_back("lcm-url");
+  std::vector<std::string> switch_flags = spec.switch_flags;
+  switch_flags.push_back("help");
+  try {
+    const CommandLine cli(argc, argv, value_flags, switch_flags);
+    if (cli.Has("help")) {
+      std::cout << spec.usage;
+      return 0;
+    }
+    const std::string config_path =
+        cli.Get("config", spec.default_config.empty() ? "" : DefaultConfigPath(spec.default_config));
+    InstallShutdownHandlers();
+    return body(cli, config_path);
+  } catch (const CommandLineError& e) {
+    std::cerr << spec.name << ": " << e.what() << "\n\n" << spec.usage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace pbvs
