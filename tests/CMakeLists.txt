@@ -12,3 +12,12 @@ endif()
 target_compile_definitions(pbvs_unit_tests PRIVATE
   PBVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBVS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(pbvs_unit_tests DISCOVERY_TIMEOUT 60)
+
+# The experiment runner end to end: the real binary on the shipped scenarios (few trials),
+# its Markdown, JSON and CSV, and its errors for bad input.
+if(TARGET pbvs_experiment)
+  add_test(NAME experiment_runner
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/experiment_runner_test.sh
+                   $<TARGET_FILE_DIR:pbvs_experiment> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(experiment_runner PROPERTIES TIMEOUT 120)
+endif()

@@ -24,12 +24,21 @@ CommandLine::CommandLine(int argc, const char* const* argv,
       name = name.substr(0, equals);
     }
     if (contains(switch_flags, name)) {
-      if (inline_value) throw CommandLineError("--" + name + ": expected no value, received '" + value + "'");
+      if (inline_value) {
+        throw CommandLineError("--" + name + ": expected no value, received '" + value + "'");
+      }
       values_[name] = "true";
     } else if (contains(value_flags, name)) {
       if (!inline_value) {
-        if (i + 1 >= argc) throw CommandLineError("--" + name + ": expected a value, received nothing");
+        if (i + 1 >= argc) {
+          throw CommandLineError("--" + name + ": expected a value, received nothing");
+        }
         value = argv[++i];
+        // "--json --quiet" forgot the file name; --json=--name still passes such a value.
+        if (value.rfind("--", 0) == 0) {
+          throw CommandLineError("--" + name + ": expected a value, received the option '" +
+                                 value + "' (write --" + name + "=" + value + " if meant)");
+        }
       }
       values_[name] = value;
     } else {

@@ -1,6 +1,7 @@
 #pragma once
 // A small command-line parser shared by every process: `--name value`, `--name=value`,
-// boolean `--name`, positional arguments, and a clear error for anything unknown.
+// boolean `--name`, positional arguments, and a clear error for anything unknown. A separate
+// value may not start with "--" (a forgotten value); `--name=--value` passes one that does.
 
 #include <map>
 #include <stdexcept>

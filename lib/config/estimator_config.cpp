@@ -1,9 +1,37 @@
 #include "config/estimator_config.h"
 
+#include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace pbvs {
+namespace {
+
+// The value with as few significant digits (15 to 17) as read back exactly, so that the echo
+// reloads to the same options and 0.5 stays "0.5" (as camera_config.cpp does).
+std::string Number(double value) {
+  std::string text;
+  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << value;
+    text = out.str();
+    if (std::stod(text) == value) break;
+  }
+  return text;
+}
+
+// Runs `options.Validate()` and reports a failure at `section`'s key path.
+template <typename Options>
+void ValidateSection(const YamlReader& section, const Options& options, const std::string& what) {
+  try {
+    options.Validate();
+  } catch (const std::invalid_argument& e) {
+    section.Fail("", "valid " + what, e.what());
+  }
+}
+
+}  // namespace
 
 DecoupledEstimatorOptions LoadEstimatorOptions(const std::string& path) {
   return LoadEstimatorOptions(YamlReader::FromFile(path));
@@ -39,6 +67,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     rough.RejectUnknownKeys({"roll_step_deg", "refine_roll"});
     o.rough.roll_step_deg = rough.GetDouble("roll_step_deg", o.rough.roll_step_deg);
     o.rough.refine_roll = rough.GetBool("refine_roll", o.rough.refine_roll);
+    ValidateSection(rough, o.rough, "rough estimator options");
   }
   if (reader.Has("pose_ekf")) {
     const YamlReader pose = reader.Child("pose_ekf");
@@ -60,6 +89,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
         pose.GetDouble("initial_angular_rate_std", p.initial_angular_rate_std);
     p.min_features = pose.GetInt("min_features", p.min_features);
     p.gate_chi2 = pose.GetDouble("gate_chi2", p.gate_chi2);
+    ValidateSection(pose, p, "pose EKF options");
   }
   if (reader.Has("model_ekf")) {
     const YamlReader model = reader.Child("model_ekf");
@@ -67,12 +97,9 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     o.model_ekf.frame_noise = model.GetBool("frame_noise", o.model_ekf.frame_noise);
     o.model_ekf.measurement_noise_scale =
         model.GetDouble("measurement_noise_scale", o.model_ekf.measurement_noise_scale);
+    ValidateSection(model, o.model_ekf, "model EKF options");
   }
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("", "valid estimator options", e.what());
-  }
+  ValidateSection(reader, o, "estimator options");
   return o;
 }
 
@@ -80,26 +107,28 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
   std::ostringstream out;
   out << "initialization: "
       << (o.initialization == InitializationMethod::kRough ? "rough" : "midpoint") << "\n"
-      << "target_plane_height: " << o.target_plane_height << "\n"
+      << "target_plane_height: " << Number(o.target_plane_height) << "\n"
       << "model_update_interval: " << o.model_update_interval << "\n"
-      << "min_parallax_deg: " << o.min_parallax_deg << "\n"
-      << "init_min_parallax_deg: " << o.init_min_parallax_deg << "\n"
-      << "rough_initial_model_std: " << o.rough_initial_model_std << "\n"
-      << "midpoint_initial_model_std: " << o.midpoint_initial_model_std << "\n"
-      << "model_converged_std: " << o.model_converged_std << "\n"
-      << "lost_timeout: " << o.lost_timeout << "\n"
-      << "rough: {roll_step_deg: " << o.rough.roll_step_deg
+      << "min_parallax_deg: " << Number(o.min_parallax_deg) << "\n"
+      << "init_min_parallax_deg: " << Number(o.init_min_parallax_deg) << "\n"
+      << "rough_initial_model_std: " << Number(o.rough_initial_model_std) << "\n"
+      << "midpoint_initial_model_std: " << Number(o.midpoint_initial_model_std) << "\n"
+      << "model_converged_std: " << Number(o.model_converged_std) << "\n"
+      << "lost_timeout: " << Number(o.lost_timeout) << "\n"
+      << "rough: {roll_step_deg: " << Number(o.rough.roll_step_deg)
       << ", refine_roll: " << (o.rough.refine_roll ? "true" : "false") << "}\n"
-      << "pose_ekf: {pixel_std: " << o.pose_ekf.pixel_std
-      << ", linear_acceleration_psd: " << o.pose_ekf.process_noise.linear_acceleration_psd
-      << ", angular_acceleration_psd: " << o.pose_ekf.process_noise.angular_acceleration_psd
-      << ", initial_position_std: " << o.pose_ekf.initial_position_std
-      << ", initial_angle_std: " << o.pose_ekf.initial_angle_std
-      << ", initial_linear_rate_std: " << o.pose_ekf.initial_linear_rate_std
-      << ", initial_angular_rate_std: " << o.pose_ekf.initial_angular_rate_std
+      << "pose_ekf: {pixel_std: " << Number(o.pose_ekf.pixel_std)
+      << ", linear_acceleration_psd: "
+      << Number(o.pose_ekf.process_noise.linear_acceleration_psd)
+      << ", angular_acceleration_psd: "
+      << Number(o.pose_ekf.process_noise.angular_acceleration_psd)
+      << ", initial_position_std: " << Number(o.pose_ekf.initial_position_std)
+      << ", initial_angle_std: " << Number(o.pose_ekf.initial_angle_std)
+      << ", initial_linear_rate_std: " << Number(o.pose_ekf.initial_linear_rate_std)
+      << ", initial_angular_rate_std: " << Number(o.pose_ekf.initial_angular_rate_std)
       << ", min_features: " << o.pose_ekf.min_features
-      << ", gate_chi2: " << o.pose_ekf.gate_chi2 << "}\n"
-      << "model_ekf: {measurement_noise_scale: " << o.model_ekf.measurement_noise_scale
+      << ", gate_chi2: " << Number(o.pose_ekf.gate_chi2) << "}\n"
+      << "model_ekf: {measurement_noise_scale: " << Number(o.model_ekf.measurement_noise_scale)
       << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false") << "}\n";
   return out.str();
 }

@@ -1,6 +1,7 @@
 #include "config/robot_config.h"
 
 #include <sstream>
+#include <stdexcept>
 
 namespace pbvs {
 
@@ -16,6 +17,11 @@ RobotConfig LoadRobotConfig(const YamlReader& reader) {
                              "max_position", "max_velocity"});
     DhJoint dh;
     dh.name = joint.GetString("name");
+    for (const DhJoint& earlier : config.arm.joints) {
+      if (earlier.name == dh.name) {
+        joint.Fail("name", "a name no other joint has", "'" + dh.name + "' a second time");
+      }
+    }
     dh.a = joint.GetDouble("a");
     dh.alpha = joint.GetDouble("alpha");
     dh.d = joint.GetDouble("d");
@@ -54,7 +60,12 @@ RobotConfig LoadRobotConfig(const YamlReader& reader) {
     reader.Fail("encoder_resolution", "a step >= 0 rad",
                 std::to_string(config.encoder_resolution));
   }
-  config.arm.Validate();
+  // The arm's own checks (unique joint names, finite poses) as a ConfigError naming the file.
+  try {
+    config.arm.Validate();
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("joints", "a valid arm", e.what());
+  }
   return config;
 }
 

@@ -1,8 +1,10 @@
 #include "config/target_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "target/target_frame.h"
 
@@ -31,10 +33,20 @@ TargetConfig LoadTargetConfig(const YamlReader& reader) {
   config.points_O.resize(3, static_cast<int>(features.size()));
   for (size_t j = 0; j < features.size(); ++j) {
     features[j].RejectUnknownKeys({"label", "position", "dot_diameter"});
-    config.labels.push_back(features[j].GetInt("label"));
+    const int label = features[j].GetInt("label");
+    for (size_t i = 0; i < j; ++i) {
+      if (config.labels[i] == label) {
+        features[j].Fail("label", "a label no other feature has",
+                         std::to_string(label) + ", the label of features[" +
+                             std::to_string(i) + "]");
+      }
+    }
+    config.labels.push_back(label);
     config.points_O.col(static_cast<int>(j)) = features[j].GetVector("position", 3);
     const double diameter = features[j].GetDouble("dot_diameter", 0.006);
-    if (diameter <= 0.0) features[j].Fail("dot_diameter", "a size > 0 m", std::to_string(diameter));
+    if (diameter <= 0.0) {
+      features[j].Fail("dot_diameter", "a size > 0 m", std::to_string(diameter));
+    }
     config.dot_diameters.push_back(diameter);
   }
   const YamlReader frame = reader.Child("frame");
@@ -42,12 +54,28 @@ TargetConfig LoadTargetConfig(const YamlReader& reader) {
   config.origin_label = frame.GetInt("origin");
   config.axis_label = frame.GetInt("axis");
   config.plane_label = frame.GetInt("plane");
+  std::string label_list;
+  for (const int label : config.labels) {
+    label_list += (label_list.empty() ? "" : ", ") + std::to_string(label);
+  }
+  for (const auto& [role, label] : {std::make_pair("origin", config.origin_label),
+                                    std::make_pair("axis", config.axis_label),
+                                    std::make_pair("plane", config.plane_label)}) {
+    if (std::find(config.labels.begin(), config.labels.end(), label) == config.labels.end()) {
+      frame.Fail(role, "one of the feature labels {" + label_list + "}", std::to_string(label));
+    }
+  }
+  if (config.origin_label == config.axis_label || config.origin_label == config.plane_label ||
+      config.axis_label == config.plane_label) {
+    frame.Fail("", "three distinct feature labels (origin, axis, plane)",
+               std::to_string(config.origin_label) + ", " + std::to_string(config.axis_label) +
+                   ", " + std::to_string(config.plane_label));
+  }
   TargetLayout layout = [&] {
     try {
       return config.layout();
     } catch (const std::invalid_argument& e) {
-      reader.Fail("frame", "three distinct labels of listed features, and distinct labels",
-                  e.what());
+      reader.Fail("frame", "a valid target layout", e.what());
     }
   }();
   TargetFrame target_frame;
@@ -57,14 +85,27 @@ TargetConfig LoadTargetConfig(const YamlReader& reader) {
     reader.Fail("features", "frame features that are neither coincident nor collinear",
                 e.what());
   }
-  const double frame_error = (target_frame.points_O - config.points_O).cwiseAbs().maxCoeff();
+  // Blame the first frame feature (origin, axis, plane) that is off, as a misplaced one moves
+  // every point; else the feature furthest from where the frame puts it.
+  const Eigen::RowVectorXd offsets = (target_frame.points_O - config.points_O).colwise().norm();
+  Eigen::Index worst = 0;
+  double frame_error = offsets.maxCoeff(&worst);
+  for (const int j : {layout.origin_index(), layout.axis_index(), layout.plane_index()}) {
+    if (offsets[j] > kFrameTolerance) {
+      worst = j;
+      frame_error = offsets[j];
+      break;
+    }
+  }
   if (frame_error > kFrameTolerance) {
     std::ostringstream received;
-    received << "points off that frame by up to " << frame_error << " m";
-    reader.Fail("features",
-                "positions in the target frame of the frame features (origin at 0, axis "
-                "feature on +x, plane feature in the xy-plane with y > 0)",
-                received.str());
+    const Eigen::IOFormat list(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ");
+    received << "[" << config.points_O.col(worst).transpose().format(list) << "], " << frame_error
+             << " m off that frame";
+    features[worst].Fail("position",
+                         "a position in the target frame of the frame features (origin at 0, "
+                         "axis feature on +x, plane feature in the xy-plane with y > 0)",
+                         received.str());
   }
   return config;
 }

@@ -1,6 +1,7 @@
 #include "experiment/report.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -66,15 +67,24 @@ std::string JsonStats(const std::vector<double>& samples) {
          "}";
 }
 
+// A JSON string literal: quotes, backslashes and every control character escaped.
 std::string JsonString(const std::string& text) {
   std::string quoted = "\"";
   for (const char c : text) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    if (c == '\n') {
+    if (c == '"' || c == '\\') {
+      quoted += '\\';
+      quoted += c;
+    } else if (c == '\n') {
       quoted += "\\n";
-      continue;
+    } else if (c == '\t') {
+      quoted += "\\t";
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\u%04x", static_cast<unsigned char>(c));
+      quoted += escaped;
+    } else {
+      quoted += c;
     }
-    quoted += c;
   }
   return quoted + "\"";
 }

@@ -1,9 +1,12 @@
 #include "experiment/scenario.h"
 
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "config/estimator_config.h"
+#include "config/motion_config.h"
 
 namespace pbvs {
 namespace {
@@ -18,17 +21,21 @@ CameraView LoadView(const YamlReader& reader) {
   return view;
 }
 
+// The path at `key` (relative to the scenario file), which must name an existing file.
+std::string ReferencedFile(const YamlReader& reader, const std::string& key) {
+  const std::string path = reader.GetPath(key);
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    reader.Fail(key, "the path of an existing config file", "'" + path + "', not a file");
+  }
+  return path;
+}
+
 void RequirePositive(const YamlReader& reader, const std::string& key, double value) {
   if (!(value > 0.0)) reader.Fail(key, "a number > 0", std::to_string(value));
 }
 
 }  // namespace
-
-Pose CameraView::X_BC() const {
-  const Matrix3 R_BC = Eigen::AngleAxisd(yaw, Vector3::UnitZ()).toRotationMatrix() *
-                       Eigen::AngleAxisd(M_PI, Vector3::UnitX()).toRotationMatrix();
-  return MakePose(R_BC, camera_position_B);
-}
 
 Scenario LoadScenario(const std::string& path) {
   const YamlReader reader = YamlReader::FromFile(path);
@@ -47,10 +54,10 @@ Scenario LoadScenario(const std::string& path) {
   } else {
     reader.Fail("kind", "'two_view' or 'dekf'", "'" + kind + "'");
   }
-  s.camera = LoadCameraConfig(reader.GetPath("camera"));
-  s.robot = LoadRobotConfig(reader.GetPath("robot"));
-  s.target = LoadTargetConfig(reader.GetPath("target"));
-  s.estimator = LoadEstimatorOptions(reader.GetPath("estimator"));
+  s.camera = LoadCameraConfig(ReferencedFile(reader, "camera"));
+  s.robot = LoadRobotConfig(ReferencedFile(reader, "robot"));
+  s.target = LoadTargetConfig(ReferencedFile(reader, "target"));
+  s.estimator = LoadEstimatorOptions(ReferencedFile(reader, "estimator"));
 
   const YamlReader world = reader.Child("world");
   world.RejectUnknownKeys({"X_BO"});
@@ -91,13 +98,7 @@ Scenario LoadScenario(const std::string& path) {
     s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
     RequirePositive(dekf, "duration", s.duration);
     RequirePositive(dekf, "camera_rate", s.camera_rate);
-    const YamlReader motion = dekf.Child("motion");
-    motion.RejectUnknownKeys({"center", "radii", "period", "yaw_deg"});
-    s.motion.center_B = motion.GetVector("center", 3);
-    s.motion.radii = motion.GetVector("radii", 2);
-    s.motion.period = motion.GetDouble("period");
-    s.motion.yaw = kDegToRad * motion.GetDouble("yaw_deg", 0.0);
-    RequirePositive(motion, "period", s.motion.period);
+    s.motion = LoadEllipseMotion(dekf.Child("motion"));
     if (dekf.Has("evaluation")) {
       const YamlReader evaluation = dekf.Child("evaluation");
       evaluation.RejectUnknownKeys(
@@ -113,6 +114,12 @@ Scenario LoadScenario(const std::string& path) {
         evaluation.Fail("pose_error_after", "a time before the end of the run (duration)",
                         std::to_string(e.pose_error_after));
       }
+    } else if (s.evaluation.pose_error_after >= s.duration) {
+      // Without this the pose errors would be averaged over no frames at all.
+      dekf.Fail("duration",
+                "a run longer than evaluation.pose_error_after (default " +
+                    std::to_string(s.evaluation.pose_error_after) + " s)",
+                std::to_string(s.duration));
     }
   }
   return s;

@@ -12,27 +12,9 @@
 #include "config/robot_config.h"
 #include "config/target_config.h"
 #include "estimation/decoupled_estimator.h"
+#include "robot/camera_motion.h"
 
 namespace pbvs {
-
-// A camera placement looking straight down (assumption a2's "normal position"), turned by
-// `yaw` about the vertical: R_BC = Rz(yaw) Rx(pi). A CRS-style 5-DOF arm can tilt its
-// optical axis only within its vertical arm plane, so straight down is the orientation it
-// reaches everywhere.
-struct CameraView {
-  Vector3 camera_position_B;  // m
-  double yaw = 0.0;           // rad
-  Pose X_BC() const;
-};
-
-// The camera centre on an ellipse in a plane parallel to the base (the paper's periodic
-// motion), looking straight down with a fixed yaw.
-struct EllipseMotion {
-  Vector3 center_B;           // m
-  Eigen::Vector2d radii;      // m, along x_B and y_B
-  double period = 4.0;        // s
-  double yaw = 0.0;           // rad
-};
 
 enum class ScenarioKind { kTwoView, kDecoupledEkf };
 

@@ -15,7 +15,8 @@ std::string FindScenarioFile(const std::string& name_or_path) {
   if (IsReadable(name_or_path)) return name_or_path;
   std::vector<std::string> candidates = {"config/scenarios/" + name_or_path + ".yaml"};
 #ifdef PBVS_SOURCE_DIR
-  candidates.push_back(std::string(PBVS_SOURCE_DIR) + "/config/scenarios/" + name_or_path + ".yaml");
+  candidates.push_back(std::string(PBVS_SOURCE_DIR) + "/config/scenarios/" + name_or_path +
+                       ".yaml");
 #endif
   std::string looked;
   for (const std::string& candidate : candidates) {

@@ -4,7 +4,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "robot/inverse_kinematics.h"
 
 namespace pbvs {
 
@@ -15,32 +14,21 @@ ViewSimulator::ViewSimulator(const Scenario& scenario)
       layout_(scenario.target.layout()) {}
 
 JointVector ViewSimulator::SolveView(const CameraView& view, const JointVector& seed) const {
-  const Pose X_BE = view.X_BC() * scenario_.camera.X_EC.inverse();
-  const IkResult ik = SolveInverseKinematics(arm_, X_BE, seed);
-  if (!ik.converged || ik.position_error > 1e-6 || ik.rotation_error > 1e-6) {
-    std::ostringstream msg;
-    msg << scenario_.file << ": the arm cannot put the camera at ["
-        << view.camera_position_B.transpose() << "] looking down with yaw "
-        << view.yaw * 180.0 / M_PI << " deg: expected an exact inverse-kinematics solution, received errors "
-        << ik.position_error << " m, " << ik.rotation_error << " rad";
-    throw std::runtime_error(msg.str());
+  try {
+    return SolveCameraView(arm_, scenario_.camera.X_EC, view, seed);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(scenario_.file + ": " + e.what());
   }
-  return ik.q;
 }
 
 std::vector<JointVector> ViewSimulator::PlanEllipse() const {
-  const EllipseMotion& m = scenario_.motion;
-  const int num_frames = static_cast<int>(std::floor(scenario_.duration * scenario_.camera_rate)) + 1;
+  const int num_frames =
+      static_cast<int>(std::floor(scenario_.duration * scenario_.camera_rate)) + 1;
   std::vector<JointVector> trajectory;
   trajectory.reserve(num_frames);
   JointVector seed = scenario_.robot.home_position;
   for (int i = 0; i < num_frames; ++i) {
-    const double phase = 2.0 * M_PI * (i / scenario_.camera_rate) / m.period;
-    CameraView view;
-    view.camera_position_B =
-        m.center_B + Vector3(m.radii.x() * std::cos(phase), m.radii.y() * std::sin(phase), 0.0);
-    view.yaw = m.yaw;
-    seed = SolveView(view, seed);
+    seed = SolveView(scenario_.motion.ViewAt(i / scenario_.camera_rate), seed);
     trajectory.push_back(seed);
   }
   return trajectory;

@@ -38,7 +38,7 @@ class ViewSimulator {
   const Eigen::Matrix3Xd& true_points_O() const { return scenario_.target.points_O; }
 
  private:
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: a simulator may outlive the scenario it was made from
   SerialArm arm_;
   PinholeCamera camera_;
   TargetLayout layout_;

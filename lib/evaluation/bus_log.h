@@ -1,0 +1,51 @@
+#pragma once
+// A recorded LCM log (lcm-logger) decoded into library types, channel by channel, with the
+// receive times and counts needed for rates, drops and latencies. Messages that fail to
+// decode or validate are counted per channel, never dropped silently.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "lcm_bridge/bus_types.h"
+
+namespace pbvs {
+
+struct ChannelRecord {
+  int64_t count = 0;                 // events on the channel
+  int64_t invalid = 0;               // events that did not decode or validate
+  std::vector<int64_t> receive_utime;  // logger receive time of each valid event
+  std::vector<int64_t> message_utime;  // the message's own utime
+  std::string first_error;           // why the first invalid event was refused
+  // Events per second over the span of the valid events' message utimes.
+  double Rate() const;
+};
+
+// An image as logged: its header only (pixels are not kept).
+struct ImageHeader {
+  int64_t utime = 0;
+  int64_t seq = 0;
+  int width = 0;
+  int height = 0;
+};
+
+struct BusLog {
+  std::map<std::string, ChannelRecord> channels;
+  std::vector<RobotStatus> robot_status;      // ROBOT_STATUS
+  std::vector<RobotCommand> robot_command;    // ROBOT_COMMAND
+  std::vector<SimRobotTruth> robot_truth;     // SIM_ROBOT_TRUTH
+  std::vector<ImageHeader> images;            // CAMERA_IMAGE
+  std::vector<FeatureFrame> features;         // IMAGE_FEATURES
+  std::vector<FeatureFrame> predictions;      // FEATURE_PREDICTION
+  std::vector<SimTruth> sim_truth;            // SIM_TRUTH
+  std::vector<PoseEstimate> target_pose;      // TARGET_POSE
+  std::vector<ModelEstimate> target_model;    // TARGET_MODEL
+  std::vector<ServoStatus> servo_status;      // PBVS_STATUS
+};
+
+// Reads the whole log. Throws std::runtime_error if the file cannot be opened. Unknown
+// channels are counted in `channels` but not decoded.
+BusLog ReadBusLog(const std::string& path);
+
+}  // namespace pbvs

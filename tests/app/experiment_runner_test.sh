@@ -1,0 +1,169 @@
+#!/usr/bin/env bash
+# Runs the real pbvs_experiment binary on the shipped scenarios with a few trials and checks
+# its exit codes, its Markdown on stdout, its JSON (parsed with python3) and its CSV, and that
+# bad input fails with an "expected ..., received ..." message.
+# Usage: experiment_runner_test.sh BIN_DIR SOURCE_DIR
+set -uo pipefail
+
+if [[ $# -ne 2 || ! -x "$1/pbvs_experiment" || ! -d "$2/config/scenarios" ]]; then
+  echo "usage: $0 BIN_DIR SOURCE_DIR (BIN_DIR holds pbvs_experiment)" >&2
+  exit 2
+fi
+readonly runner="$(cd "$1" && pwd)/pbvs_experiment"
+readonly config="$(cd "$2" && pwd)/config"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+# Away from the source tree: scenario names must still resolve.
+cd "$tmp" || exit 2
+
+failures=0
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+# run NAME ARGS...: runs the runner, keeps stdout/stderr in $tmp/NAME.{out,err} and the exit
+# code in $status.
+run() {
+  local name="$1"
+  shift
+  "$runner" "$@" >"$tmp/$name.out" 2>"$tmp/$name.err"
+  status=$?
+}
+
+expect_contains() {  # FILE TEXT
+  grep -qF -- "$2" "$1" || fail "$(basename "$1") lacks '$2':
+$(head -c 2000 "$1")"
+}
+
+# check_json FILE METHOD... [--dekf]: the documented keys, for every listed method.
+check_json() {
+  python3 - "$@" <<'PY' || fail "JSON check of $1"
+import json, math, sys
+
+path, methods = sys.argv[1], [m for m in sys.argv[2:] if m != "--dekf"]
+dekf = "--dekf" in sys.argv[2:]
+with open(path) as f:
+    d = json.load(f)  # strict: NaN/Infinity would be rejected below
+problems = []
+def need(obj, key, where):
+    if key not in obj:
+        problems.append(f"{where}: no key '{key}'")
+        return None
+    return obj[key]
+for key in ("scenario", "trials", "seed", "methods", "wall_seconds"):
+    need(d, key, "top")
+if list(d["methods"]) != methods:
+    problems.append(f"methods {list(d['methods'])}, expected {methods}")
+coords = ["X1", "X2", "Y2", "Z2", "X3", "Y3", "Z3", "X4", "Y4"]
+for name in methods:
+    m = need(d["methods"], name, "methods") or {}
+    where = f"methods.{name}"
+    model = need(m, "model_error_mm", where) or {}
+    if list(model) != coords:
+        problems.append(f"{where}.model_error_mm keys {list(model)}")
+    for key in ("model_rmse_mm", "model_max_error_mm", "failures",
+                "model_rmse_mm_stats", "model_max_error_mm_stats"):
+        need(m, key, where)
+    pose = need(m, "pose_error", where) or {}
+    if list(pose) != ["x_mm", "y_mm", "z_mm", "phi_deg", "theta_deg", "psi_deg"]:
+        problems.append(f"{where}.pose_error keys {list(pose)}")
+    for value in list(model.values()) + list(pose.values()):
+        if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
+            problems.append(f"{where}: bad number {value!r}")
+    has_convergence = name == "dekf"
+    for key in ("time_to_1mm_s", "converged_fraction"):
+        if (key in m) != has_convergence:
+            problems.append(f"{where}: '{key}' {'missing' if has_convergence else 'unexpected'}")
+if dekf:
+    history = need(d, "model_rmse_mm_history", "top") or {}
+    if len(history.get("t_s", [])) == 0 or len(history["t_s"]) != len(history.get("mean", [])):
+        problems.append("model_rmse_mm_history: t_s and mean must be non-empty, same length")
+    fraction = d["methods"]["dekf"].get("converged_fraction")
+    if fraction is not None and not 0.0 <= fraction <= 1.0:
+        problems.append(f"converged_fraction {fraction}")
+elif "model_rmse_mm_history" in d:
+    problems.append("two-view run with a model_rmse_mm_history")
+for p in problems:
+    print(p, file=sys.stderr)
+sys.exit(1 if problems else 0)
+PY
+}
+
+# The paper's two-view tables.
+for table in paper_table1 paper_table2; do
+  run "$table" "$table" --trials 3 --quiet --json "$tmp/$table.json"
+  [[ $status -eq 0 ]] || fail "$table exited $status: $(cat "$tmp/$table.err")"
+  expect_contains "$tmp/$table.out" "## $table"
+  expect_contains "$tmp/$table.out" "### Model errors (mm)"
+  expect_contains "$tmp/$table.out" \
+    "| Method | X1 | X2 | Y2 | Z2 | X3 | Y3 | Z3 | X4 | Y4 | RMS | max |"
+  expect_contains "$tmp/$table.out" "### Pose errors"
+  expect_contains "$tmp/$table.out" "| midpoint |"
+  expect_contains "$tmp/$table.out" "| rough |"
+  expect_contains "$tmp/$table.out" "3 trials, seeds 1..3."
+  [[ -s "$tmp/$table.json" ]] || fail "$table wrote no JSON"
+  check_json "$tmp/$table.json" midpoint rough
+  # --quiet: the start-up line only, no progress lines.
+  if grep -q "trial 1/3" "$tmp/$table.err"; then fail "$table --quiet printed progress"; fi
+done
+
+# The decoupled EKF over the whole run, with CSV and progress.
+run dekf paper_dekf --trials 2 --seed 4 --json "$tmp/dekf.json" --csv "$tmp/dekf.csv"
+[[ $status -eq 0 ]] || fail "paper_dekf exited $status: $(cat "$tmp/dekf.err")"
+expect_contains "$tmp/dekf.out" "### Model errors (mm)"
+expect_contains "$tmp/dekf.out" "### Model error against time"
+expect_contains "$tmp/dekf.out" "### Convergence of dekf"
+expect_contains "$tmp/dekf.out" "2 trials, seeds 4..5."
+expect_contains "$tmp/dekf.err" "trial 2/2"
+check_json "$tmp/dekf.json" rough dekf ideal_model --dekf
+head -n 1 "$tmp/dekf.csv" | grep -q "^t_s,mean_rms_mm,p95_rms_mm,X1_mm" ||
+  fail "CSV header: $(head -n 1 "$tmp/dekf.csv")"
+[[ $(wc -l <"$tmp/dekf.csv") -ge 3 ]] || fail "CSV has too few rows"
+
+# Same seed, same numbers.
+run dekf_again paper_dekf --trials 2 --seed 4 --json "$tmp/dekf_again.json"
+python3 - "$tmp/dekf.json" "$tmp/dekf_again.json" <<'PY' || fail "two runs with one seed differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+a.pop("wall_seconds"); b.pop("wall_seconds")
+sys.exit(0 if a == b else 1)
+PY
+
+# A scenario file given by path, outside the source tree, naming the shipped configs.
+sed -e "s|^camera: .*|camera: $config/camera.yaml|" -e "s|^robot: .*|robot: $config/robot.yaml|" \
+    -e "s|^target: .*|target: $config/target.yaml|" \
+    -e "s|^estimator: .*|estimator: $config/estimator.yaml|" -e "s|^name: .*|name: my_table|" \
+    "$config/scenarios/paper_table1.yaml" >"$tmp/my_table.yaml"
+run by_path "$tmp/my_table.yaml" --trials 1 --quiet
+[[ $status -eq 0 ]] || fail "scenario by path exited $status: $(cat "$tmp/by_path.err")"
+expect_contains "$tmp/by_path.out" "## my_table"
+expect_contains "$tmp/by_path.out" "1 trial, seeds 1..1."
+
+# Bad input fails with a clear message.
+expect_failure() {  # NAME TEXT ARGS...
+  local name="$1" text="$2"
+  shift 2
+  run "$name" "$@"
+  [[ $status -ne 0 ]] || fail "$name: exit code 0 for '$*'"
+  expect_contains "$tmp/$name.err" "expected"
+  expect_contains "$tmp/$name.err" "$text"
+}
+expect_failure bad_scenario "no_such_scenario" no_such_scenario --trials 1
+expect_failure bad_flag "--trails" paper_table1 --trails 3
+expect_failure bad_trials "--trials" paper_table1 --trials zero
+expect_failure no_trials "received '0'" paper_table1 --trials 0
+expect_failure missing_value "--json" paper_table1 --json
+expect_failure no_scenario "received 0 arguments"
+echo "name: broken" >"$tmp/broken.yaml"
+expect_failure broken_file "broken.yaml" "$tmp/broken.yaml"
+
+run help --help
+[[ $status -eq 0 ]] || fail "--help exited $status"
+expect_contains "$tmp/help.out" "usage: pbvs_experiment SCENARIO"
+
+if [[ $failures -ne 0 ]]; then
+  echo "$failures check(s) failed" >&2
+  exit 1
+fi
+echo "experiment runner: all checks passed"

@@ -1,0 +1,105 @@
+#include "config/command_line.h"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_support/config_test_support.h"
+
+namespace pbvs {
+namespace {
+
+using test::Contains;
+
+const std::vector<std::string> kValueFlags = {"trials", "seed", "json"};
+const std::vector<std::string> kSwitchFlags = {"quiet", "help"};
+
+// Parses `args` as if they followed the program name.
+CommandLine Parse(std::vector<const char*> args) {
+  args.insert(args.begin(), "pbvs_experiment");
+  return CommandLine(static_cast<int>(args.size()), args.data(), kValueFlags, kSwitchFlags);
+}
+
+std::string ErrorOf(const std::vector<const char*>& args) {
+  return test::ErrorOf<CommandLineError>([&] { Parse(args); });
+}
+
+TEST(CommandLineTest, ValuesSwitchesAndPositionals) {
+  const CommandLine cli =
+      Parse({"paper_dekf", "--trials", "5", "--json=out.json", "--quiet", "extra"});
+  EXPECT_EQ(cli.positional(), (std::vector<std::string>{"paper_dekf", "extra"}));
+  EXPECT_TRUE(cli.Has("trials"));
+  EXPECT_EQ(cli.Get("trials", ""), "5");
+  EXPECT_EQ(cli.GetInt("trials", 100, 1), 5);
+  EXPECT_EQ(cli.Get("json", ""), "out.json");
+  EXPECT_TRUE(cli.Has("quiet"));
+  EXPECT_FALSE(cli.Has("help"));
+  EXPECT_FALSE(cli.Has("seed"));
+  EXPECT_EQ(cli.Get("seed", "1"), "1");
+  EXPECT_EQ(cli.GetInt("seed", 7, 0), 7);
+}
+
+TEST(CommandLineTest, EqualsFormKeepsTheRestOfTheValue) {
+  const CommandLine cli = Parse({"--json=a=b.json", "--seed="});
+  EXPECT_EQ(cli.Get("json", ""), "a=b.json");
+  EXPECT_TRUE(cli.Has("seed"));
+  EXPECT_EQ(cli.Get("seed", "x"), "");
+}
+
+TEST(CommandLineTest, ValueMayStartWithADash) {
+  // A separate value is taken as it is, so negative numbers reach GetInt's check.
+  const CommandLine cli = Parse({"--seed", "-3"});
+  EXPECT_EQ(cli.Get("seed", ""), "-3");
+}
+
+TEST(CommandLineTest, LaterValueWins) {
+  EXPECT_EQ(Parse({"--trials", "3", "--trials=4"}).GetInt("trials", 1, 1), 4);
+}
+
+TEST(CommandLineTest, NoArguments) {
+  const CommandLine cli = Parse({});
+  EXPECT_TRUE(cli.positional().empty());
+  EXPECT_FALSE(cli.Has("quiet"));
+}
+
+TEST(CommandLineTest, SingleDashArgumentsArePositional) {
+  EXPECT_EQ(Parse({"-", "-x"}).positional(), (std::vector<std::string>{"-", "-x"}));
+}
+
+TEST(CommandLineTest, UnknownOption) {
+  EXPECT_EQ(ErrorOf({"--trails", "3"}),
+            "unknown option '--trails': expected one of --trials --seed --json --quiet --help");
+  EXPECT_TRUE(Contains(ErrorOf({"--verbose=1"}), "unknown option '--verbose=1': expected"));
+}
+
+TEST(CommandLineTest, MissingValue) {
+  EXPECT_EQ(ErrorOf({"scenario", "--json"}), "--json: expected a value, received nothing");
+}
+
+TEST(CommandLineTest, AnOptionIsNotAValue) {
+  EXPECT_EQ(ErrorOf({"--json", "--quiet"}),
+            "--json: expected a value, received the option '--quiet' (write --json=--quiet if "
+            "meant)");
+  EXPECT_EQ(Parse({"--json=--quiet"}).Get("json", ""), "--quiet");
+  EXPECT_FALSE(Parse({"--json=--quiet"}).Has("quiet"));
+}
+
+TEST(CommandLineTest, SwitchWithAValue) {
+  EXPECT_EQ(ErrorOf({"--quiet=yes"}), "--quiet: expected no value, received 'yes'");
+}
+
+TEST(CommandLineTest, GetIntRejectsBadValues) {
+  for (const char* bad : {"abc", "5x", "2.5", "", "99999999999", "0", "-1"}) {
+    const CommandLine cli = Parse({"--trials", bad});
+    const std::string message =
+        test::ErrorOf<CommandLineError>([&] { cli.GetInt("trials", 1, 1); });
+    EXPECT_EQ(message, std::string("--trials: expected an integer >= 1, received '") + bad + "'")
+        << "value '" << bad << "'";
+  }
+  EXPECT_EQ(Parse({"--seed", "0"}).GetInt("seed", 1, 0), 0);
+  EXPECT_EQ(Parse({"--seed", "+12"}).GetInt("seed", 1, 0), 12);
+}
+
+}  // namespace
+}  // namespace pbvs

@@ -1,0 +1,179 @@
+#include "config/estimator_config.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_support/config_test_support.h"
+
+namespace pbvs {
+namespace {
+
+using test::Contains;
+
+constexpr char kSource[] = "estimator.yaml";
+
+DecoupledEstimatorOptions Load(const std::string& text) {
+  return LoadEstimatorOptions(YamlReader::FromString(text, kSource));
+}
+
+std::string ErrorOf(const std::string& text) {
+  return test::ErrorOf<ConfigError>([&] { Load(text); });
+}
+
+void ExpectMessage(const std::string& message, const std::string& where,
+                   const std::string& expected, const std::string& received) {
+  EXPECT_TRUE(Contains(message, std::string(kSource) + ": " + where + ": expected "));
+  EXPECT_TRUE(Contains(message, expected));
+  EXPECT_TRUE(Contains(message, ", received " + received));
+}
+
+// Every option the YAML can set, field by field.
+void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstimatorOptions& b) {
+  EXPECT_EQ(a.initialization, b.initialization);
+  EXPECT_EQ(a.target_plane_height, b.target_plane_height);
+  EXPECT_EQ(a.model_update_interval, b.model_update_interval);
+  EXPECT_EQ(a.min_parallax_deg, b.min_parallax_deg);
+  EXPECT_EQ(a.init_min_parallax_deg, b.init_min_parallax_deg);
+  EXPECT_EQ(a.rough_initial_model_std, b.rough_initial_model_std);
+  EXPECT_EQ(a.midpoint_initial_model_std, b.midpoint_initial_model_std);
+  EXPECT_EQ(a.model_converged_std, b.model_converged_std);
+  EXPECT_EQ(a.lost_timeout, b.lost_timeout);
+  EXPECT_EQ(a.rough.roll_step_deg, b.rough.roll_step_deg);
+  EXPECT_EQ(a.rough.refine_roll, b.rough.refine_roll);
+  EXPECT_EQ(a.pose_ekf.pixel_std, b.pose_ekf.pixel_std);
+  EXPECT_EQ(a.pose_ekf.process_noise.linear_acceleration_psd,
+            b.pose_ekf.process_noise.linear_acceleration_psd);
+  EXPECT_EQ(a.pose_ekf.process_noise.angular_acceleration_psd,
+            b.pose_ekf.process_noise.angular_acceleration_psd);
+  EXPECT_EQ(a.pose_ekf.initial_position_std, b.pose_ekf.initial_position_std);
+  EXPECT_EQ(a.pose_ekf.initial_angle_std, b.pose_ekf.initial_angle_std);
+  EXPECT_EQ(a.pose_ekf.initial_linear_rate_std, b.pose_ekf.initial_linear_rate_std);
+  EXPECT_EQ(a.pose_ekf.initial_angular_rate_std, b.pose_ekf.initial_angular_rate_std);
+  EXPECT_EQ(a.pose_ekf.min_features, b.pose_ekf.min_features);
+  EXPECT_EQ(a.pose_ekf.gate_chi2, b.pose_ekf.gate_chi2);
+  EXPECT_EQ(a.model_ekf.measurement_noise_scale, b.model_ekf.measurement_noise_scale);
+  EXPECT_EQ(a.model_ekf.frame_noise, b.model_ekf.frame_noise);
+}
+
+TEST(EstimatorConfigTest, ShippedConfigLoads) {
+  const DecoupledEstimatorOptions o =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator.yaml");
+  EXPECT_EQ(o.initialization, InitializationMethod::kRough);
+  EXPECT_EQ(o.model_update_interval, 60);
+  EXPECT_EQ(o.min_parallax_deg, 2.0);
+  EXPECT_EQ(o.init_min_parallax_deg, 5.0);
+  EXPECT_EQ(o.rough_initial_model_std, 0.02);
+  EXPECT_EQ(o.model_converged_std, 0.0005);
+  EXPECT_EQ(o.rough.roll_step_deg, 1.0);
+  EXPECT_TRUE(o.rough.refine_roll);
+  EXPECT_EQ(o.pose_ekf.pixel_std, 0.5);
+  EXPECT_EQ(o.pose_ekf.initial_angle_std, 0.7);
+  EXPECT_EQ(o.pose_ekf.min_features, 3);
+  EXPECT_EQ(o.pose_ekf.gate_chi2, 0.0);
+  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
+  EXPECT_TRUE(o.model_ekf.frame_noise);
+}
+
+TEST(EstimatorConfigTest, EmptyFileGivesTheDefaults) {
+  ExpectSameOptions(Load(""), DecoupledEstimatorOptions());
+}
+
+TEST(EstimatorConfigTest, ValuesAreRead) {
+  const DecoupledEstimatorOptions o = Load(
+      "initialization: midpoint\n"
+      "target_plane_height: 0.015\n"
+      "model_update_interval: 30\n"
+      "rough: {roll_step_deg: 2.0, refine_roll: false}\n"
+      "pose_ekf: {pixel_std: 1.5, min_features: 4, linear_acceleration_psd: 0.2}\n"
+      "model_ekf: {frame_noise: false, measurement_noise_scale: 2.0}\n");
+  EXPECT_EQ(o.initialization, InitializationMethod::kMidpoint);
+  EXPECT_EQ(o.target_plane_height, 0.015);
+  EXPECT_EQ(o.model_update_interval, 30);
+  EXPECT_EQ(o.rough.roll_step_deg, 2.0);
+  EXPECT_FALSE(o.rough.refine_roll);
+  EXPECT_EQ(o.pose_ekf.pixel_std, 1.5);
+  EXPECT_EQ(o.pose_ekf.min_features, 4);
+  EXPECT_EQ(o.pose_ekf.process_noise.linear_acceleration_psd, 0.2);
+  EXPECT_FALSE(o.model_ekf.frame_noise);
+  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 2.0);
+  // Keys left out keep their defaults.
+  EXPECT_EQ(o.lost_timeout, DecoupledEstimatorOptions().lost_timeout);
+}
+
+TEST(EstimatorConfigTest, UnknownInitialization) {
+  ExpectMessage(ErrorOf("initialization: kalman\n"), "key 'initialization'",
+                "'rough' or 'midpoint'", "'kalman'");
+}
+
+TEST(EstimatorConfigTest, NegativePixelStd) {
+  ExpectMessage(ErrorOf("pose_ekf: {pixel_std: -1.0}\n"), "key 'pose_ekf'",
+                "valid pose EKF options", "pose EKF: pixel_std: expected");
+  EXPECT_TRUE(Contains(ErrorOf("pose_ekf: {pixel_std: -1.0}\n"), "-1"));
+}
+
+TEST(EstimatorConfigTest, OtherInvalidValues) {
+  ExpectMessage(ErrorOf("model_update_interval: 0\n"), "top level", "valid estimator options",
+                "decoupled estimator: model_update_interval: expected >= 1 frame, received 0");
+  EXPECT_TRUE(Contains(ErrorOf("lost_timeout: -0.5\n"), "lost_timeout"));
+  EXPECT_TRUE(Contains(ErrorOf("rough: {roll_step_deg: 0}\n"), "key 'rough': expected "));
+  EXPECT_TRUE(
+      Contains(ErrorOf("model_ekf: {measurement_noise_scale: -1}\n"), "key 'model_ekf': "));
+  ExpectMessage(ErrorOf("model_update_interval: 2.5\n"), "key 'model_update_interval'",
+                "an integer", "2.5");
+  ExpectMessage(ErrorOf("rough: {refine_roll: sometimes}\n"), "key 'rough.refine_roll'",
+                "true or false", "sometimes");
+  ExpectMessage(ErrorOf("target_plane_height: .nan\n"), "key 'target_plane_height'",
+                "a finite number", ".nan");
+}
+
+TEST(EstimatorConfigTest, UnknownKeysAreRejected) {
+  ExpectMessage(ErrorOf("model_update_intervall: 60\n"), "key 'model_update_intervall'",
+                "one of the known keys {initialization, ", "the unknown key");
+  ExpectMessage(ErrorOf("pose_ekf: {pixel_sd: 0.5}\n"), "key 'pose_ekf.pixel_sd'",
+                "one of the known keys {pixel_std, ", "the unknown key 'pixel_sd'");
+  ExpectMessage(ErrorOf("rough: {roll_step: 1}\n"), "key 'rough.roll_step'", "roll_step_deg",
+                "the unknown key 'roll_step'");
+  ExpectMessage(ErrorOf("model_ekf: {noise_scale: 1}\n"), "key 'model_ekf.noise_scale'",
+                "measurement_noise_scale", "the unknown key 'noise_scale'");
+}
+
+TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
+  const DecoupledEstimatorOptions shipped =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator.yaml");
+  ExpectSameOptions(Load(EstimatorOptionsToYaml(shipped)), shipped);
+
+  // Values that need all 17 significant digits, and the non-default enum and bools.
+  DecoupledEstimatorOptions o;
+  o.initialization = InitializationMethod::kMidpoint;
+  o.target_plane_height = 0.1 + 0.2;
+  o.model_update_interval = 17;
+  o.min_parallax_deg = M_PI;
+  o.init_min_parallax_deg = 5.0 / 3.0;
+  o.rough_initial_model_std = 1.0 / 7.0;
+  o.midpoint_initial_model_std = 1e-3 / 3.0;
+  o.model_converged_std = 2.0 / 3.0 * 1e-3;
+  o.lost_timeout = std::sqrt(2.0);
+  o.rough.roll_step_deg = 0.7;
+  o.rough.refine_roll = false;
+  o.pose_ekf.pixel_std = 0.123456789012345678;
+  o.pose_ekf.process_noise.linear_acceleration_psd = 1.0 / 9.0;
+  o.pose_ekf.process_noise.angular_acceleration_psd = 1e-7 / 3.0;
+  o.pose_ekf.initial_position_std = 0.0301;
+  o.pose_ekf.initial_angle_std = M_PI / 5.0;
+  o.pose_ekf.initial_linear_rate_std = 0.051;
+  o.pose_ekf.initial_angular_rate_std = 0.31;
+  o.pose_ekf.min_features = 4;
+  o.pose_ekf.gate_chi2 = 9.21034037;
+  o.model_ekf.measurement_noise_scale = 4.0 / 3.0;
+  o.model_ekf.frame_noise = false;
+  const std::string yaml = EstimatorOptionsToYaml(o);
+  ExpectSameOptions(LoadEstimatorOptions(YamlReader::FromString(yaml, "echo")), o);
+  // The echo is for people too: short values stay short.
+  EXPECT_TRUE(Contains(EstimatorOptionsToYaml(shipped), "pixel_std: 0.5,"));
+  EXPECT_TRUE(Contains(EstimatorOptionsToYaml(shipped), "model_converged_std: 0.0005\n"));
+}
+
+}  // namespace
+}  // namespace pbvs
