@@ -5,10 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <optional>
 #include <thread>
-
-#include <lcm/lcm-cpp.hpp>
 
 #include "config/camera_config.h"
 #include "config/motion_config.h"
@@ -32,61 +31,67 @@ ROBOT_COMMAND at command_rate_hz until SIGINT/SIGTERM or --duration seconds.
 
 int main(int argc, char** argv) {
   const pbvs::ProcessSpec spec{"pbvs_excite", kUsage, {"duration"}, {}, "excite.yaml"};
-  return pbvs::RunProcess(spec, argc, argv, [](const pbvs::CommandLine& cli,
-                                                const std::string& config_path) {
-    const pbvs::YamlReader config = pbvs::YamlReader::FromFile(config_path);
-    config.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "approach_time", "motion"});
-    const pbvs::RobotConfig robot = pbvs::LoadRobotConfig(config.GetPath("robot"));
-    const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(config.GetPath("camera"));
-    const double rate = config.GetDouble("command_rate_hz", 100.0);
-    const double approach_time = config.GetDouble("approach_time", 3.0);
-    if (!(rate > 0.0 && rate <= 1000.0)) config.Fail("command_rate_hz", "a rate in (0, 1000] Hz", std::to_string(rate));
-    if (!(approach_time >= 0.0)) config.Fail("approach_time", "a time >= 0 s", std::to_string(approach_time));
-    const pbvs::EllipseMotion motion = pbvs::LoadEllipseMotion(config.Child("motion"));
-    const double duration = std::stod(cli.Get("duration", "inf"));
-    const pbvs::SerialArm arm(robot.arm);
-    // Fails here, before moving anything, if the ellipse's start is out of reach.
-    pbvs::JointVector q = pbvs::SolveCameraView(arm, camera.X_EC, motion.ViewAt(0.0),
-                                                robot.home_position);
+  return pbvs::RunProcess(
+      spec, argc, argv, [](const pbvs::CommandLine& cli, const std::string& config_path) {
+        const pbvs::YamlReader config = pbvs::YamlReader::FromFile(config_path);
+        config.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "approach_time", "motion"});
+        const pbvs::RobotConfig robot = pbvs::LoadRobotConfig(config.GetPath("robot"));
+        const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(config.GetPath("camera"));
+        const double rate = config.GetDouble("command_rate_hz", 100.0);
+        const double approach_time = config.GetDouble("approach_time", 3.0);
+        if (!(rate > 0.0 && rate <= 1000.0))
+          config.Fail("command_rate_hz", "a rate in (0, 1000] Hz", std::to_string(rate));
+        if (!(approach_time >= 0.0))
+          config.Fail("approach_time", "a time >= 0 s", std::to_string(approach_time));
+        const pbvs::EllipseMotion motion = pbvs::LoadEllipseMotion(config.Child("motion"));
+        const double duration = std::stod(cli.Get("duration", "inf"));
+        const pbvs::SerialArm arm(robot.arm);
+        // Fails here, before moving anything, if the ellipse's start is out of reach.
+        pbvs::JointVector q =
+            pbvs::SolveCameraView(arm, camera.X_EC, motion.ViewAt(0.0), robot.home_position);
 
-    lcm::LCM lcm(pbvs::ResolveLcmUrl(cli));
-    if (!lcm.good()) throw std::runtime_error("cannot open LCM (url '" + pbvs::ResolveLcmUrl(cli) + "')");
-    std::optional<pbvs::RobotStatus> status;
-    lcm.subscribeFunction<pbvs::robot_status_t>(
-        "ROBOT_STATUS",
-        +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::robot_status_t* msg,
-            std::optional<pbvs::RobotStatus>* out) {
-          try {
-            *out = pbvs::FromLcm(*msg);
-          } catch (const std::exception& e) {
-            std::cerr << "pbvs_excite: ignoring ROBOT_STATUS: " << e.what() << "\n";
+        lcm::LCM lcm(pbvs::ResolveLcmUrl(cli));
+        if (!lcm.good())
+          throw std::runtime_error("cannot open LCM (url '" + pbvs::ResolveLcmUrl(cli) + "')");
+        std::optional<pbvs::RobotStatus> status;
+        lcm.subscribeFunction<pbvs::robot_status_t>(
+            "ROBOT_STATUS",
+            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::robot_status_t* msg,
+                std::optional<pbvs::RobotStatus>* out) {
+              try {
+                *out = pbvs::FromLcm(*msg);
+              } catch (const std::exception& e) {
+                std::cerr << "pbvs_excite: ignoring ROBOT_STATUS: " << e.what() << "\n";
+              }
+            },
+            &status);
+        std::cerr << "pbvs_excite: " << config_path << ": ellipse centre ["
+                  << motion.center_B.transpose() << "] m, radii [" << motion.radii.transpose()
+                  << "] m, period " << motion.period << " s, " << rate
+                  << " Hz; waiting for ROBOT_STATUS\n";
+        while (!status && !pbvs::ShutdownRequested()) lcm.handleTimeout(100);
+        const int64_t start = pbvs::MonotonicUtime();
+        const int64_t period_us = static_cast<int64_t>(1e6 / rate);
+        int64_t next = start;
+        while (!pbvs::ShutdownRequested()) {
+          const double t = 1e-6 * static_cast<double>(pbvs::MonotonicUtime() - start);
+          if (t > duration) break;
+          if (t >= approach_time)
+            q = pbvs::SolveCameraView(arm, camera.X_EC, motion.ViewAt(t - approach_time), q);
+          pbvs::RobotCommand command;
+          command.utime = pbvs::NowUtime();
+          command.source_utime = status->joints.utime;
+          command.position = q;
+          command.velocity = pbvs::JointVector::Zero(q.size());
+          pbvs::robot_command_t message = pbvs::ToLcm(command);
+          lcm.publish("ROBOT_COMMAND", &message);
+          next += period_us;
+          while (pbvs::MonotonicUtime() < next && !pbvs::ShutdownRequested()) {
+            lcm.handleTimeout(
+                std::max<int>(1, static_cast<int>((next - pbvs::MonotonicUtime()) / 1000)));
           }
-        },
-        &status);
-    std::cerr << "pbvs_excite: " << config_path << ": ellipse centre ["
-              << motion.center_B.transpose() << "] m, radii [" << motion.radii.transpose()
-              << "] m, period " << motion.period << " s, " << rate << " Hz; waiting for ROBOT_STATUS\n";
-    while (!status && !pbvs::ShutdownRequested()) lcm.handleTimeout(100);
-    const int64_t start = pbvs::MonotonicUtime();
-    const int64_t period_us = static_cast<int64_t>(1e6 / rate);
-    int64_t next = start;
-    while (!pbvs::ShutdownRequested()) {
-      const double t = 1e-6 * static_cast<double>(pbvs::MonotonicUtime() - start);
-      if (t > duration) break;
-      if (t >= approach_time) q = pbvs::SolveCameraView(arm, camera.X_EC, motion.ViewAt(t - approach_time), q);
-      pbvs::RobotCommand command;
-      command.utime = pbvs::NowUtime();
-      command.source_utime = status->joints.utime;
-      command.position = q;
-      command.velocity = pbvs::JointVector::Zero(q.size());
-      pbvs::robot_command_t message = pbvs::ToLcm(command);
-      lcm.publish("ROBOT_COMMAND", &message);
-      next += period_us;
-      while (pbvs::MonotonicUtime() < next && !pbvs::ShutdownRequested()) {
-        lcm.handleTimeout(std::max<int>(1, static_cast<int>((next - pbvs::MonotonicUtime()) / 1000)));
-      }
-    }
-    std::cerr << "pbvs_excite: stopped\n";
-    return 0;
-  });
+        }
+        std::cerr << "pbvs_excite: stopped\n";
+        return 0;
+      });
 }

@@ -52,8 +52,8 @@ double ParseNumber(const std::string& flag, const std::string& text) {
 int main(int argc, char** argv) {
   try {
     const pbvs::CommandLine cli(argc, argv,
-                                {"min-rate", "max-track-rms", "max-track-max",
-                                 "max-encoder-error", "max-image-drops", "json"},
+                                {"min-rate", "max-track-rms", "max-track-max", "max-encoder-error",
+                                 "max-image-drops", "json"},
                                 {"help"});
     if (cli.Has("help")) {
       std::cout << kUsage;
@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
     }
     if (cli.positional().size() != 1) {
       std::cerr << "pbvs_log_check: expected one log file, received " << cli.positional().size()
-                << " arguments\n\n" << kUsage;
+                << " arguments\n\n"
+                << kUsage;
       return 2;
     }
     const pbvs::BusLog log = pbvs::ReadBusLog(cli.positional()[0]);
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
            << ", \"invalid\": " << record.invalid << ", \"rate_hz\": " << record.Rate() << "}";
       first = false;
       check.Expect(record.invalid == 0, channel + ": " + std::to_string(record.invalid) +
-                                            " invalid messages (first: " + record.first_error + ")");
+                                            " invalid messages (first: " + record.first_error +
+                                            ")");
     }
     json << "\n  }";
     if (cli.Has("min-rate")) {
@@ -110,16 +112,18 @@ int main(int argc, char** argv) {
       check.Expect(image_drops <= max_drops, "images: " + std::to_string(image_drops) + " missing");
     }
 
-    const pbvs::EncoderAccuracy encoders = pbvs::EvaluateEncoders(log.robot_status, log.robot_truth);
+    const pbvs::EncoderAccuracy encoders =
+        pbvs::EvaluateEncoders(log.robot_status, log.robot_truth);
     std::cout << std::setprecision(6) << "encoders vs truth: " << encoders.samples
-              << " samples, RMS " << encoders.rms_rad << " rad, max " << encoders.max_rad << " rad\n";
+              << " samples, RMS " << encoders.rms_rad << " rad, max " << encoders.max_rad
+              << " rad\n";
     json << ",\n  \"encoders\": {\"samples\": " << encoders.samples
          << ", \"rms_rad\": " << encoders.rms_rad << ", \"max_rad\": " << encoders.max_rad << "}";
     if (cli.Has("max-encoder-error")) {
       const double limit = ParseNumber("max-encoder-error", cli.Get("max-encoder-error", ""));
       check.Expect(encoders.samples > 0, "encoders: no status with truth around it");
-      check.Expect(encoders.max_rad <= limit, "encoders: max error " +
-                                                  std::to_string(encoders.max_rad) + " rad");
+      check.Expect(encoders.max_rad <= limit,
+                   "encoders: max error " + std::to_string(encoders.max_rad) + " rad");
     }
 
     const int width = log.images.empty() ? 640 : log.images.front().width;
@@ -128,18 +132,17 @@ int main(int argc, char** argv) {
         pbvs::EvaluateTracking(log.features, log.sim_truth, width, height);
     std::cout << std::setprecision(4) << "tracking vs truth: " << tracking.frames_matched
               << " frames (" << tracking.frames_unmatched << " without truth), "
-              << tracking.features_compared << " features, RMS " << tracking.rms_px
-              << " px, max " << tracking.max_px << " px, label swaps " << tracking.label_swaps
-              << ", missed " << tracking.missed << ", found but not visible "
-              << tracking.found_not_visible << "\n";
+              << tracking.features_compared << " features, RMS " << tracking.rms_px << " px, max "
+              << tracking.max_px << " px, label swaps " << tracking.label_swaps << ", missed "
+              << tracking.missed << ", found but not visible " << tracking.found_not_visible
+              << "\n";
     for (const auto& [label, rms] : tracking.rms_px_per_label) {
       std::cout << "  label " << label << ": RMS " << rms << " px\n";
     }
     json << ",\n  \"tracking\": {\"frames\": " << tracking.frames_matched
-         << ", \"features\": " << tracking.features_compared << ", \"rms_px\": "
-         << tracking.rms_px << ", \"max_px\": " << tracking.max_px
-         << ", \"label_swaps\": " << tracking.label_swaps << ", \"missed\": " << tracking.missed
-         << "}";
+         << ", \"features\": " << tracking.features_compared << ", \"rms_px\": " << tracking.rms_px
+         << ", \"max_px\": " << tracking.max_px << ", \"label_swaps\": " << tracking.label_swaps
+         << ", \"missed\": " << tracking.missed << "}";
     if (cli.Has("max-track-rms") || cli.Has("max-track-max")) {
       check.Expect(tracking.features_compared > 0, "tracking: no tracked feature with truth");
       check.Expect(tracking.label_swaps == 0,
@@ -147,11 +150,13 @@ int main(int argc, char** argv) {
     }
     if (cli.Has("max-track-rms")) {
       const double limit = ParseNumber("max-track-rms", cli.Get("max-track-rms", ""));
-      check.Expect(tracking.rms_px <= limit, "tracking: RMS " + std::to_string(tracking.rms_px) + " px");
+      check.Expect(tracking.rms_px <= limit,
+                   "tracking: RMS " + std::to_string(tracking.rms_px) + " px");
     }
     if (cli.Has("max-track-max")) {
       const double limit = ParseNumber("max-track-max", cli.Get("max-track-max", ""));
-      check.Expect(tracking.max_px <= limit, "tracking: max " + std::to_string(tracking.max_px) + " px");
+      check.Expect(tracking.max_px <= limit,
+                   "tracking: max " + std::to_string(tracking.max_px) + " px");
     }
     json << ",\n  \"failures\": " << check.failures.size() << "\n}\n";
     if (cli.Has("json")) {

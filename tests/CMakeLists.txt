@@ -21,3 +21,14 @@ if(TARGET pbvs_experiment)
                    $<TARGET_FILE_DIR:pbvs_experiment> ${PROJECT_SOURCE_DIR})
   set_tests_properties(experiment_runner PROPERTIES TIMEOUT 120)
 endif()
+
+# The Java types jar (for lcm-spy) decodes every project type from a recorded log.
+add_executable(pbvs_write_sample_log lcm_types/write_sample_log.cpp)
+target_link_libraries(pbvs_write_sample_log PRIVATE pbvs)
+if(TARGET pbvs_lcm_java)
+  add_test(NAME lcm_types_java_decode
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_types/decode_log_test.sh
+                   $<TARGET_FILE:pbvs_write_sample_log>
+                   ${PROJECT_BINARY_DIR}/share/java/pbvs_lcm_types.jar
+                   ${PROJECT_SOURCE_DIR}/lcm_types)
+endif()

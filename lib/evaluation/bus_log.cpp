@@ -1,9 +1,8 @@
 #include "evaluation/bus_log.h"
 
 #include <functional>
-#include <stdexcept>
-
 #include <lcm/lcm-cpp.hpp>
+#include <stdexcept>
 
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/image_translators.h"
@@ -51,31 +50,32 @@ double ChannelRecord::Rate() const {
 BusLog ReadBusLog(const std::string& path) {
   lcm::LogFile file(path, "r");
   if (!file.good()) {
-    throw std::runtime_error("cannot open LCM log '" + path + "': expected a file written by "
+    throw std::runtime_error("cannot open LCM log '" + path +
+                             "': expected a file written by "
                              "lcm-logger");
   }
   BusLog log;
   using Decoder = std::function<int64_t(const lcm::LogEvent&)>;
   const std::map<std::string, Decoder> decoders = {
-      {"ROBOT_STATUS", [&](const lcm::LogEvent& e) {
-         return DecodeInto<robot_status_t>(e, &log.robot_status); }},
-      {"ROBOT_COMMAND", [&](const lcm::LogEvent& e) {
-         return DecodeInto<robot_command_t>(e, &log.robot_command); }},
-      {"SIM_ROBOT_TRUTH", [&](const lcm::LogEvent& e) {
-         return DecodeInto<sim_robot_truth_t>(e, &log.robot_truth); }},
+      {"ROBOT_STATUS",
+       [&](const lcm::LogEvent& e) { return DecodeInto<robot_status_t>(e, &log.robot_status); }},
+      {"ROBOT_COMMAND",
+       [&](const lcm::LogEvent& e) { return DecodeInto<robot_command_t>(e, &log.robot_command); }},
+      {"SIM_ROBOT_TRUTH",
+       [&](const lcm::LogEvent& e) { return DecodeInto<sim_robot_truth_t>(e, &log.robot_truth); }},
       {"CAMERA_IMAGE", [&](const lcm::LogEvent& e) { return DecodeImageHeader(e, &log.images); }},
-      {"IMAGE_FEATURES", [&](const lcm::LogEvent& e) {
-         return DecodeInto<image_features_t>(e, &log.features); }},
-      {"FEATURE_PREDICTION", [&](const lcm::LogEvent& e) {
-         return DecodeInto<image_features_t>(e, &log.predictions); }},
-      {"SIM_TRUTH", [&](const lcm::LogEvent& e) {
-         return DecodeInto<sim_truth_t>(e, &log.sim_truth); }},
-      {"TARGET_POSE", [&](const lcm::LogEvent& e) {
-         return DecodeInto<target_pose_t>(e, &log.target_pose); }},
-      {"TARGET_MODEL", [&](const lcm::LogEvent& e) {
-         return DecodeInto<target_model_t>(e, &log.target_model); }},
-      {"PBVS_STATUS", [&](const lcm::LogEvent& e) {
-         return DecodeInto<servo_status_t>(e, &log.servo_status); }},
+      {"IMAGE_FEATURES",
+       [&](const lcm::LogEvent& e) { return DecodeInto<image_features_t>(e, &log.features); }},
+      {"FEATURE_PREDICTION",
+       [&](const lcm::LogEvent& e) { return DecodeInto<image_features_t>(e, &log.predictions); }},
+      {"SIM_TRUTH",
+       [&](const lcm::LogEvent& e) { return DecodeInto<sim_truth_t>(e, &log.sim_truth); }},
+      {"TARGET_POSE",
+       [&](const lcm::LogEvent& e) { return DecodeInto<target_pose_t>(e, &log.target_pose); }},
+      {"TARGET_MODEL",
+       [&](const lcm::LogEvent& e) { return DecodeInto<target_model_t>(e, &log.target_model); }},
+      {"PBVS_STATUS",
+       [&](const lcm::LogEvent& e) { return DecodeInto<servo_status_t>(e, &log.servo_status); }},
   };
   while (const lcm::LogEvent* event = file.readNextEvent()) {
     ChannelRecord& record = log.channels[event->channel];

@@ -13,11 +13,11 @@
 namespace pbvs {
 
 struct ChannelRecord {
-  int64_t count = 0;                 // events on the channel
-  int64_t invalid = 0;               // events that did not decode or validate
+  int64_t count = 0;                   // events on the channel
+  int64_t invalid = 0;                 // events that did not decode or validate
   std::vector<int64_t> receive_utime;  // logger receive time of each valid event
   std::vector<int64_t> message_utime;  // the message's own utime
-  std::string first_error;           // why the first invalid event was refused
+  std::string first_error;             // why the first invalid event was refused
   // Events per second over the span of the valid events' message utimes.
   double Rate() const;
 };
@@ -32,16 +32,16 @@ struct ImageHeader {
 
 struct BusLog {
   std::map<std::string, ChannelRecord> channels;
-  std::vector<RobotStatus> robot_status;      // ROBOT_STATUS
-  std::vector<RobotCommand> robot_command;    // ROBOT_COMMAND
-  std::vector<SimRobotTruth> robot_truth;     // SIM_ROBOT_TRUTH
-  std::vector<ImageHeader> images;            // CAMERA_IMAGE
-  std::vector<FeatureFrame> features;         // IMAGE_FEATURES
-  std::vector<FeatureFrame> predictions;      // FEATURE_PREDICTION
-  std::vector<SimTruth> sim_truth;            // SIM_TRUTH
-  std::vector<PoseEstimate> target_pose;      // TARGET_POSE
-  std::vector<ModelEstimate> target_model;    // TARGET_MODEL
-  std::vector<ServoStatus> servo_status;      // PBVS_STATUS
+  std::vector<RobotStatus> robot_status;    // ROBOT_STATUS
+  std::vector<RobotCommand> robot_command;  // ROBOT_COMMAND
+  std::vector<SimRobotTruth> robot_truth;   // SIM_ROBOT_TRUTH
+  std::vector<ImageHeader> images;          // CAMERA_IMAGE
+  std::vector<FeatureFrame> features;       // IMAGE_FEATURES
+  std::vector<FeatureFrame> predictions;    // FEATURE_PREDICTION
+  std::vector<SimTruth> sim_truth;          // SIM_TRUTH
+  std::vector<PoseEstimate> target_pose;    // TARGET_POSE
+  std::vector<ModelEstimate> target_model;  // TARGET_MODEL
+  std::vector<ServoStatus> servo_status;    // PBVS_STATUS
 };
 
 // Reads the whole log. Throws std::runtime_error if the file cannot be opened. Unknown

@@ -1,0 +1,168 @@
+#!/usr/bin/env bash
+# Launches the whole pbvs-dekf system: robot (sim or driver), camera (sim or driver),
+# tracker, estimator, PBVS controller and lcm-logger, each logging to its own file in a run
+# directory; optionally the viewer and lcm-spy. Stops everything cleanly on Ctrl-C/SIGTERM
+# or after --duration; if any process dies, records for --fault-grace seconds more (so the
+# log shows how the rest reacted), stops the rest and exits non-zero naming it. At the end
+# of a simulated run it prints the evaluation summary (pbvs_evaluate).
+set -uo pipefail
+
+usage() {
+  cat <<'TXT'
+usage: sim/launch.sh [options]
+
+  --duration S          stop after S seconds (default: run until Ctrl-C; --headless uses
+                        the scenario's duration)
+  --headless            no viewer or spy, stop after the scenario's duration
+  --scenario NAME       closed-loop scenario in CONFIG/scenarios/ (default: closed_loop)
+  --config DIR          config directory (default: the repository's config/)
+  --run-dir DIR         where logs and the recording go (default: runs/<date-time>/)
+  --lcm-url URL         LCM URL for every process (default: $LCM_DEFAULT_URL, else LCM's
+                        default multicast group with a large receive buffer)
+  --robot-driver CMD    run CMD instead of pbvs_robot_sim (speaks ROBOT_COMMAND/ROBOT_STATUS)
+  --camera-driver CMD   run CMD instead of pbvs_camera_sim (publishes CAMERA_IMAGE)
+  --viewer              also start pbvs_viewer (needs a display)
+  --spy                 also start lcm-spy with the project's types (needs a display)
+  --fault-grace S       keep recording S seconds after a process dies (default 1)
+  --grace S             SIGINT-to-SIGKILL grace when stopping (default 3)
+  --no-evaluate         do not run pbvs_evaluate at the end
+  --build-dir DIR       where the binaries are (default: build/)
+  -h, --help            this text
+TXT
+}
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+duration=""; headless=0; scenario="closed_loop"; config_dir="$root/config"; run_dir=""
+lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608}"
+robot_driver=""; camera_driver=""; viewer=0; spy=0; fault_grace=1; grace=3; evaluate=1
+build_dir="$root/build"
+
+die() { echo "launch: $*" >&2; exit 2; }
+need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1: expected a value, received nothing"; }
+is_number() { [[ "$1" =~ ^[0-9]+([.][0-9]+)?$ ]]; }
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --duration) need_value "$@"; is_number "$2" || die "--duration: expected seconds, received '$2'"; duration="$2"; shift 2 ;;
+    --headless) headless=1; shift ;;
+    --scenario) need_value "$@"; scenario="$2"; shift 2 ;;
+    --config) need_value "$@"; config_dir="$2"; shift 2 ;;
+    --run-dir) need_value "$@"; run_dir="$2"; shift 2 ;;
+    --lcm-url) need_value "$@"; lcm_url="$2"; shift 2 ;;
+    --robot-driver) need_value "$@"; robot_driver="$2"; shift 2 ;;
+    --camera-driver) need_value "$@"; camera_driver="$2"; shift 2 ;;
+    --viewer) viewer=1; shift ;;
+    --spy) spy=1; shift ;;
+    --fault-grace) need_value "$@"; is_number "$2" || die "--fault-grace: expected seconds, received '$2'"; fault_grace="$2"; shift 2 ;;
+    --grace) need_value "$@"; is_number "$2" || die "--grace: expected seconds, received '$2'"; grace="$2"; shift 2 ;;
+    --no-evaluate) evaluate=0; shift ;;
+    --build-dir) need_value "$@"; build_dir="$2"; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; die "unknown option '$1'" ;;
+  esac
+done
+
+bin="$build_dir/bin"
+[ -d "$config_dir" ] || die "--config: expected a directory, received '$config_dir' (not found)"
+for tool in pbvs_launch_plan pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
+  [ -x "$bin/$tool" ] || die "expected $bin/$tool: build first (scripts/build.sh) or pass --build-dir"
+done
+command -v lcm-logger >/dev/null || die "expected lcm-logger on PATH (Debian package liblcm-bin)"
+
+# Validate the scenario and every config file before starting anything.
+plan="$("$bin/pbvs_launch_plan" --config-dir "$config_dir" --scenario "$scenario")" || exit 2
+eval "$plan"
+if [ -z "$duration" ] && [ "$headless" = 1 ]; then duration="$PBVS_DURATION"; fi
+
+run_dir="${run_dir:-$root/runs/$(date +%Y%m%d-%H%M%S)}"
+mkdir -p "$run_dir" || die "--run-dir: cannot create '$run_dir'"
+export LCM_DEFAULT_URL="$lcm_url"
+echo "launch: scenario '$scenario' ($PBVS_SCENARIO_FILE), run directory $run_dir"
+echo "launch: LCM_DEFAULT_URL=$LCM_DEFAULT_URL"
+
+names=(); pids=()
+start() {  # name, command...
+  local name="$1"; shift
+  "$@" > "$run_dir/$name.log" 2>&1 &
+  names+=("$name"); pids+=($!)
+  echo "launch: started $name (pid $!): $*"
+}
+
+stop_all() {
+  # Controller first, so no command follows the others' shutdown; the logger last.
+  local order=() i
+  for i in "${!names[@]}"; do [ "${names[$i]}" = controller ] && order+=("$i"); done
+  for i in "${!names[@]}"; do
+    case "${names[$i]}" in controller|logger) ;; *) order+=("$i") ;; esac
+  done
+  for i in "${!names[@]}"; do [ "${names[$i]}" = logger ] && order+=("$i"); done
+  for i in "${order[@]}"; do
+    local pid="${pids[$i]}"
+    kill -0 "$pid" 2>/dev/null || continue
+    kill -INT "$pid" 2>/dev/null
+    local waited=0
+    while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$((grace * 10))" ]; do
+      sleep 0.1; waited=$((waited + 1))
+    done
+    if kill -0 "$pid" 2>/dev/null; then
+      echo "launch: ${names[$i]} ignored SIGINT for ${grace} s: SIGKILL"
+      kill -KILL "$pid" 2>/dev/null
+    fi
+    wait "$pid" 2>/dev/null
+  done
+}
+
+interrupted=0
+trap 'interrupted=1' INT TERM
+
+start logger lcm-logger -q -f -l "$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
+if [ -n "$robot_driver" ]; then
+  start robot bash -c "$robot_driver"
+else
+  start robot_sim "$bin/pbvs_robot_sim" --config "$PBVS_ROBOT_SIM_CONFIG"
+fi
+if [ -n "$camera_driver" ]; then
+  start camera bash -c "$camera_driver"
+else
+  start camera_sim "$bin/pbvs_camera_sim" --config "$PBVS_CAMERA_SIM_CONFIG"
+fi
+start tracker "$bin/pbvs_tracker" --config "$PBVS_TRACKER_CONFIG"
+start estimator "$bin/pbvs_estimator" --config "$PBVS_ESTIMATOR_CONFIG"
+start controller "$bin/pbvs_controller" --config "$PBVS_CONTROLLER_CONFIG"
+[ "$viewer" = 1 ] && start viewer "$bin/pbvs_viewer"
+[ "$spy" = 1 ] && start spy "$root/sim/spy.sh" --build-dir "$build_dir"
+
+start_time=$(date +%s.%N)
+dead=""; dead_code=0
+while [ "$interrupted" = 0 ]; do
+  for i in "${!names[@]}"; do
+    if ! kill -0 "${pids[$i]}" 2>/dev/null; then
+      wait "${pids[$i]}" 2>/dev/null; dead_code=$?
+      dead="${names[$i]}"
+      break 2
+    fi
+  done
+  if [ -n "$duration" ]; then
+    now=$(date +%s.%N)
+    awk -v a="$now" -v b="$start_time" -v d="$duration" 'BEGIN { exit !(a - b >= d) }' && break
+  fi
+  sleep 0.1
+done
+
+status=0
+if [ -n "$dead" ]; then
+  echo "launch: $dead died (exit code $dead_code); see $run_dir/$dead.log" >&2
+  tail -n 5 "$run_dir/$dead.log" >&2
+  sleep "$fault_grace"
+  status=1
+elif [ "$interrupted" = 1 ]; then
+  echo "launch: stopping on request"
+fi
+stop_all
+echo "launch: all processes stopped; recording $run_dir/run.lcmlog"
+if [ "$evaluate" = 1 ] && [ -z "$camera_driver" ] && [ -s "$run_dir/run.lcmlog" ]; then
+  "$bin/pbvs_evaluate" "$run_dir/run.lcmlog" --out "$run_dir" --json "$run_dir/evaluation.json" \
+    | tee "$run_dir/evaluation.md"
+fi
+[ -n "$dead" ] && echo "launch: FAILED: $dead died" >&2
+exit "$status"
