@@ -19,7 +19,7 @@ option(PBVS_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_io visp_vs)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_io visp_vs visp_gui visp_blob visp_detection)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)

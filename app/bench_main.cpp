@@ -15,6 +15,10 @@
 #include "experiment/scenario.h"
 #include "experiment/scenario_lookup.h"
 #include "experiment/view_simulator.h"
+#include "runtime/process.h"
+#include "camera/camera_sim.h"
+#include "camera/camera_sim_config.h"
+#include "tracking/tracker_config.h"
 
 namespace pbvs {
 namespace {
@@ -123,6 +127,84 @@ void BM_EstimatorFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimatorFrame);
+
+// The simulated camera (config/camera_sim.yaml) rendering the paper_dekf motion.
+struct CameraFixture {
+  CameraSimConfig config;
+  std::vector<CameraFrame> frames;  // rendered once, for the tracker benchmarks
+
+  CameraFixture(MarkerMode mode, int supersampling, int num_frames) {
+    config = LoadCameraSimConfig(DefaultConfigPath("camera_sim.yaml"));
+    config.scene.mode = mode;
+    config.renderer.supersampling = supersampling;
+    if (num_frames > 0) {
+      CameraSim camera(config);
+      const Fixture& f = Fixture::Get();
+      for (int i = 0; i < num_frames; ++i) {
+        frames.push_back(camera.Capture(f.frames[i].q_true, f.frames[i].view.utime, i));
+      }
+    }
+  }
+};
+
+// One 640x480 frame: render (supersampled, box-filtered) plus noise and 8-bit quantisation.
+void BM_CameraSimFrame(benchmark::State& state) {
+  const CameraFixture fixture(MarkerMode::kDots, static_cast<int>(state.range(0)), 0);
+  CameraSim camera(fixture.config);
+  const Fixture& f = Fixture::Get();
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(camera.Capture(f.frames[i].q_true, f.frames[i].view.utime, 0));
+    if (++i == f.frames.size()) i = 0;
+  }
+  state.SetLabel("supersampling " + std::to_string(state.range(0)));
+}
+BENCHMARK(BM_CameraSimFrame)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
+
+std::unique_ptr<FeatureTracker> MakeTracker(TrackerMode mode) {
+  TrackerConfig config = LoadTrackerConfig(DefaultConfigPath("tracker.yaml"));
+  config.mode = mode;
+  return MakeFeatureTracker(config);
+}
+
+// Dot tracking per frame with prediction windows centred on the true positions.
+void BM_DotTrackingWithPrediction(benchmark::State& state) {
+  static const CameraFixture fixture(MarkerMode::kDots, 3, 240);
+  std::unique_ptr<FeatureTracker> tracker = MakeTracker(TrackerMode::kDots);
+  std::vector<FeatureFrame> predictions;
+  for (const CameraFrame& frame : fixture.frames) {
+    FeatureFrame prediction;
+    prediction.utime = frame.image.utime;
+    for (size_t j = 0; j < frame.truth.labels.size(); ++j) {
+      ImageFeature feature;
+      feature.label = frame.truth.labels[j];
+      feature.uv = frame.truth.uv.col(static_cast<int>(j));
+      feature.found = true;
+      feature.window_half_size = Vector2(20.0, 20.0);
+      prediction.features.push_back(feature);
+    }
+    predictions.push_back(prediction);
+  }
+  tracker->Track(fixture.frames[0].image, nullptr);
+  size_t i = 1;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tracker->Track(fixture.frames[i].image, &predictions[i]));
+    if (++i == fixture.frames.size()) i = 1;
+  }
+}
+BENCHMARK(BM_DotTrackingWithPrediction)->Unit(benchmark::kMicrosecond);
+
+// AprilTag detection of the 5 tags in a whole 640x480 frame.
+void BM_AprilTagDetection(benchmark::State& state) {
+  static const CameraFixture fixture(MarkerMode::kAprilTag, 3, 60);
+  std::unique_ptr<FeatureTracker> tracker = MakeTracker(TrackerMode::kAprilTag);
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tracker->Track(fixture.frames[i].image, nullptr));
+    if (++i == fixture.frames.size()) i = 0;
+  }
+}
+BENCHMARK(BM_AprilTagDetection)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pbvs

@@ -10,6 +10,8 @@ rough_initial_model_std: 0.02  # m, model EKF prior std per coordinate after a r
 midpoint_initial_model_std: 0.003  # m, after a midpoint start
 model_converged_std: 0.0005    # m, the model is converged when every coordinate std is below
 lost_timeout: 0.5              # s without a pose update before the status is LOST
+midpoint_after_rough: false    # after a rough start, switch to the midpoint model once two
+                               # views are init_min_parallax_deg apart (section II)
 
 rough:
   roll_step_deg: 1.0           # the exhaustive roll search over [-180, 179] deg
@@ -24,7 +26,10 @@ pose_ekf:
   initial_linear_rate_std: 0.05    # m/s
   initial_angular_rate_std: 0.3    # rad/s
   min_features: 3              # fewer features: predict only
-  gate_chi2: 0.0               # per-feature innovation gate (2 dof); 0 disables it
+  # Per-feature innovation gate: chi2(2 dof, 0.999) = 13.8; 0 disables it. Used once the
+  # model EKF has updated the initial model, widened by the model's own uncertainty, and
+  # overridden when it would reject most features (the prediction is wrong, not they).
+  gate_chi2: 13.8
 
 model_ekf:
   measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise

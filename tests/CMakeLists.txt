@@ -9,6 +9,9 @@ target_link_libraries(pbvs_unit_tests PRIVATE pbvs GTest::gtest GTest::gtest_mai
 if(TARGET pbvs_sim)
   target_link_libraries(pbvs_unit_tests PRIVATE pbvs_sim)
 endif()
+# Tests render AprilTag bitmaps with the C library directly.
+find_library(APRILTAG_LIBRARY apriltag REQUIRED)
+target_link_libraries(pbvs_unit_tests PRIVATE ${APRILTAG_LIBRARY})
 target_compile_definitions(pbvs_unit_tests PRIVATE
   PBVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PBVS_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(pbvs_unit_tests DISCOVERY_TIMEOUT 60)
@@ -32,3 +35,13 @@ if(TARGET pbvs_lcm_java)
                    ${PROJECT_BINARY_DIR}/share/java/pbvs_lcm_types.jar
                    ${PROJECT_SOURCE_DIR}/lcm_types)
 endif()
+add_test(NAME robot_sim_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/robot_sim_process_test.sh $<TARGET_FILE_DIR:pbvs_robot_sim>)
+
+# Robot sim + camera sim + tracker + exciter as real processes in a private network
+# namespace for 20 s, recorded and checked from the log (both tracker front-ends).
+foreach(mode dots apriltag)
+  add_test(NAME sim_pipeline_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sim_pipeline_test.sh
+                   ${PROJECT_BINARY_DIR}/bin ${mode} 20)
+  set_tests_properties(sim_pipeline_${mode} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()

@@ -42,7 +42,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
                             "model_ekf", "model_update_interval", "min_parallax_deg",
                             "init_min_parallax_deg", "rough_initial_model_std",
                             "midpoint_initial_model_std", "model_converged_std",
-                            "lost_timeout"});
+                            "lost_timeout", "midpoint_after_rough"});
   DecoupledEstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
@@ -62,6 +62,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
       reader.GetDouble("midpoint_initial_model_std", o.midpoint_initial_model_std);
   o.model_converged_std = reader.GetDouble("model_converged_std", o.model_converged_std);
   o.lost_timeout = reader.GetDouble("lost_timeout", o.lost_timeout);
+  o.midpoint_after_rough = reader.GetBool("midpoint_after_rough", o.midpoint_after_rough);
   if (reader.Has("rough")) {
     const YamlReader rough = reader.Child("rough");
     rough.RejectUnknownKeys({"roll_step_deg", "refine_roll"});
@@ -115,6 +116,7 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << "midpoint_initial_model_std: " << Number(o.midpoint_initial_model_std) << "\n"
       << "model_converged_std: " << Number(o.model_converged_std) << "\n"
       << "lost_timeout: " << Number(o.lost_timeout) << "\n"
+      << "midpoint_after_rough: " << (o.midpoint_after_rough ? "true" : "false") << "\n"
       << "rough: {roll_step_deg: " << Number(o.rough.roll_step_deg)
       << ", refine_roll: " << (o.rough.refine_roll ? "true" : "false") << "}\n"
       << "pose_ekf: {pixel_std: " << Number(o.pose_ekf.pixel_std)

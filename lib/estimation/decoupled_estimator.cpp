@@ -104,10 +104,18 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   }
   pose_ekf_.Predict(1e-6 * static_cast<double>(view.utime - last_utime_));
   last_utime_ = view.utime;
-  const PoseUpdateResult update = pose_ekf_.Update(view.uv_px, view.found, model_points_O_);
+  // The gate (pose_ekf.gate_chi2) needs a model to judge features by: not the initial one
+  // (the rough model is planar and cm off, and its errors bias the pose so that good
+  // features look like outliers), only one the model EKF has updated, and it allows for that
+  // model's remaining uncertainty.
+  const bool gate = options_.pose_ekf.gate_chi2 > 0.0 && model_ekf_.num_updates() > 0;
+  const PoseUpdateResult update = pose_ekf_.Update(
+      view.uv_px, view.found, model_points_O_,
+      gate ? model_ekf_.point_covariances() : std::vector<Matrix3>(), gate);
   report.pose_updated = update.updated;
   report.num_features_used = update.num_used;
   report.num_features_gated = update.num_gated;
+  report.gate_overridden = update.gate_overridden;
   if (update.updated) {
     status_ = EstimatorStatus::kTracking;
     last_pose_update_utime_ = view.utime;
@@ -120,8 +128,43 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
     history_.pop_front();
   }
   ++frames_since_init_;
+  if (midpoint_pending_ && TrySwitchToMidpoint(view)) {
+    report.switched_to_midpoint = true;
+    return report;
+  }
   if (frames_since_init_ % options_.model_update_interval == 0) MaybeUpdateModel(&report);
   return report;
+}
+
+void DecoupledEstimator::Reset() {
+  pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
+  model_ekf_ = ModelEkf(layout_, options_.model_ekf);
+  model_points_O_.resize(3, 0);
+  history_.clear();
+  midpoint_anchor_.reset();
+  midpoint_pending_ = false;
+  status_ = EstimatorStatus::kInitialising;
+  last_pose_update_utime_ = 0;
+  frames_since_init_ = 0;
+}
+
+bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {
+  if (!AllFound(view)) return false;
+  ModelMeasurement measurement;
+  std::string why;
+  if (!BuildModelMeasurement(camera_, layout_, X_EC_, *midpoint_anchor_, view,
+                             options_.pose_ekf.pixel_std,
+                             options_.init_min_parallax_deg * kDegToRad, &measurement, &why)) {
+    return false;  // not far enough apart yet (or degenerate): try the next view
+  }
+  // The midpoint model (eq. 9) in the frame of eq. (8), as for a midpoint start; the pose
+  // EKF restarts at the eq. (8) pose but keeps the rates it has learnt.
+  const TargetFrame frame = EstablishTargetFrame(layout_, measurement.points_E);
+  InitializeFrom(frame.points_O, frame.X_AO, options_.midpoint_initial_model_std, view,
+                 PoseRatesOf(pose_ekf_.state()));
+  midpoint_anchor_.reset();
+  midpoint_pending_ = false;
+  return true;
 }
 
 bool DecoupledEstimator::TryInitialize(const View& view, EstimatorFrameReport* report) {
@@ -137,6 +180,10 @@ bool DecoupledEstimator::TryInitialize(const View& view, EstimatorFrameReport* r
       return false;  // degenerate view: wait for a better one
     }
     InitializeFrom(rough.points_O, rough.X_EO, options_.rough_initial_model_std, view);
+    if (options_.midpoint_after_rough) {
+      midpoint_anchor_ = view;
+      midpoint_pending_ = true;
+    }
   } else {
     if (!midpoint_anchor_) {
       if (AllFound(view)) midpoint_anchor_ = view;
@@ -159,13 +206,14 @@ bool DecoupledEstimator::TryInitialize(const View& view, EstimatorFrameReport* r
 }
 
 void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO,
-                                        double model_std, const View& view) {
+                                        double model_std, const View& view,
+                                        const PoseVector& W_EO_dot) {
   const int n = layout_.num_free();
   model_ekf_.Initialize(layout_.ModelVectorFromPoints(points_O),
                         model_std * model_std * Eigen::MatrixXd::Identity(n, n));
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
-  pose_ekf_.Initialize(PoseVectorFromPose(X_EO));
+  pose_ekf_.Initialize(PoseVectorFromPose(X_EO), W_EO_dot);
   status_ = EstimatorStatus::kTracking;
   last_pose_update_utime_ = view.utime;
   history_.clear();

@@ -37,6 +37,11 @@ struct DecoupledEstimatorOptions {
   double midpoint_initial_model_std = 0.003;  // m, after midpoint
   double model_converged_std = 0.0005;     // m, largest coordinate std called converged
   double lost_timeout = 0.5;               // s without an update before LOST
+  // After a rough start (initialization = kRough), re-initialise the model and the pose from
+  // the midpoint estimate (section II, eq. 3-9) on the first later view whose rays make at
+  // least init_min_parallax_deg with the rough start's view. Off: the model EKF alone refines
+  // the rough model (the paper's section V.B).
+  bool midpoint_after_rough = false;
   void Validate() const;
 };
 
@@ -46,6 +51,8 @@ struct EstimatorFrameReport {
   bool pose_updated = false;
   int num_features_used = 0;
   int num_features_gated = 0;
+  bool gate_overridden = false;  // the pose EKF's gate rejected most features: all used
+  bool switched_to_midpoint = false;  // midpoint_after_rough replaced the rough start
   bool model_update_attempted = false;
   bool model_updated = false;
   std::string model_skip_reason;   // when attempted but not updated
@@ -60,6 +67,11 @@ class DecoupledEstimator {
   // One camera frame with the encoder-derived X_BE at its exposure time. Frames must come in
   // time order; an older frame throws std::invalid_argument and changes nothing.
   EstimatorFrameReport ProcessFrame(const View& view);
+
+  // Forgets the pose, the model and the view history: the next usable frame initialises
+  // again (as after construction). Frames must still come after last_utime(), and
+  // model_version() keeps counting, so that consumers see the new model as a change.
+  void Reset();
 
   EstimatorStatus status() const { return status_; }
   bool initialized() const { return pose_ekf_.initialized(); }
@@ -77,7 +89,8 @@ class DecoupledEstimator {
  private:
   bool TryInitialize(const View& view, EstimatorFrameReport* report);
   void InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO, double model_std,
-                      const View& view);
+                      const View& view, const PoseVector& W_EO_dot = PoseVector::Zero());
+  bool TrySwitchToMidpoint(const View& view);
   void MaybeUpdateModel(EstimatorFrameReport* report);
 
   PinholeCamera camera_;
@@ -88,7 +101,8 @@ class DecoupledEstimator {
   ModelEkf model_ekf_;
   Eigen::Matrix3Xd model_points_O_;  // the model the pose EKF uses
   std::deque<View> history_;         // the last N + 1 views
-  std::optional<View> midpoint_anchor_;
+  std::optional<View> midpoint_anchor_;  // first view of the midpoint pair
+  bool midpoint_pending_ = false;        // midpoint_after_rough: the switch is still to come
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
   bool has_frame_ = false;
   int64_t last_utime_ = 0;

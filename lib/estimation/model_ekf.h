@@ -3,6 +3,8 @@
 // coordinates; A1 = I (the points are fixed in O) and no process noise; measurement the
 // triangulated points of a view pair with the decoupled output equation (model_measurement.h).
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "estimation/model_measurement.h"
@@ -41,6 +43,9 @@ class ModelEkf {
   Eigen::Matrix3Xd points_O() const { return layout_.PointsFromModelVector(beta_); }
   // Std of each point coordinate (3 x p, zero for the coordinates the frame fixes).
   Eigen::Matrix3Xd points_std() const;
+  // Covariance of each point in O (3 x 3 per point, layout order; zero rows and columns for
+  // the coordinates the frame fixes), from P's blocks; all zero before Initialize.
+  std::vector<Matrix3> point_covariances() const;
   int num_updates() const { return num_updates_; }
   const TargetLayout& layout() const { return layout_; }
 

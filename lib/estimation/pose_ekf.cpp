@@ -77,13 +77,21 @@ void PoseEkf::Predict(double dt) {
 }
 
 PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,
-                                 const Eigen::Matrix3Xd& points_O) {
+                                 const Eigen::Matrix3Xd& points_O,
+                                 const std::vector<Matrix3>& point_covariances,
+                                 bool apply_gate) {
   if (!initialized_) throw std::logic_error("pose EKF: Update before Initialize");
   const int p = static_cast<int>(points_O.cols());
   if (uv_px.cols() != p || static_cast<int>(found.size()) != p) {
     std::ostringstream msg;
     msg << "pose EKF update: expected " << p << " features (the model's), received "
         << uv_px.cols() << " positions and " << found.size() << " flags";
+    throw std::invalid_argument(msg.str());
+  }
+  if (!point_covariances.empty() && static_cast<int>(point_covariances.size()) != p) {
+    std::ostringstream msg;
+    msg << "pose EKF update: expected no point covariances or " << p << ", received "
+        << point_covariances.size();
     throw std::invalid_argument(msg.str());
   }
   PoseUpdateResult result;
@@ -106,14 +114,20 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
       return result;
     }
     measurement_model_.PredictWithJacobian(x_, points_O, used, &predicted, &H);
-    if (pass == 1 || options_.gate_chi2 <= 0.0) break;
+    if (pass == 1 || options_.gate_chi2 <= 0.0 || !apply_gate) break;
     // Gate each feature on its own 2x2 innovation covariance, then redo the prediction
     // with the survivors.
     const Eigen::MatrixXd PHt = P_ * H.transpose();
     std::vector<int> kept;
     for (int k = 0; k < static_cast<int>(used.size()); ++k) {
-      const Eigen::Matrix2d S_k =
+      Eigen::Matrix2d S_k =
           H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
+      if (!point_covariances.empty()) {
+        const Vector3 p_C = X_CO * points_O.col(used[k]);
+        const Eigen::Matrix<double, 2, 3> J =
+            measurement_model_.camera().ProjectJacobian(p_C) * X_CO.linear();
+        S_k += J * point_covariances[used[k]] * J.transpose();
+      }
       const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
       if (nu.dot(S_k.ldlt().solve(nu)) > options_.gate_chi2) {
         result.gated.push_back(used[k]);
@@ -122,6 +136,13 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
       }
     }
     if (kept.size() == used.size()) break;
+    // A gate that rejects most features says the prediction is off (a model that just
+    // changed, a pose that drifted), not the measurements: keep them all.
+    if (2 * kept.size() < used.size()) {
+      result.gate_overridden = true;
+      result.gated.clear();
+      break;
+    }
     used = kept;
   }
   result.num_gated = static_cast<int>(result.gated.size());

@@ -31,6 +31,7 @@ struct PoseUpdateResult {
   int num_used = 0;           // features that entered the update
   int num_gated = 0;          // features rejected by the innovation gate
   std::vector<int> gated;     // their model indices
+  bool gate_overridden = false;  // the gate rejected most features and was ignored
   double innovation_rms_px = 0.0;
 };
 
@@ -46,9 +47,16 @@ class PoseEkf {
   // std::logic_error before Initialize.
   void Predict(double dt);
   // The measurement update with the features flagged in `found` (uv_px: 2 x p, layout
-  // order) and the model points_O (3 x p).
+  // order) and the model points_O (3 x p). `point_covariances` (empty, or one 3 x 3 per
+  // point, in O) is the model's own uncertainty: the gate adds J_j Sigma_j J_j^T
+  // (J_j = d(u, v)/d(p_O)) to feature j's innovation covariance, so that the errors of an
+  // uncertain model (the rough start) are not taken for outliers. The update itself treats
+  // the model as exact, as the paper's pose EKF does. apply_gate = false skips the gate
+  // for this update (gate_chi2 = 0 always does).
   PoseUpdateResult Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,
-                          const Eigen::Matrix3Xd& points_O);
+                          const Eigen::Matrix3Xd& points_O,
+                          const std::vector<Matrix3>& point_covariances = {},
+                          bool apply_gate = true);
 
   const PoseState& state() const { return x_; }
   const PoseCovariance& covariance() const { return P_; }

@@ -40,6 +40,7 @@ void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstima
   EXPECT_EQ(a.midpoint_initial_model_std, b.midpoint_initial_model_std);
   EXPECT_EQ(a.model_converged_std, b.model_converged_std);
   EXPECT_EQ(a.lost_timeout, b.lost_timeout);
+  EXPECT_EQ(a.midpoint_after_rough, b.midpoint_after_rough);
   EXPECT_EQ(a.rough.roll_step_deg, b.rough.roll_step_deg);
   EXPECT_EQ(a.rough.refine_roll, b.rough.refine_roll);
   EXPECT_EQ(a.pose_ekf.pixel_std, b.pose_ekf.pixel_std);
@@ -71,7 +72,8 @@ TEST(EstimatorConfigTest, ShippedConfigLoads) {
   EXPECT_EQ(o.pose_ekf.pixel_std, 0.5);
   EXPECT_EQ(o.pose_ekf.initial_angle_std, 0.7);
   EXPECT_EQ(o.pose_ekf.min_features, 3);
-  EXPECT_EQ(o.pose_ekf.gate_chi2, 0.0);
+  EXPECT_EQ(o.pose_ekf.gate_chi2, 13.8);
+  EXPECT_FALSE(o.midpoint_after_rough);
   EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
   EXPECT_TRUE(o.model_ekf.frame_noise);
 }
@@ -100,6 +102,8 @@ TEST(EstimatorConfigTest, ValuesAreRead) {
   EXPECT_EQ(o.model_ekf.measurement_noise_scale, 2.0);
   // Keys left out keep their defaults.
   EXPECT_EQ(o.lost_timeout, DecoupledEstimatorOptions().lost_timeout);
+  EXPECT_FALSE(o.midpoint_after_rough);
+  EXPECT_TRUE(Load("midpoint_after_rough: true\n").midpoint_after_rough);
 }
 
 TEST(EstimatorConfigTest, UnknownInitialization) {
@@ -155,6 +159,7 @@ TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
   o.midpoint_initial_model_std = 1e-3 / 3.0;
   o.model_converged_std = 2.0 / 3.0 * 1e-3;
   o.lost_timeout = std::sqrt(2.0);
+  o.midpoint_after_rough = true;
   o.rough.roll_step_deg = 0.7;
   o.rough.refine_roll = false;
   o.pose_ekf.pixel_std = 0.123456789012345678;

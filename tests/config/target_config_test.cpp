@@ -49,7 +49,8 @@ TEST(TargetConfigTest, ShippedConfigIsThePapersTarget) {
   EXPECT_TRUE(config.points_O.isApprox(test::PaperPointsO(), 1e-12)) << config.points_O;
   ASSERT_EQ(config.dot_diameters.size(), 5u);
   EXPECT_DOUBLE_EQ(config.dot_diameters[0], 0.006);
-  EXPECT_DOUBLE_EQ(config.dot_diameters[4], 0.010);
+  EXPECT_DOUBLE_EQ(config.dot_diameters[2], 0.011);
+  EXPECT_DOUBLE_EQ(config.dot_diameters[4], 0.009);
   const TargetLayout layout = config.layout();
   EXPECT_EQ(layout.num_points(), 5);
   EXPECT_EQ(layout.num_free(), 9);

@@ -190,6 +190,84 @@ TEST(DecoupledEstimatorTest, SmallMotionSkipsModelUpdatesWithAReason) {
   EXPECT_EQ(estimator.model_version(), 1);
 }
 
+TEST(DecoupledEstimatorTest, ResetForgetsEverythingButTimeOrderAndTheModelVersion) {
+  const SyntheticScene scene;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  int k = 0;
+  for (; k <= 30; ++k) estimator.ProcessFrame(FrameAt(scene, k));
+  ASSERT_EQ(estimator.model_version(), 2);
+  estimator.Reset();
+  EXPECT_FALSE(estimator.initialized());
+  EXPECT_FALSE(estimator.model_ekf().initialized());
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kInitialising);
+  EXPECT_EQ(estimator.model_version(), 2);
+  EXPECT_EQ(estimator.last_utime(), FrameAt(scene, 30).utime);
+  EXPECT_THROW(estimator.ProcessFrame(FrameAt(scene, 30)), std::invalid_argument);
+  // The next usable frame initialises again, as from scratch.
+  const EstimatorFrameReport report = estimator.ProcessFrame(FrameAt(scene, k));
+  EXPECT_TRUE(report.initialized_now);
+  EXPECT_EQ(estimator.model_version(), 3);
+  EXPECT_EQ(estimator.model_ekf().num_updates(), 0);
+  // The model update comes N frames after the new start, not on the old schedule.
+  for (int i = 1; i <= 30; ++i) {
+    EXPECT_EQ(estimator.ProcessFrame(FrameAt(scene, k + i)).model_update_attempted, i == 30);
+  }
+}
+
+TEST(DecoupledEstimatorTest, MidpointAfterRoughSwitchesOnceTheViewsAreFarEnoughApart) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.midpoint_after_rough = true;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  ASSERT_TRUE(estimator.ProcessFrame(FrameAt(scene, 0)).initialized_now);
+  EXPECT_GT(ModelError(estimator, scene), 1e-3);  // rough
+  int switched_at = -1;
+  for (int k = 1; k < 100; ++k) {
+    const EstimatorFrameReport report = estimator.ProcessFrame(FrameAt(scene, k));
+    EXPECT_TRUE(report.pose_updated);
+    if (report.switched_to_midpoint) {
+      EXPECT_EQ(switched_at, -1) << "switched twice";
+      switched_at = k;
+      // Exact views: the midpoint model and the eq. (8) pose are exact.
+      EXPECT_LT(ModelError(estimator, scene), 1e-9);
+      EXPECT_LT(test::TranslationError(estimator.X_EO(), scene.X_EO(FrameAt(scene, k))), 1e-9);
+      EXPECT_EQ(estimator.model_version(), 2);
+    }
+  }
+  // As for a midpoint start: about 20 frames of this orbit for 5 deg of parallax.
+  EXPECT_GT(switched_at, 5);
+  EXPECT_LT(switched_at, 60);
+  EXPECT_LT(ModelError(estimator, scene), 1e-6);
+  // Off by default: the rough model stays until the first model update.
+  DecoupledEstimator plain(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
+  for (int k = 0; k < 29; ++k) {
+    EXPECT_FALSE(plain.ProcessFrame(FrameAt(scene, k)).switched_to_midpoint);
+  }
+  EXPECT_EQ(plain.model_version(), 1);
+}
+
+TEST(DecoupledEstimatorTest, TheGateWaitsForTheFirstModelUpdate) {
+  // The rough model is too wrong to judge features by: a 40 px outlier passes before the
+  // first model update (frame 30) and is gated after it.
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.pose_ekf.gate_chi2 = 13.8;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  for (int k = 0; k <= 60; ++k) {
+    View view = FrameAt(scene, k);
+    if (k == 20 || k == 50) view.uv_px(0, 2) += 40.0;
+    const EstimatorFrameReport report = estimator.ProcessFrame(view);
+    if (k == 20) {
+      EXPECT_EQ(report.num_features_gated, 0);
+      EXPECT_EQ(report.num_features_used, 5);
+    }
+    if (k == 50) {
+      EXPECT_EQ(report.num_features_gated, 1);
+      EXPECT_EQ(report.num_features_used, 4);
+    }
+  }
+}
+
 TEST(DecoupledEstimatorTest, InvalidOptionsThrow) {
   const SyntheticScene scene;
   DecoupledEstimatorOptions options = NoiseFreeOptions();

@@ -1,9 +1,11 @@
 #include "estimation/model_ekf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
@@ -110,6 +112,27 @@ TEST(ModelEkfTest, UnmeasuredPointKeepsItsEstimate) {
   EXPECT_EQ(ekf.beta_O().segment<3>(4), WrongStart().segment<3>(4));
   EXPECT_LT((ekf.beta_O().head<4>() - PaperModelVector().head<4>()).cwiseAbs().maxCoeff(),
             1e-4);
+}
+
+TEST(ModelEkfTest, PointCovariancesAreTheBlocksOfP) {
+  ModelEkf ekf(PaperLayout(), ModelEkfOptions());
+  for (const Matrix3& block : ekf.point_covariances()) EXPECT_EQ(block, Matrix3::Zero());
+  // P with distinct entries: P(a, b) = 1 + a + 10 b, made symmetric.
+  Eigen::MatrixXd P(9, 9);
+  for (int a = 0; a < 9; ++a) {
+    for (int b = 0; b < 9; ++b) P(a, b) = 1.0 + std::min(a, b) + 10.0 * std::max(a, b);
+  }
+  ekf.Initialize(PaperModelVector(), P);
+  const std::vector<Matrix3> blocks = ekf.point_covariances();
+  ASSERT_EQ(blocks.size(), 5u);
+  // beta_O = X1; X2 Y2 Z2; X3 Y3 Z3; X4 Y4 (eq. 15); point 5 is the origin.
+  EXPECT_EQ(blocks[0](0, 0), P(0, 0));
+  EXPECT_EQ((blocks[0].bottomRightCorner<2, 2>()), Eigen::Matrix2d::Zero());
+  EXPECT_EQ(blocks[1], (P.block<3, 3>(1, 1)));
+  EXPECT_EQ(blocks[2], (P.block<3, 3>(4, 4)));
+  EXPECT_EQ((blocks[3].topLeftCorner<2, 2>()), (P.block<2, 2>(7, 7)));
+  EXPECT_EQ(blocks[3].row(2).norm(), 0.0);
+  EXPECT_EQ(blocks[4], Matrix3::Zero());
 }
 
 TEST(ModelEkfTest, MisuseThrows) {

@@ -191,6 +191,55 @@ TEST(PoseEkfTest, GatingBelowMinFeaturesReportsTheGatedFeature) {
   EXPECT_EQ(ekf.state(), predicted);
 }
 
+TEST(PoseEkfTest, AGateRejectingMostFeaturesIsOverridden) {
+  // Every feature 30 px off: the prediction is wrong, not the five measurements.
+  const ConstantVelocityTruth truth;
+  PoseEkfOptions options;
+  options.gate_chi2 = 13.8;
+  PoseEkf ekf = ConvergedFilter(truth, 60, options);
+  ekf.Predict(kDt);
+  Eigen::Matrix2Xd uv = truth.Pixels(60);
+  uv.row(0).array() += 30.0;
+  PoseUpdateResult result = ekf.Update(uv, test::AllFound(5), PaperPointsO());
+  EXPECT_TRUE(result.updated);
+  EXPECT_TRUE(result.gate_overridden);
+  EXPECT_EQ(result.num_used, 5);
+  EXPECT_EQ(result.num_gated, 0);
+  // apply_gate = false: the outlier is used.
+  ekf = ConvergedFilter(truth, 60, options);
+  ekf.Predict(kDt);
+  uv = truth.Pixels(60);
+  uv(0, 2) += 50.0;
+  result = ekf.Update(uv, test::AllFound(5), PaperPointsO(), {}, /* apply_gate = */ false);
+  EXPECT_EQ(result.num_used, 5);
+  EXPECT_FALSE(result.gate_overridden);
+}
+
+TEST(PoseEkfTest, ModelCovarianceWidensTheGate) {
+  // An uncertain model (1 cm per coordinate: 32 px at 0.25 m) makes a 50 px residual
+  // plausible, so the gate keeps the feature; a certain one (0.1 mm) does not.
+  const ConstantVelocityTruth truth;
+  PoseEkfOptions options;
+  options.gate_chi2 = 13.8;
+  for (const double model_std : {0.01, 1e-4}) {
+    PoseEkf ekf = ConvergedFilter(truth, 60, options);
+    ekf.Predict(kDt);
+    Eigen::Matrix2Xd uv = truth.Pixels(60);
+    uv(0, 2) += 50.0;
+    const std::vector<Matrix3> covariances(5, model_std * model_std * Matrix3::Identity());
+    const PoseUpdateResult result =
+        ekf.Update(uv, test::AllFound(5), PaperPointsO(), covariances);
+    EXPECT_EQ(result.num_gated, model_std > 1e-3 ? 0 : 1) << "model std " << model_std;
+  }
+  PoseEkf ekf = ConvergedFilter(truth, 60, options);
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] {
+        ekf.Update(truth.Pixels(60), test::AllFound(5), PaperPointsO(),
+                   std::vector<Matrix3>(3, Matrix3::Zero()));
+      },
+      {"expected no point covariances or 5, received 3"});
+}
+
 TEST(PoseEkfTest, WrongSizesThrow) {
   const ConstantVelocityTruth truth;
   PoseEkf ekf(TestCamera(), TestX_EC(), PoseEkfOptions{});

@@ -1,0 +1,34 @@
+# The estimator process (pbvs_estimator, lib/estimator_node/): which camera, robot, target and
+# estimator configs it uses (paths relative to this file) and how it handles the bus.
+# Units: s, Hz, px as the keys say.
+
+camera: camera.yaml        # intrinsics and hand-eye calibration X_EC
+robot: robot.yaml          # DH table: X_BE(q) by forward kinematics
+target: target.yaml        # labels in model order, the frame features, dot diameters
+estimator: estimator.yaml  # the decoupled EKF (gate_chi2, midpoint_after_rough, ...)
+
+# Pairing each image with the arm: ROBOT_STATUS positions are interpolated linearly at the
+# image's exposure time (IMAGE_FEATURES.utime).
+joint_history_s: 2.0       # s of ROBOT_STATUS kept
+max_wait_s: 0.05           # s a frame waits for a ROBOT_STATUS newer than its exposure
+max_extrapolation_s: 0.02  # s beyond the newest ROBOT_STATUS the joints may then be
+                           # extrapolated; a frame further out is dropped and counted
+max_buffered_frames: 10    # frames waiting at once; more drop the oldest
+
+# Loss: with fewer than pose_ekf.min_features features the pose EKF only predicts (status
+# LOST after lost_timeout, estimator.yaml); after this long without a pose update the
+# estimator starts again from the rough estimate. 0 never restarts.
+reinit_after_lost_s: 2.0
+
+nominal_frame_rate_hz: 30.0      # Hz, prediction horizon until the frame interval is measured
+model_republish_interval_s: 1.0  # s, TARGET_MODEL also repeated this often (0: changes only)
+publish_predictions: true        # FEATURE_PREDICTION for the tracker
+
+# FEATURE_PREDICTION windows: half size = sigma_multiplier * std of the predicted innovation
+# + the dot's projected radius + margin_px, clamped to [min_half_size_px, max_half_size_px].
+prediction:
+  sigma_multiplier: 3.0
+  margin_px: 2.0
+  min_half_size_px: 6.0
+  max_half_size_px: 60.0
+  include_model_covariance: true   # the model EKF's point covariance widens the windows

@@ -1,0 +1,444 @@
+#include "estimator_node/estimator_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pbvs {
+namespace {
+
+constexpr int kFrameIntervalsKept = 15;           // for the median frame period
+constexpr int64_t kMaxFrameIntervalUs = 1000000;  // longer gaps are not a frame period
+
+int64_t Microseconds(double seconds) { return std::llround(seconds * 1e6); }
+
+void RequireNonNegative(double value, const char* name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    std::ostringstream msg;
+    msg << "estimator node: " << name << ": expected a finite number >= 0, received " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+PoseEstimateStatus ToPoseEstimateStatus(EstimatorStatus status) {
+  switch (status) {
+    case EstimatorStatus::kInitialising:
+      return PoseEstimateStatus::kInitialising;
+    case EstimatorStatus::kTracking:
+      return PoseEstimateStatus::kTracking;
+    case EstimatorStatus::kLost:
+      return PoseEstimateStatus::kLost;
+  }
+  return PoseEstimateStatus::kInitialising;
+}
+
+std::string Seconds(int64_t utime) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(3);
+  out << 1e-6 * static_cast<double>(utime) << " s";
+  return out.str();
+}
+
+}  // namespace
+
+void EstimatorNodeOptions::Validate() const {
+  joint_history.Validate();
+  RequireNonNegative(max_wait_s, "max_wait_s");
+  RequireNonNegative(max_extrapolation_s, "max_extrapolation_s");
+  RequireNonNegative(reinit_after_lost_s, "reinit_after_lost_s");
+  RequireNonNegative(model_republish_interval_s, "model_republish_interval_s");
+  if (max_buffered_frames < 1) {
+    throw std::invalid_argument("estimator node: max_buffered_frames: expected >= 1, received " +
+                                std::to_string(max_buffered_frames));
+  }
+  if (!std::isfinite(nominal_frame_rate_hz) || nominal_frame_rate_hz <= 0.0) {
+    std::ostringstream msg;
+    msg << "estimator node: nominal_frame_rate_hz: expected a finite rate > 0 Hz, received "
+        << nominal_frame_rate_hz;
+    throw std::invalid_argument(msg.str());
+  }
+  prediction.Validate();
+}
+
+const char* ChannelOf(const EstimatorNodeMessage& message) {
+  if (std::holds_alternative<ModelEstimate>(message)) return "TARGET_MODEL";
+  if (std::holds_alternative<PoseEstimate>(message)) return "TARGET_POSE";
+  return "FEATURE_PREDICTION";
+}
+
+bool IsFinite(const PoseEstimate& estimate) {
+  return estimate.X_EO.matrix().allFinite() && estimate.velocity.allFinite() &&
+         estimate.std.allFinite();
+}
+
+bool IsFinite(const ModelEstimate& estimate) {
+  return estimate.points_O.allFinite() && estimate.std_O.allFinite();
+}
+
+bool IsFinite(const FeatureFrame& frame) {
+  for (const ImageFeature& feature : frame.features) {
+    if (!feature.uv.allFinite() || !feature.window_half_size.allFinite() ||
+        !feature.std_px.allFinite()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+EstimatorNode::EstimatorNode(const CameraConfig& camera, const RobotConfig& robot,
+                             const TargetConfig& target, const DecoupledEstimatorOptions& estimator,
+                             const EstimatorNodeOptions& options)
+    : options_(options),
+      arm_(robot.arm),
+      layout_(target.layout()),
+      label_map_(layout_),
+      feature_radii_(static_cast<size_t>(layout_.num_points()), 0.0),
+      estimator_(PinholeCamera(camera.intrinsics), layout_, camera.X_EC, estimator),
+      joints_(arm_.num_joints(), options.joint_history) {
+  options_.Validate();
+  if (target.dot_diameters.size() == feature_radii_.size()) {
+    for (size_t j = 0; j < feature_radii_.size(); ++j) {
+      feature_radii_[j] = 0.5 * target.dot_diameters[j];
+    }
+  }
+}
+
+PoseEstimateStatus EstimatorNode::status() const {
+  if (!estimator_.initialized()) return PoseEstimateStatus::kInitialising;
+  return ToPoseEstimateStatus(estimator_.status());
+}
+
+double EstimatorNode::frame_period_s() const {
+  if (frame_intervals_us_.empty()) return 1.0 / options_.nominal_frame_rate_hz;
+  std::vector<int64_t> intervals(frame_intervals_us_.begin(), frame_intervals_us_.end());
+  const auto middle = intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2);
+  std::nth_element(intervals.begin(), middle, intervals.end());
+  return 1e-6 * static_cast<double>(*middle);
+}
+
+void EstimatorNode::Event(const std::string& kind, const std::string& what,
+                          int64_t now_utime) const {
+  if (event_sink_) event_sink_(kind, what, now_utime);
+}
+
+std::vector<EstimatorNodeMessage> EstimatorNode::OnRobotStatus(const RobotStatus& status,
+                                                               int64_t now_utime) {
+  std::vector<EstimatorNodeMessage> out;
+  ++counters_.robot_status_received;
+  try {
+    if (!joints_.Add(status.joints.utime, status.joints.position)) {
+      ++counters_.robot_status_out_of_order;
+      Event("robot_status_out_of_order",
+            "dropped a ROBOT_STATUS at utime " + std::to_string(status.joints.utime) +
+                ": expected a utime after the newest, " + std::to_string(joints_.newest_utime()),
+            now_utime);
+    }
+  } catch (const std::invalid_argument& e) {
+    ++counters_.robot_status_rejected;
+    Event("robot_status_rejected", std::string("rejected a ROBOT_STATUS: ") + e.what(), now_utime);
+  }
+  ProcessReady(now_utime, &out);
+  Expire(now_utime, /* all = */ false, &out);
+  return out;
+}
+
+std::vector<EstimatorNodeMessage> EstimatorNode::OnFeatures(const FeatureFrame& frame,
+                                                            int64_t now_utime) {
+  std::vector<EstimatorNodeMessage> out;
+  ++counters_.frames_received;
+  if (last_received_frame_utime_ && frame.utime <= *last_received_frame_utime_) {
+    ++counters_.frames_out_of_order;
+    Event("frame_out_of_order",
+          "dropped an IMAGE_FEATURES frame at utime " + std::to_string(frame.utime) +
+              ": expected a utime after the previous frame's, " +
+              std::to_string(*last_received_frame_utime_),
+          now_utime);
+    Expire(now_utime, /* all = */ false, &out);
+    return out;
+  }
+  last_received_frame_utime_ = frame.utime;
+  waiting_.push_back({frame, now_utime + Microseconds(options_.max_wait_s)});
+  if (static_cast<int>(waiting_.size()) > options_.max_buffered_frames) {
+    ++counters_.frames_dropped_buffer_full;
+    Event("frame_buffer_full",
+          "dropped the IMAGE_FEATURES frame at utime " +
+              std::to_string(waiting_.front().frame.utime) + ": " +
+              std::to_string(options_.max_buffered_frames) +
+              " frames already wait for ROBOT_STATUS",
+          now_utime);
+    waiting_.pop_front();
+  }
+  ProcessReady(now_utime, &out);
+  if (!waiting_.empty() && waiting_.back().frame.utime == frame.utime) {
+    ++counters_.frames_waited;
+  }
+  Expire(now_utime, /* all = */ false, &out);
+  return out;
+}
+
+std::vector<EstimatorNodeMessage> EstimatorNode::OnTick(int64_t now_utime) {
+  std::vector<EstimatorNodeMessage> out;
+  Expire(now_utime, /* all = */ false, &out);
+  return out;
+}
+
+std::vector<EstimatorNodeMessage> EstimatorNode::Flush(int64_t now_utime) {
+  std::vector<EstimatorNodeMessage> out;
+  ProcessReady(now_utime, &out);
+  Expire(now_utime, /* all = */ true, &out);
+  return out;
+}
+
+void EstimatorNode::ProcessReady(int64_t now_utime, std::vector<EstimatorNodeMessage>* out) {
+  while (!waiting_.empty()) {
+    const JointQuery query = joints_.At(waiting_.front().frame.utime);
+    if (query.lookup == JointLookup::kInterpolated) {
+      const FeatureFrame frame = std::move(waiting_.front().frame);
+      waiting_.pop_front();
+      Process(frame, query.position, now_utime, out);
+    } else if (query.lookup == JointLookup::kTooOld) {
+      ++counters_.frames_dropped_no_joints;
+      Event("frame_no_joints",
+            "dropped the IMAGE_FEATURES frame at utime " +
+                std::to_string(waiting_.front().frame.utime) +
+                ": older than the joint history (oldest ROBOT_STATUS " +
+                std::to_string(joints_.oldest_utime()) + ")",
+            now_utime);
+      waiting_.pop_front();
+    } else {
+      return;  // not yet covered (or no joint state yet): the frames behind it are newer
+    }
+  }
+}
+
+void EstimatorNode::Expire(int64_t now_utime, bool all, std::vector<EstimatorNodeMessage>* out) {
+  while (!waiting_.empty() && (all || now_utime >= waiting_.front().deadline_utime)) {
+    const int64_t utime = waiting_.front().frame.utime;
+    const JointQuery query = joints_.At(utime, Microseconds(options_.max_extrapolation_s));
+    if (query.lookup == JointLookup::kInterpolated || query.lookup == JointLookup::kExtrapolated) {
+      if (query.lookup == JointLookup::kExtrapolated) ++counters_.frames_extrapolated;
+      const FeatureFrame frame = std::move(waiting_.front().frame);
+      waiting_.pop_front();
+      Process(frame, query.position, now_utime, out);
+    } else {
+      ++counters_.frames_dropped_no_joints;
+      std::string why = ToString(query.lookup);
+      if (!joints_.empty()) {
+        why += " (newest ROBOT_STATUS " + std::to_string(joints_.newest_utime()) + ")";
+      }
+      Event("frame_no_joints",
+            "dropped the IMAGE_FEATURES frame at utime " + std::to_string(utime) +
+                ": no joint state at its exposure time after waiting: " + why,
+            now_utime);
+      waiting_.pop_front();
+    }
+    ProcessReady(now_utime, out);
+  }
+}
+
+void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int64_t now_utime,
+                            std::vector<EstimatorNodeMessage>* out) {
+  ++counters_.frames_processed;
+  if (last_processed_frame_utime_) {
+    const int64_t interval = frame.utime - *last_processed_frame_utime_;
+    if (interval > 0 && interval < kMaxFrameIntervalUs) {
+      frame_intervals_us_.push_back(interval);
+      if (static_cast<int>(frame_intervals_us_.size()) > kFrameIntervalsKept) {
+        frame_intervals_us_.pop_front();
+      }
+    }
+  }
+  last_processed_frame_utime_ = frame.utime;
+
+  const MappedFeatures mapped = label_map_.Map(frame.features);
+  counters_.unknown_labels += mapped.num_unknown;
+  if (mapped.num_unknown > 0) {
+    Event("unknown_label",
+          "ignored " + std::to_string(mapped.num_unknown) +
+              " feature(s) with labels the target config does not have in the frame at utime " +
+              std::to_string(frame.utime),
+          now_utime);
+  }
+  View view;
+  view.utime = frame.utime;
+  view.uv_px = mapped.uv_px;
+  view.found = mapped.found;
+  view.X_BE = arm_.ForwardKinematics(q);
+
+  // A long loss: the constant-velocity prediction has drifted too far to be corrected, so
+  // start again from this frame (the rough estimate of section III).
+  if (estimator_.initialized() && options_.reinit_after_lost_s > 0.0 &&
+      frame.utime - last_good_utime_ > Microseconds(options_.reinit_after_lost_s)) {
+    estimator_.Reset();
+    ++counters_.reinitialisations;
+    Event("reinit",
+          "no pose update for " + Seconds(frame.utime - last_good_utime_) +
+              ": re-initialising the estimator",
+          now_utime);
+  }
+
+  const PoseEstimateStatus status_before = status();
+  const bool was_initialized = estimator_.initialized();
+  EstimatorFrameReport report;
+  try {
+    report = estimator_.ProcessFrame(view);
+  } catch (const std::exception& e) {
+    ++counters_.estimator_errors;
+    Event("estimator_error",
+          "estimator failed on the frame at utime " + std::to_string(frame.utime) + ": " + e.what(),
+          now_utime);
+    return;
+  }
+  if (report.initialized_now) {
+    ++counters_.initialisations;
+    last_good_utime_ = frame.utime;
+    Event("init",
+          "initialised at utime " + std::to_string(frame.utime) + " from " +
+              std::to_string(mapped.num_found) + " features (model version " +
+              std::to_string(estimator_.model_version()) + ")",
+          now_utime);
+  }
+  if (report.pose_updated) {
+    ++counters_.pose_updates;
+    last_good_utime_ = frame.utime;
+  } else if (was_initialized) {
+    ++counters_.predict_only;
+  }
+  counters_.features_used += report.num_features_used;
+  counters_.features_gated += report.num_features_gated;
+  if (report.gate_overridden) ++counters_.gate_overrides;
+  if (report.switched_to_midpoint) {
+    ++counters_.midpoint_switches;
+    Event("midpoint",
+          "switched from the rough to the midpoint model at utime " + std::to_string(frame.utime),
+          now_utime);
+  }
+  if (report.model_updated) ++counters_.model_updates;
+  if (report.model_update_attempted && !report.model_updated) ++counters_.model_update_skips;
+
+  // A filter that has left the finite numbers cannot recover by itself.
+  if (estimator_.initialized() &&
+      (!estimator_.pose_ekf().state().allFinite() ||
+       !estimator_.pose_ekf().covariance().allFinite() || !estimator_.points_O().allFinite() ||
+       !estimator_.model_ekf().covariance().allFinite())) {
+    estimator_.Reset();
+    ++counters_.reinitialisations;
+    Event("reinit",
+          "the estimate became NaN or infinite at utime " + std::to_string(frame.utime) +
+              ": re-initialising",
+          now_utime);
+  }
+
+  const PoseEstimateStatus status_now = status();
+  if (status_now != status_before && !report.initialized_now) {
+    Event("status",
+          std::string("status ") +
+              (status_now == PoseEstimateStatus::kLost       ? "LOST"
+               : status_now == PoseEstimateStatus::kTracking ? "TRACKING"
+                                                             : "INITIALISING") +
+              " at utime " + std::to_string(frame.utime),
+          now_utime);
+  }
+
+  if (estimator_.initialized()) {
+    const bool changed = estimator_.model_version() != last_published_model_version_;
+    if (changed) last_model_change_utime_ = frame.utime;
+    const bool republish = options_.model_republish_interval_s > 0.0 &&
+                           frame.utime - last_model_publish_utime_ >=
+                               Microseconds(options_.model_republish_interval_s);
+    if (changed || republish) {
+      Emit(MakeModel(last_model_change_utime_, now_utime), now_utime, out);
+      last_published_model_version_ = estimator_.model_version();
+      last_model_publish_utime_ = frame.utime;
+    }
+  }
+  Emit(MakePose(frame, report.num_features_used, now_utime), now_utime, out);
+  if (options_.publish_predictions && status_now == PoseEstimateStatus::kTracking) {
+    std::optional<FeatureFrame> prediction = MakePrediction(frame, now_utime);
+    if (prediction) Emit(std::move(*prediction), now_utime, out);
+  }
+}
+
+void EstimatorNode::Emit(EstimatorNodeMessage message, int64_t now_utime,
+                         std::vector<EstimatorNodeMessage>* out) {
+  const bool finite = std::visit([](const auto& m) { return IsFinite(m); }, message);
+  if (!finite) {
+    ++counters_.non_finite_skipped;
+    Event("non_finite",
+          std::string("not publishing a ") + ChannelOf(message) + " holding NaN or infinity",
+          now_utime);
+    return;
+  }
+  if (std::holds_alternative<ModelEstimate>(message)) ++counters_.models_published;
+  if (std::holds_alternative<PoseEstimate>(message)) ++counters_.poses_published;
+  if (std::holds_alternative<FeatureFrame>(message)) ++counters_.predictions_published;
+  out->push_back(std::move(message));
+}
+
+PoseEstimate EstimatorNode::MakePose(const FeatureFrame& frame, int num_features_used,
+                                     int64_t now_utime) const {
+  PoseEstimate estimate;
+  estimate.utime = frame.utime;
+  estimate.publish_utime = now_utime;
+  estimate.status = status();
+  estimate.model_version = estimator_.model_version();
+  estimate.num_features_used = num_features_used;
+  if (!estimator_.initialized()) return estimate;  // identity pose, zero rates and std
+  const PoseEkf& pose_ekf = estimator_.pose_ekf();
+  estimate.X_EO = pose_ekf.X_EO();
+  estimate.velocity = PoseRatesOf(pose_ekf.state());
+  estimate.std = pose_ekf.pose_std();
+  return estimate;
+}
+
+ModelEstimate EstimatorNode::MakeModel(int64_t utime, int64_t now_utime) const {
+  const ModelEkf& model_ekf = estimator_.model_ekf();
+  ModelEstimate estimate;
+  estimate.utime = utime;
+  estimate.publish_utime = now_utime;
+  estimate.labels = layout_.labels();
+  estimate.points_O = model_ekf.points_O();
+  estimate.std_O = model_ekf.points_std();
+  estimate.update_count = model_ekf.num_updates();
+  estimate.model_version = estimator_.model_version();
+  estimate.converged = estimator_.model_converged();
+  estimate.origin_label = layout_.origin_label();
+  estimate.axis_label = layout_.axis_label();
+  estimate.plane_label = layout_.plane_label();
+  return estimate;
+}
+
+std::optional<FeatureFrame> EstimatorNode::MakePrediction(const FeatureFrame& frame,
+                                                          int64_t now_utime) {
+  const double dt = frame_period_s();
+  FeaturePrediction prediction;
+  try {
+    const std::vector<Matrix3> covariances = options_.prediction.include_model_covariance
+                                                 ? estimator_.model_ekf().point_covariances()
+                                                 : std::vector<Matrix3>();
+    prediction = PredictFeatures(estimator_.pose_ekf(), dt, estimator_.points_O(), covariances,
+                                 layout_.labels(), feature_radii_, options_.prediction);
+  } catch (const std::exception& e) {
+    ++counters_.estimator_errors;
+    Event("estimator_error",
+          std::string("feature prediction failed at utime ") + std::to_string(frame.utime) + ": " +
+              e.what(),
+          now_utime);
+    return std::nullopt;
+  }
+  if (!prediction.finite) {
+    ++counters_.non_finite_skipped;
+    Event("non_finite", "not publishing a FEATURE_PREDICTION holding NaN or infinity", now_utime);
+    return std::nullopt;
+  }
+  FeatureFrame predicted;
+  predicted.utime = frame.utime + Microseconds(dt);
+  predicted.publish_utime = now_utime;
+  predicted.image_seq = frame.image_seq + 1;
+  predicted.features = std::move(prediction.features);
+  return predicted;
+}
+
+}  // namespace pbvs

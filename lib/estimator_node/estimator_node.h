@@ -1,0 +1,171 @@
+#pragma once
+// The estimator process's logic, free of LCM and of the clock: decoded ROBOT_STATUS and
+// IMAGE_FEATURES in, TARGET_MODEL / TARGET_POSE / FEATURE_PREDICTION out (as library types,
+// lcm_bridge/bus_types.h). The live process (app/estimator_main.cpp) and the log replay
+// (estimator_node/replay.h) drive the same object, so a replay reproduces a run exactly.
+// Overview and the reasons behind the gating rules: docs/decoupled_ekf.md.
+//
+// Per image (IMAGE_FEATURES, utime = exposure time):
+//  1. X_BE at the exposure time: the joint history interpolated there (joint_history.h) and
+//     the arm's forward kinematics. A frame newer than the newest joint sample waits (up to
+//     max_wait_s of the caller's clock) for a newer ROBOT_STATUS; after that the joints are
+//     extrapolated at most max_extrapolation_s or the frame is dropped. Frames that are not
+//     newer than the previous frame are dropped.
+//  2. The features mapped to the layout order (feature_mapping.h), unknown labels counted.
+//  3. After a loss (no pose update) longer than reinit_after_lost_s the library estimator is
+//     reset and initialises again from this frame (the rough estimate, section III).
+//  4. DecoupledEstimator::ProcessFrame: initialisation, pose EKF with per-feature gating
+//     (pose_ekf.gate_chi2 of estimator.yaml), fewer than min_features features = predict only,
+//     model EKF every N frames. The optional rough -> midpoint switch (section II) is the
+//     library's midpoint_after_rough option (estimator.yaml), not the node's.
+//  5. Publishes TARGET_MODEL when the model changed (and every model_republish_interval_s),
+//     TARGET_POSE for every processed frame (while INITIALISING its pose is the identity with
+//     zero rates and std: no estimate yet), and FEATURE_PREDICTION for the next frame while
+//     TRACKING (feature_prediction.h). Nothing with a NaN or infinity is ever returned: such a
+//     message is counted and skipped, and a filter whose state is no longer finite is reset.
+//
+// Time: every call takes `now_utime`, the caller's clock (the wall clock live, the log's event
+// timestamps in replay). It only stamps publish_utime and runs the frame wait; everything
+// the filters compute depends on the messages' own utimes.
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "config/camera_config.h"
+#include "config/robot_config.h"
+#include "config/target_config.h"
+#include "estimation/decoupled_estimator.h"
+#include "estimator_node/feature_mapping.h"
+#include "estimator_node/feature_prediction.h"
+#include "estimator_node/joint_history.h"
+#include "lcm_bridge/bus_types.h"
+#include "robot/serial_arm.h"
+
+namespace pbvs {
+
+struct EstimatorNodeOptions {
+  JointHistoryOptions joint_history;        // span_s: how much ROBOT_STATUS history is kept
+  double max_wait_s = 0.05;                 // s, a frame waits this long for covering joints
+  double max_extrapolation_s = 0.02;        // s, then joints may be extrapolated this far
+  int max_buffered_frames = 10;             // frames waiting at once; more drop the oldest
+  double reinit_after_lost_s = 2.0;         // s without a pose update before a restart; 0: never
+  double nominal_frame_rate_hz = 30.0;      // Hz, the prediction horizon until frames are seen
+  double model_republish_interval_s = 1.0;  // s of image time; 0: only when the model changes
+  bool publish_predictions = true;
+  FeaturePredictionOptions prediction;
+  void Validate() const;
+};
+
+// Counts since the start, for the periodic status line and the replay summary.
+struct EstimatorNodeCounters {
+  int64_t robot_status_received = 0;
+  int64_t robot_status_rejected = 0;      // wrong joint count or not finite
+  int64_t robot_status_out_of_order = 0;  // not newer than the newest sample
+  int64_t frames_received = 0;
+  int64_t frames_out_of_order = 0;       // not newer than the previous frame: dropped
+  int64_t frames_waited = 0;             // had to wait for a newer ROBOT_STATUS
+  int64_t frames_extrapolated = 0;       // processed with extrapolated joints
+  int64_t frames_dropped_no_joints = 0;  // no joint state at the exposure time
+  int64_t frames_dropped_buffer_full = 0;
+  int64_t frames_processed = 0;
+  int64_t unknown_labels = 0;  // features whose label the target does not have
+  int64_t pose_updates = 0;
+  int64_t predict_only = 0;  // initialised, but too few usable features
+  int64_t features_used = 0;
+  int64_t features_gated = 0;  // rejected by the innovation gate
+  int64_t gate_overrides = 0;  // frames whose gate rejected most features: all were used
+  int64_t initialisations = 0;
+  int64_t reinitialisations = 0;  // resets after a loss or a non-finite state
+  int64_t midpoint_switches = 0;
+  int64_t model_updates = 0;
+  int64_t model_update_skips = 0;  // attempted, refused (parallax, missing features)
+  int64_t estimator_errors = 0;    // exceptions from the library estimator
+  int64_t non_finite_skipped = 0;  // outgoing messages with NaN/inf: not published
+  int64_t poses_published = 0;
+  int64_t models_published = 0;
+  int64_t predictions_published = 0;
+};
+
+// One message to publish: TARGET_MODEL, TARGET_POSE or FEATURE_PREDICTION.
+using EstimatorNodeMessage = std::variant<ModelEstimate, PoseEstimate, FeatureFrame>;
+// The channel of a message: "TARGET_MODEL", "TARGET_POSE" or "FEATURE_PREDICTION".
+const char* ChannelOf(const EstimatorNodeMessage& message);
+
+// Finite checks of outgoing messages (what the node never publishes when false).
+bool IsFinite(const PoseEstimate& estimate);
+bool IsFinite(const ModelEstimate& estimate);
+bool IsFinite(const FeatureFrame& frame);
+
+class EstimatorNode {
+ public:
+  // Called with noteworthy events: kind ("init", "reinit", "dropped", ...) and a sentence.
+  using EventSink =
+      std::function<void(const std::string& kind, const std::string& what, int64_t now_utime)>;
+
+  // Throws std::invalid_argument on invalid options or a camera/robot/target that do not fit.
+  EstimatorNode(const CameraConfig& camera, const RobotConfig& robot, const TargetConfig& target,
+                const DecoupledEstimatorOptions& estimator, const EstimatorNodeOptions& options);
+
+  // Optional: receives the events (the live process rate-limits them onto stderr).
+  void SetEventSink(EventSink sink) { event_sink_ = std::move(sink); }
+
+  // Each returns the messages to publish now, in publishing order (for one frame: model,
+  // then pose, then prediction).
+  std::vector<EstimatorNodeMessage> OnRobotStatus(const RobotStatus& status, int64_t now_utime);
+  std::vector<EstimatorNodeMessage> OnFeatures(const FeatureFrame& frame, int64_t now_utime);
+  // Decides the frames whose wait has run out; call it often (live: every loop pass).
+  std::vector<EstimatorNodeMessage> OnTick(int64_t now_utime);
+  // Decides every waiting frame now, as if its wait had run out (end of a replay).
+  std::vector<EstimatorNodeMessage> Flush(int64_t now_utime);
+
+  const EstimatorNodeCounters& counters() const { return counters_; }
+  const DecoupledEstimator& estimator() const { return estimator_; }
+  PoseEstimateStatus status() const;
+  int num_waiting_frames() const { return static_cast<int>(waiting_.size()); }
+  const EstimatorNodeOptions& options() const { return options_; }
+  const TargetLayout& layout() const { return layout_; }
+  int num_joints() const { return arm_.num_joints(); }
+  // The prediction horizon now: the median of the recent frame intervals, else nominal.
+  double frame_period_s() const;
+
+ private:
+  struct WaitingFrame {
+    FeatureFrame frame;
+    int64_t deadline_utime;  // caller's clock
+  };
+  void ProcessReady(int64_t now_utime, std::vector<EstimatorNodeMessage>* out);
+  void Expire(int64_t now_utime, bool all, std::vector<EstimatorNodeMessage>* out);
+  void Process(const FeatureFrame& frame, const JointVector& q, int64_t now_utime,
+               std::vector<EstimatorNodeMessage>* out);
+  void Emit(EstimatorNodeMessage message, int64_t now_utime,
+            std::vector<EstimatorNodeMessage>* out);
+  PoseEstimate MakePose(const FeatureFrame& frame, int num_features_used, int64_t now_utime) const;
+  ModelEstimate MakeModel(int64_t utime, int64_t now_utime) const;
+  std::optional<FeatureFrame> MakePrediction(const FeatureFrame& frame, int64_t now_utime);
+  void Event(const std::string& kind, const std::string& what, int64_t now_utime) const;
+
+  EstimatorNodeOptions options_;
+  SerialArm arm_;
+  TargetLayout layout_;
+  FeatureLabelMap label_map_;
+  std::vector<double> feature_radii_;  // m, layout order
+  DecoupledEstimator estimator_;
+  JointHistory joints_;
+  std::deque<WaitingFrame> waiting_;
+  EventSink event_sink_;
+  EstimatorNodeCounters counters_;
+  std::optional<int64_t> last_received_frame_utime_;
+  std::optional<int64_t> last_processed_frame_utime_;
+  std::deque<int64_t> frame_intervals_us_;
+  int64_t last_good_utime_ = 0;  // last initialisation or pose update (image time)
+  int last_published_model_version_ = 0;
+  int64_t last_model_publish_utime_ = 0;  // image time
+  int64_t last_model_change_utime_ = 0;   // image time of the frame that changed the model
+};
+
+}  // namespace pbvs

@@ -1,0 +1,120 @@
+#include "estimator_node/estimator_node_config.h"
+
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "config/estimator_config.h"
+
+namespace pbvs {
+namespace {
+
+// The value with as few significant digits (15 to 17) as read back exactly (as in
+// config/estimator_config.cpp), so that the echo reloads to the same options.
+std::string Number(double value) {
+  std::string text;
+  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << value;
+    text = out.str();
+    if (std::stod(text) == value) break;
+  }
+  return text;
+}
+
+const char* Bool(bool value) { return value ? "true" : "false"; }
+
+std::string PathOr(const YamlReader& reader, const std::string& key,
+                   const std::string& default_file) {
+  if (reader.Has(key)) return reader.GetPath(key);
+  return reader.directory() + "/" + default_file;
+}
+
+FeaturePredictionOptions LoadPredictionOptions(const YamlReader& section) {
+  section.RejectUnknownKeys({"sigma_multiplier", "margin_px", "min_half_size_px",
+                             "max_half_size_px", "include_model_covariance"});
+  FeaturePredictionOptions o;
+  o.sigma_multiplier = section.GetDouble("sigma_multiplier", o.sigma_multiplier);
+  o.margin_px = section.GetDouble("margin_px", o.margin_px);
+  o.min_half_size_px = section.GetDouble("min_half_size_px", o.min_half_size_px);
+  o.max_half_size_px = section.GetDouble("max_half_size_px", o.max_half_size_px);
+  o.include_model_covariance =
+      section.GetBool("include_model_covariance", o.include_model_covariance);
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    section.Fail("", "valid feature prediction options", e.what());
+  }
+  return o;
+}
+
+}  // namespace
+
+EstimatorNodeConfig LoadEstimatorNodeConfig(const std::string& path) {
+  return LoadEstimatorNodeConfig(YamlReader::FromFile(path));
+}
+
+EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
+  reader.RejectUnknownKeys({"camera", "robot", "target", "estimator", "joint_history_s",
+                            "max_wait_s", "max_extrapolation_s", "max_buffered_frames",
+                            "reinit_after_lost_s", "nominal_frame_rate_hz",
+                            "model_republish_interval_s", "publish_predictions", "prediction"});
+  EstimatorNodeConfig config;
+  config.camera_file = PathOr(reader, "camera", "camera.yaml");
+  config.robot_file = PathOr(reader, "robot", "robot.yaml");
+  config.target_file = PathOr(reader, "target", "target.yaml");
+  config.estimator_file = PathOr(reader, "estimator", "estimator.yaml");
+  config.camera = LoadCameraConfig(config.camera_file);
+  config.robot = LoadRobotConfig(config.robot_file);
+  config.target = LoadTargetConfig(config.target_file);
+  config.estimator = LoadEstimatorOptions(config.estimator_file);
+
+  EstimatorNodeOptions& o = config.node;
+  o.joint_history.span_s = reader.GetDouble("joint_history_s", o.joint_history.span_s);
+  o.max_wait_s = reader.GetDouble("max_wait_s", o.max_wait_s);
+  o.max_extrapolation_s = reader.GetDouble("max_extrapolation_s", o.max_extrapolation_s);
+  o.max_buffered_frames = reader.GetInt("max_buffered_frames", o.max_buffered_frames);
+  o.reinit_after_lost_s = reader.GetDouble("reinit_after_lost_s", o.reinit_after_lost_s);
+  o.nominal_frame_rate_hz = reader.GetDouble("nominal_frame_rate_hz", o.nominal_frame_rate_hz);
+  o.model_republish_interval_s =
+      reader.GetDouble("model_republish_interval_s", o.model_republish_interval_s);
+  o.publish_predictions = reader.GetBool("publish_predictions", o.publish_predictions);
+  if (reader.Has("prediction")) o.prediction = LoadPredictionOptions(reader.Child("prediction"));
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("", "valid estimator node options", e.what());
+  }
+  // A target the camera or the arm cannot serve is a config error too.
+  try {
+    MakeEstimatorNode(config);
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("", "camera, robot, target and estimator configs that fit together", e.what());
+  }
+  return config;
+}
+
+std::string EstimatorNodeOptionsToYaml(const EstimatorNodeOptions& o) {
+  std::ostringstream out;
+  out << "joint_history_s: " << Number(o.joint_history.span_s) << "\n"
+      << "max_wait_s: " << Number(o.max_wait_s) << "\n"
+      << "max_extrapolation_s: " << Number(o.max_extrapolation_s) << "\n"
+      << "max_buffered_frames: " << o.max_buffered_frames << "\n"
+      << "reinit_after_lost_s: " << Number(o.reinit_after_lost_s) << "\n"
+      << "nominal_frame_rate_hz: " << Number(o.nominal_frame_rate_hz) << "\n"
+      << "model_republish_interval_s: " << Number(o.model_republish_interval_s) << "\n"
+      << "publish_predictions: " << Bool(o.publish_predictions) << "\n"
+      << "prediction: {sigma_multiplier: " << Number(o.prediction.sigma_multiplier)
+      << ", margin_px: " << Number(o.prediction.margin_px)
+      << ", min_half_size_px: " << Number(o.prediction.min_half_size_px)
+      << ", max_half_size_px: " << Number(o.prediction.max_half_size_px)
+      << ", include_model_covariance: " << Bool(o.prediction.include_model_covariance) << "}\n";
+  return out.str();
+}
+
+EstimatorNode MakeEstimatorNode(const EstimatorNodeConfig& config) {
+  return EstimatorNode(config.camera, config.robot, config.target, config.estimator, config.node);
+}
+
+}  // namespace pbvs

@@ -1,0 +1,137 @@
+#include "estimator_node/estimator_bus.h"
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimator_node/synthetic_bus_stream.h"
+#include "lcm_bridge/feature_translators.h"
+#include "lcm_bridge/lcm_codec.h"
+#include "lcm_bridge/robot_translators.h"
+#include "lcm_bridge/target_translators.h"
+#include "test_support/config_test_support.h"
+
+namespace pbvs {
+namespace {
+
+using test::Contains;
+using test::StreamEvent;
+
+const test::SyntheticStream& Stream() {
+  static const test::SyntheticStream stream = [] {
+    test::StreamOptions options;
+    options.duration_s = 3.0;
+    return test::MakeSyntheticStream(test::PaperDekfScenario(), options);
+  }();
+  return stream;
+}
+
+EstimatorNode MakeNode() {
+  const Scenario& s = Stream().scenario;
+  return EstimatorNode(s.camera, s.robot, s.target, s.estimator, {});
+}
+
+std::vector<uint8_t> Bytes(const StreamEvent& event) {
+  return event.kind == StreamEvent::kStatus ? EncodeLcm(ToLcm(event.status))
+                                            : EncodeLcm(ToLcm(event.features));
+}
+const char* Channel(const StreamEvent& event) {
+  return event.kind == StreamEvent::kStatus ? kRobotStatusChannel : kImageFeaturesChannel;
+}
+
+TEST(EstimatorBusTest, DecodesRunsTheNodeAndEncodesWhatItPublishes) {
+  EstimatorNode node = MakeNode();
+  EstimatorBus bus(&node, nullptr);
+  std::vector<BusEvent> published;
+  for (const StreamEvent& event : Stream().events) {
+    const std::vector<uint8_t> bytes = Bytes(event);
+    for (BusEvent& e :
+         bus.OnMessage(Channel(event), bytes.data(), bytes.size(), event.receive_utime)) {
+      published.push_back(std::move(e));
+    }
+  }
+  int poses = 0, models = 0, predictions = 0;
+  for (const BusEvent& e : published) {
+    if (e.channel == kTargetPoseChannel) {
+      ++poses;
+      EXPECT_NO_THROW(FromLcm(DecodeLcm<target_pose_t>(e.data)));
+    } else if (e.channel == kTargetModelChannel) {
+      ++models;
+      EXPECT_NO_THROW(FromLcm(DecodeLcm<target_model_t>(e.data)));
+    } else {
+      ASSERT_EQ(e.channel, kFeaturePredictionChannel);
+      ++predictions;
+      EXPECT_NO_THROW(FromLcm(DecodeLcm<image_features_t>(e.data)));
+    }
+  }
+  EXPECT_EQ(poses, static_cast<int>(Stream().frames.size()));
+  EXPECT_GE(models, 2);  // initialisation and the model update at 2 s
+  EXPECT_EQ(predictions, poses);
+  EXPECT_EQ(bus.counters().robot_status_invalid, 0);
+  EXPECT_EQ(bus.counters().image_features_invalid, 0);
+  EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
+}
+
+TEST(EstimatorBusTest, MalformedMessagesAreCountedAndLoggedRateLimited) {
+  EstimatorNode node = MakeNode();
+  std::ostringstream out;
+  ThrottledLog log(&out, "test: ");
+  EstimatorBus bus(&node, &log);
+  const std::vector<uint8_t> garbage = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_TRUE(
+        bus.OnMessage(kImageFeaturesChannel, garbage.data(), garbage.size(), 1000 * i).empty());
+    EXPECT_TRUE(
+        bus.OnMessage(kRobotStatusChannel, garbage.data(), garbage.size(), 1000 * i).empty());
+  }
+  // A well-formed message that fails validation: a duplicated label; a wrong joint count.
+  const StreamEvent* frame_event = nullptr;
+  for (const StreamEvent& e : Stream().events) {
+    if (e.kind == StreamEvent::kFeatures) frame_event = &e;
+  }
+  ASSERT_NE(frame_event, nullptr);
+  image_features_t features = ToLcm(frame_event->features);
+  features.features.push_back(features.features.front());
+  features.num_features += 1;
+  std::vector<uint8_t> bytes = EncodeLcm(features);
+  bus.OnMessage(kImageFeaturesChannel, bytes.data(), bytes.size(), 20000);
+  robot_status_t status = ToLcm(Stream().events.front().status);
+  status.num_joints = 2;
+  status.position.resize(2);
+  status.velocity.resize(2);
+  status.commanded_position.resize(2);
+  bytes = EncodeLcm(status);
+  bus.OnMessage(kRobotStatusChannel, bytes.data(), bytes.size(), 20000);
+  bus.OnMessage("SOMETHING_ELSE", bytes.data(), bytes.size(), 20000);
+
+  EXPECT_EQ(bus.counters().image_features_invalid, 11);
+  EXPECT_EQ(bus.counters().robot_status_invalid, 11);
+  EXPECT_EQ(bus.counters().other_channels, 1);
+  EXPECT_EQ(node.counters().frames_received, 0);
+  EXPECT_EQ(node.counters().robot_status_received, 0);
+  // One line per kind within the 5 s interval.
+  const std::string text = out.str();
+  EXPECT_TRUE(Contains(text, "test: rejected an IMAGE_FEATURES: DecodeLcm<"));
+  EXPECT_TRUE(Contains(text, "test: rejected a ROBOT_STATUS: DecodeLcm<"));
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;
+  EXPECT_EQ(log.total("invalid_image_features"), 11);
+  // After the interval the next one is printed with the count held back.
+  bus.OnMessage(kImageFeaturesChannel, garbage.data(), garbage.size(), 6000000);
+  EXPECT_TRUE(Contains(out.str(), "(11 such since the last report)"));
+}
+
+TEST(EstimatorBusTest, Channels) {
+  EXPECT_TRUE(EstimatorBus::IsInputChannel("ROBOT_STATUS"));
+  EXPECT_TRUE(EstimatorBus::IsInputChannel("IMAGE_FEATURES"));
+  EXPECT_FALSE(EstimatorBus::IsInputChannel("TARGET_POSE"));
+  EXPECT_TRUE(EstimatorBus::IsOutputChannel("TARGET_POSE"));
+  EXPECT_TRUE(EstimatorBus::IsOutputChannel("TARGET_MODEL"));
+  EXPECT_TRUE(EstimatorBus::IsOutputChannel("FEATURE_PREDICTION"));
+  EXPECT_FALSE(EstimatorBus::IsOutputChannel("SIM_TRUTH"));
+}
+
+}  // namespace
+}  // namespace pbvs

@@ -1,0 +1,449 @@
+#include "estimator_node/estimator_node.h"
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimator_node/synthetic_bus_stream.h"
+#include "experiment/error_metrics.h"
+#include "lcm_bridge/feature_translators.h"
+#include "lcm_bridge/target_translators.h"
+#include "test_support/test_checks.h"
+
+namespace pbvs {
+namespace {
+
+using test::StreamEvent;
+using test::SyntheticStream;
+
+struct Published {
+  int64_t now_utime;
+  EstimatorNodeMessage message;
+};
+
+// 8 s of the paper_dekf motion: 240 frames, three model updates (N = 60 at 30 Hz).
+const SyntheticStream& Stream() {
+  static const SyntheticStream stream = [] {
+    test::StreamOptions options;
+    options.duration_s = 8.0;
+    return test::MakeSyntheticStream(test::PaperDekfScenario(), options);
+  }();
+  return stream;
+}
+
+DecoupledEstimatorOptions EstimatorOptions() {
+  DecoupledEstimatorOptions options = Stream().scenario.estimator;
+  options.pose_ekf.gate_chi2 = 13.8;  // chi2(2 dof, 0.999)
+  return options;
+}
+
+EstimatorNode MakeNode(const DecoupledEstimatorOptions& estimator = EstimatorOptions(),
+                       const EstimatorNodeOptions& options = {}) {
+  const Scenario& s = Stream().scenario;
+  return EstimatorNode(s.camera, s.robot, s.target, estimator, options);
+}
+
+// Feeds the stream (in receive order, ticking the node at each receive time) and collects
+// what the node publishes. `edit` may change an event or return false to leave it out.
+std::vector<Published> RunStream(EstimatorNode* node,
+                                 const std::function<bool(StreamEvent*)>& edit = {}) {
+  std::vector<Published> published;
+  auto collect = [&](std::vector<EstimatorNodeMessage> messages, int64_t now) {
+    for (EstimatorNodeMessage& m : messages) published.push_back({now, std::move(m)});
+  };
+  for (StreamEvent event : Stream().events) {
+    if (edit && !edit(&event)) continue;
+    const int64_t now = event.receive_utime;
+    collect(node->OnTick(now), now);
+    if (event.kind == StreamEvent::kStatus) {
+      collect(node->OnRobotStatus(event.status, now), now);
+    } else {
+      collect(node->OnFeatures(event.features, now), now);
+    }
+  }
+  collect(node->Flush(Stream().events.back().receive_utime), Stream().events.back().receive_utime);
+  return published;
+}
+
+template <typename Message>
+std::vector<Message> All(const std::vector<Published>& published) {
+  std::vector<Message> out;
+  for (const Published& p : published) {
+    if (const auto* m = std::get_if<Message>(&p.message)) out.push_back(*m);
+  }
+  return out;
+}
+
+// Frame index by exposure utime, -1 if none.
+int FrameIndex(int64_t utime) {
+  for (size_t k = 0; k < Stream().frames.size(); ++k) {
+    if (Stream().frames[k].utime == utime) return static_cast<int>(k);
+  }
+  return -1;
+}
+const test::FrameTruth* TruthAt(int64_t utime) {
+  const int k = FrameIndex(utime);
+  return k < 0 ? nullptr : &Stream().frames[static_cast<size_t>(k)];
+}
+
+double ModelRms(const Eigen::Matrix3Xd& points_O) {
+  const Scenario& s = Stream().scenario;
+  return RootMeanSquare(ModelCoordinateErrors(s.target.layout(), points_O, s.target.points_O));
+}
+
+ImageFeature* FeatureWithLabel(FeatureFrame* frame, int label) {
+  for (ImageFeature& feature : frame->features) {
+    if (feature.label == label) return &feature;
+  }
+  return nullptr;
+}
+
+TEST(EstimatorNodeTest, ConvergesOnTheBusStreamAndPublishesValidMessages) {
+  EstimatorNode node = MakeNode();
+  const std::vector<Published> published = RunStream(&node);
+  const EstimatorNodeCounters& c = node.counters();
+  const int num_frames = static_cast<int>(Stream().frames.size());
+  EXPECT_EQ(c.frames_received, num_frames);
+  EXPECT_EQ(c.frames_processed, num_frames);
+  EXPECT_EQ(c.frames_dropped_no_joints, 0);
+  EXPECT_EQ(c.frames_extrapolated, 0);
+  EXPECT_EQ(c.frames_out_of_order, 0);
+  EXPECT_EQ(c.unknown_labels, 0);
+  EXPECT_EQ(c.initialisations, 1);
+  EXPECT_EQ(c.reinitialisations, 0);
+  EXPECT_EQ(c.pose_updates, num_frames - 1);
+  EXPECT_EQ(c.model_updates, 3);
+  EXPECT_EQ(c.non_finite_skipped, 0);
+  EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
+
+  // A TARGET_POSE per frame, stamped with the exposure time and published on receipt.
+  const std::vector<PoseEstimate> poses = All<PoseEstimate>(published);
+  ASSERT_EQ(static_cast<int>(poses.size()), num_frames);
+  for (const Published& p : published) {
+    if (const auto* pose = std::get_if<PoseEstimate>(&p.message)) {
+      EXPECT_EQ(pose->publish_utime, p.now_utime);
+      ASSERT_NE(TruthAt(pose->utime), nullptr);
+      EXPECT_EQ(pose->status, PoseEstimateStatus::kTracking);
+      // What a subscriber would decode.
+      const PoseEstimate decoded = FromLcm(ToLcm(*pose));
+      EXPECT_EQ(decoded.utime, pose->utime);
+      EXPECT_TRUE(IsFinite(*pose));
+    }
+  }
+  const PoseEstimate& last = poses.back();
+  const Pose& X_EO_true = TruthAt(last.utime)->X_EO_true;
+  EXPECT_LT(test::TranslationError(last.X_EO, X_EO_true), 0.002);
+  EXPECT_LT(test::RotationError(last.X_EO, X_EO_true), 0.02);
+  EXPECT_EQ(last.num_features_used, 5);
+  EXPECT_GT(last.std[kPoseZ], 0.0);
+
+  // TARGET_MODEL at initialisation and after each of the 3 model updates (plus repeats).
+  const std::vector<ModelEstimate> models = All<ModelEstimate>(published);
+  ASSERT_GE(models.size(), 4u);
+  int version = 0;
+  for (const ModelEstimate& model : models) {
+    EXPECT_GE(model.model_version, version);
+    version = model.model_version;
+    EXPECT_EQ(model.labels, Stream().scenario.target.labels);
+    EXPECT_EQ(model.origin_label, 5);
+    EXPECT_EQ(model.axis_label, 1);
+    EXPECT_EQ(model.plane_label, 4);
+    EXPECT_NO_THROW(FromLcm(ToLcm(model)));
+  }
+  EXPECT_EQ(models.front().model_version, 1);
+  EXPECT_EQ(models.front().update_count, 0);
+  EXPECT_GT(ModelRms(models.front().points_O), 0.005);  // the rough start
+  const ModelEstimate& final_model = models.back();
+  EXPECT_EQ(final_model.model_version, 4);
+  EXPECT_EQ(final_model.update_count, 3);
+  EXPECT_LT(ModelRms(final_model.points_O), 0.001);
+  EXPECT_GT(final_model.std_O.maxCoeff(), 0.0);
+  // The message pose's model version is the latest model's.
+  EXPECT_EQ(last.model_version, final_model.model_version);
+}
+
+TEST(EstimatorNodeTest, PredictionsLandOnTheNextFramesTruePixels) {
+  EstimatorNode node = MakeNode();
+  const std::vector<Published> published = RunStream(&node);
+  const std::vector<FeatureFrame> predictions = All<FeatureFrame>(published);
+  ASSERT_GT(predictions.size(), 200u);
+  const Scenario& s = Stream().scenario;
+  int compared = 0, inside_window = 0;
+  double sum_squared = 0.0;
+  for (const FeatureFrame& prediction : predictions) {
+    EXPECT_NO_THROW(FromLcm(ToLcm(prediction)));
+    // For the next frame: its exposure time (to within a clock tick) and its seq.
+    const test::FrameTruth* next = nullptr;
+    for (const test::FrameTruth& frame : Stream().frames) {
+      if (std::llabs(frame.utime - prediction.utime) <= 1) next = &frame;
+    }
+    if (next == nullptr) continue;                                        // after the last frame
+    if (next->utime < Stream().frames.front().utime + 4000000) continue;  // converged at 4 s
+    ASSERT_EQ(prediction.features.size(), 5u);
+    for (size_t j = 0; j < 5; ++j) {
+      const ImageFeature& f = prediction.features[j];
+      EXPECT_EQ(f.label, s.target.labels[j]);
+      ASSERT_TRUE(f.found);
+      const Vector2 error = f.uv - next->uv_true.col(static_cast<Eigen::Index>(j));
+      sum_squared += error.squaredNorm();
+      ++compared;
+      if (std::abs(error.x()) <= f.window_half_size.x() &&
+          std::abs(error.y()) <= f.window_half_size.y()) {
+        ++inside_window;
+      }
+      EXPECT_GE(f.window_half_size.x(), 6.0);
+      EXPECT_LE(f.window_half_size.x(), 60.0);
+      EXPECT_GT(f.std_px.x(), 0.0);
+      EXPECT_LT(f.std_px.x(), 5.0);
+    }
+  }
+  ASSERT_GT(compared, 500);
+  const double rms_px = std::sqrt(sum_squared / compared);
+  EXPECT_LT(rms_px, 1.5);
+  EXPECT_EQ(inside_window, compared);
+}
+
+TEST(EstimatorNodeTest, GatingRejectsAnInjectedOutlier) {
+  const int label = 3;
+  const int outlier_frame = 150;  // 5 s in: converged
+  EstimatorNode clean = MakeNode();
+  RunStream(&clean);
+  EstimatorNode node = MakeNode();
+  const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
+    if (event->frame_index == outlier_frame) {
+      FeatureWithLabel(&event->features, label)->uv += Vector2(40.0, 0.0);
+    }
+    return true;
+  });
+  EXPECT_GE(node.counters().features_gated, clean.counters().features_gated + 1);
+  for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
+    if (pose.utime != Stream().frames[outlier_frame].utime) continue;
+    EXPECT_EQ(pose.num_features_used, 4);
+    const Pose& truth = TruthAt(pose.utime)->X_EO_true;
+    EXPECT_LT(test::TranslationError(pose.X_EO, truth), 0.002);
+  }
+  // Without the gate the same outlier pulls the pose.
+  DecoupledEstimatorOptions ungated = EstimatorOptions();
+  ungated.pose_ekf.gate_chi2 = 0.0;
+  EstimatorNode open = MakeNode(ungated);
+  const std::vector<Published> open_published = RunStream(&open, [&](StreamEvent* event) {
+    if (event->frame_index == outlier_frame) {
+      FeatureWithLabel(&event->features, label)->uv += Vector2(40.0, 0.0);
+    }
+    return true;
+  });
+  EXPECT_EQ(open.counters().features_gated, 0);
+  for (const PoseEstimate& pose : All<PoseEstimate>(open_published)) {
+    if (pose.utime == Stream().frames[outlier_frame].utime) {
+      EXPECT_EQ(pose.num_features_used, 5);
+    }
+  }
+}
+
+TEST(EstimatorNodeTest, FewerThanThreeFeaturesPredictsOnlyThenLostThenTracksAgain) {
+  // Frames 120..149 (1 s) keep two features: predict only, LOST after lost_timeout (0.5 s).
+  EstimatorNode node = MakeNode();
+  const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
+    if (event->frame_index >= 120 && event->frame_index < 150) {
+      for (ImageFeature& f : event->features.features) f.found = f.label == 1 || f.label == 5;
+    }
+    return true;
+  });
+  EXPECT_EQ(node.counters().predict_only, 30);
+  EXPECT_EQ(node.counters().reinitialisations, 0);  // 1 s < reinit_after_lost_s
+  int lost = 0;
+  for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
+    const int k = FrameIndex(pose.utime);
+    if (k >= 120 && k < 150) {
+      EXPECT_EQ(pose.num_features_used, 0) << "frame " << k;
+      if (pose.status == PoseEstimateStatus::kLost) ++lost;
+      EXPECT_NE(pose.status, PoseEstimateStatus::kInitialising);
+    } else if (k >= 150) {
+      EXPECT_EQ(pose.status, PoseEstimateStatus::kTracking) << "frame " << k;
+    }
+  }
+  EXPECT_GT(lost, 10);
+  EXPECT_LT(lost, 20);
+  // No predictions while LOST.
+  for (const Published& p : published) {
+    if (const auto* prediction = std::get_if<FeatureFrame>(&p.message)) {
+      const int k = static_cast<int>(prediction->image_seq);
+      EXPECT_FALSE(k > 137 && k <= 150) << "prediction for frame " << k << " while LOST";
+    }
+  }
+  EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
+}
+
+TEST(EstimatorNodeTest, ReinitialisesAfterALongLoss) {
+  EstimatorNodeOptions options;
+  options.reinit_after_lost_s = 1.5;
+  EstimatorNode node = MakeNode(EstimatorOptions(), options);
+  const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
+    // 2 s (frames 90..149) with no features at all.
+    if (event->frame_index >= 90 && event->frame_index < 150) {
+      for (ImageFeature& f : event->features.features) f.found = false;
+    }
+    return true;
+  });
+  const EstimatorNodeCounters& c = node.counters();
+  EXPECT_EQ(c.reinitialisations, 1);
+  EXPECT_EQ(c.initialisations, 2);
+  EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
+  // The restart happens on the first frame more than 1.5 s after the last update (frame 89),
+  // which has no features: INITIALISING until frame 150 initialises again.
+  bool saw_initialising = false;
+  for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
+    if (pose.status == PoseEstimateStatus::kInitialising) {
+      saw_initialising = true;
+      EXPECT_TRUE(IsFinite(pose));
+      EXPECT_GE(pose.utime, Stream().frames[135].utime);
+      EXPECT_LT(pose.utime, Stream().frames[150].utime);
+    }
+  }
+  EXPECT_TRUE(saw_initialising);
+  // The new model has a new version and converges again.
+  const std::vector<ModelEstimate> models = All<ModelEstimate>(published);
+  ASSERT_FALSE(models.empty());
+  EXPECT_GT(models.back().model_version, 2);
+  const PoseEstimate last = All<PoseEstimate>(published).back();
+  EXPECT_LT(test::TranslationError(last.X_EO, TruthAt(last.utime)->X_EO_true), 0.005);
+}
+
+TEST(EstimatorNodeTest, FramesWaitForCoveringJointsAndAreDroppedWithoutThem) {
+  EstimatorNode node = MakeNode();
+  const int64_t t0 = Stream().frames.front().utime;
+  JointVector q = Stream().scenario.robot.home_position;
+  auto status_at = [&](int64_t utime) {
+    RobotStatus status;
+    status.joints.utime = utime;
+    status.joints.position = q;
+    status.joints.velocity = JointVector::Zero(q.size());
+    status.commanded_position = q;
+    return status;
+  };
+  FeatureFrame frame;  // the features of some frame
+  for (const StreamEvent& e : Stream().events) {
+    if (e.kind == StreamEvent::kFeatures) frame = e.features;
+  }
+  node.OnRobotStatus(status_at(t0 - 10000), t0);
+  // The exposure is after the newest encoder read: wait.
+  frame.utime = t0;
+  EXPECT_TRUE(node.OnFeatures(frame, t0 + 1000).empty());
+  EXPECT_EQ(node.num_waiting_frames(), 1);
+  EXPECT_TRUE(node.OnTick(t0 + 40000).empty());  // before max_wait_s (50 ms)
+  // A covering ROBOT_STATUS releases it: one TARGET_POSE (INITIALISING or initialised).
+  std::vector<EstimatorNodeMessage> out = node.OnRobotStatus(status_at(t0 + 5000), t0 + 45000);
+  EXPECT_EQ(node.num_waiting_frames(), 0);
+  EXPECT_EQ(node.counters().frames_processed, 1);
+  EXPECT_EQ(node.counters().frames_waited, 1);
+  ASSERT_FALSE(out.empty());
+  // Not covered within max_wait_s but within max_extrapolation_s (20 ms) of the newest read.
+  frame.utime = t0 + 20000;
+  EXPECT_TRUE(node.OnFeatures(frame, t0 + 50000).empty());
+  EXPECT_FALSE(node.OnTick(t0 + 100000).empty());
+  EXPECT_EQ(node.counters().frames_extrapolated, 1);
+  // Too far beyond the newest read: dropped after the wait.
+  frame.utime = t0 + 200000;
+  node.OnFeatures(frame, t0 + 210000);
+  EXPECT_TRUE(node.OnTick(t0 + 300000).empty());
+  EXPECT_EQ(node.counters().frames_dropped_no_joints, 1);
+  // Older than the previous frame: dropped at once.
+  frame.utime = t0 + 100000;
+  EXPECT_TRUE(node.OnFeatures(frame, t0 + 310000).empty());
+  EXPECT_EQ(node.counters().frames_out_of_order, 1);
+  EXPECT_EQ(node.num_waiting_frames(), 0);
+  // Older than the joint history: dropped at once.
+  EstimatorNodeOptions short_history;
+  short_history.joint_history.span_s = 0.05;
+  EstimatorNode short_node = MakeNode(EstimatorOptions(), short_history);
+  for (int k = 0; k < 20; ++k) short_node.OnRobotStatus(status_at(t0 + 10000 * k), t0);
+  frame.utime = t0 + 1000;
+  short_node.OnFeatures(frame, t0 + 200000);
+  EXPECT_EQ(short_node.counters().frames_dropped_no_joints, 1);
+  EXPECT_EQ(short_node.num_waiting_frames(), 0);
+}
+
+TEST(EstimatorNodeTest, BadInputIsCountedAndNeverPublishesNaN) {
+  EstimatorNode node = MakeNode();
+  std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
+    if (event->kind == StreamEvent::kStatus && event->status.joints.utime % 7 == 0) {
+      event->status.joints.position.conservativeResize(3);  // wrong joint count
+    }
+    if (event->frame_index == 100) {
+      FeatureWithLabel(&event->features, 2)->uv.x() = std::numeric_limits<double>::quiet_NaN();
+    }
+    if (event->frame_index == 101) {
+      event->features.features.push_back(ImageFeature{42, Vector2(1.0, 2.0), true});
+    }
+    if (event->frame_index == 160) {
+      event->features.utime = Stream().frames[159].utime;  // repeated utime: out of order
+    }
+    return true;
+  });
+  const EstimatorNodeCounters& c = node.counters();
+  EXPECT_GT(c.robot_status_rejected, 0);
+  EXPECT_EQ(c.unknown_labels, 1);
+  EXPECT_EQ(c.frames_out_of_order, 1);
+  for (const Published& p : published) {
+    EXPECT_TRUE(std::visit([](const auto& m) { return IsFinite(m); }, p.message));
+  }
+  EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
+
+  // Absurd encoders (finite, so they pass the translators) put X_BE anywhere and wreck the
+  // model EKF's triangulation: whatever the estimator makes of it, nothing non-finite is
+  // published.
+  EstimatorNode wild = MakeNode();
+  published = RunStream(&wild, [&](StreamEvent* event) {
+    if (event->kind == StreamEvent::kStatus &&
+        event->status.joints.utime > Stream().frames[100].utime) {
+      event->status.joints.position.setConstant(1e300);
+    }
+    return true;
+  });
+  EXPECT_GT(wild.counters().frames_processed, 200);
+  for (const Published& p : published) {
+    EXPECT_TRUE(std::visit([](const auto& m) { return IsFinite(m); }, p.message));
+  }
+}
+
+TEST(EstimatorNodeTest, MessageFiniteChecks) {
+  PoseEstimate pose;
+  EXPECT_TRUE(IsFinite(pose));
+  pose.std[2] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(IsFinite(pose));
+  ModelEstimate model;
+  model.points_O = Eigen::Matrix3Xd::Zero(3, 2);
+  model.std_O = Eigen::Matrix3Xd::Zero(3, 2);
+  EXPECT_TRUE(IsFinite(model));
+  model.std_O(1, 1) = std::nan("");
+  EXPECT_FALSE(IsFinite(model));
+  FeatureFrame frame;
+  frame.features.resize(2);
+  EXPECT_TRUE(IsFinite(frame));
+  frame.features[1].window_half_size.x() = std::nan("");
+  EXPECT_FALSE(IsFinite(frame));
+  EXPECT_STREQ(ChannelOf(EstimatorNodeMessage(pose)), "TARGET_POSE");
+  EXPECT_STREQ(ChannelOf(EstimatorNodeMessage(model)), "TARGET_MODEL");
+  EXPECT_STREQ(ChannelOf(EstimatorNodeMessage(frame)), "FEATURE_PREDICTION");
+}
+
+TEST(EstimatorNodeTest, InvalidOptionsThrow) {
+  EstimatorNodeOptions options;
+  options.max_wait_s = -1.0;
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { MakeNode(EstimatorOptions(), options); }, {"max_wait_s", "received -1"});
+  options = {};
+  options.prediction.max_half_size_px = 1.0;
+  EXPECT_THROW(MakeNode(EstimatorOptions(), options), std::invalid_argument);
+  options = {};
+  options.max_buffered_frames = 0;
+  EXPECT_THROW(MakeNode(EstimatorOptions(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pbvs
