@@ -115,7 +115,7 @@ stop_all() {
 interrupted=0
 trap 'interrupted=1' INT TERM
 
-start logger lcm-logger -q -f -l "$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
+start logger lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
 if [ -n "$robot_driver" ]; then
   start robot bash -c "$robot_driver"
 else

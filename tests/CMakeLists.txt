@@ -45,3 +45,7 @@ foreach(mode dots apriltag)
                    ${PROJECT_BINARY_DIR}/bin ${mode} 20)
   set_tests_properties(sim_pipeline_${mode} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+add_test(NAME tracker_bad_image
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/tracker_bad_image_test.sh
+                 ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(tracker_bad_image PROPERTIES TIMEOUT 60)

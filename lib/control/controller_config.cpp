@@ -1,0 +1,200 @@
+#include "control/controller_config.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "config/motion_config.h"
+#include "geometry/roll_pitch_yaw.h"
+
+namespace pbvs {
+namespace {
+
+constexpr double kRadiansPerDegree = M_PI / 180.0;
+
+// As few significant digits as read back exactly, so the echo reloads to the same values.
+std::string Number(double value) {
+  if (value == 0.0) value = 0.0;  // no "-0" in the echo
+  std::string text;
+  for (int digits = 6; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << value;
+    text = out.str();
+    if (std::stod(text) == value) break;
+  }
+  return text;
+}
+
+std::string List(const Eigen::VectorXd& values) {
+  std::string text = "[";
+  for (int i = 0; i < values.size(); ++i) text += (i ? ", " : "") + Number(values[i]);
+  return text + "]";
+}
+
+void CheckRate(const YamlReader& reader, const char* key, double rate) {
+  if (!(rate >= 10.0 && rate <= 1000.0)) {
+    reader.Fail(key, "a rate in [10, 1000] Hz (the robot holds after 0.1 s without commands)",
+                Number(rate));
+  }
+}
+
+}  // namespace
+
+ControllerConfig LoadControllerConfig(const std::string& path) {
+  return LoadControllerConfig(YamlReader::FromFile(path));
+}
+
+ControllerConfig LoadControllerConfig(const YamlReader& reader) {
+  reader.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "status_rate_hz", "desired",
+                            "gain", "convergence", "timeouts", "pose_period", "limits",
+                            "excite", "reachability"});
+  ControllerConfig config;
+  config.robot_path = reader.GetPath("robot");
+  config.camera_path = reader.GetPath("camera");
+  config.robot = LoadRobotConfig(config.robot_path);
+  config.camera = LoadCameraConfig(config.camera_path);
+  config.command_rate_hz = reader.GetDouble("command_rate_hz", config.command_rate_hz);
+  CheckRate(reader, "command_rate_hz", config.command_rate_hz);
+  config.status_rate_hz = reader.GetDouble("status_rate_hz", config.status_rate_hz);
+  CheckRate(reader, "status_rate_hz", config.status_rate_hz);
+
+  PbvsControllerOptions& o = config.controller;
+  const YamlReader desired = reader.Child("desired");
+  desired.RejectUnknownKeys({"X_EO"});
+  o.X_EO_desired = desired.GetPose("X_EO");
+
+  if (reader.Has("gain")) {
+    const YamlReader gain = reader.Child("gain");
+    gain.RejectUnknownKeys({"constant", "at_zero", "at_infinity", "slope_at_zero"});
+    if (gain.Has("constant")) {
+      if (gain.Has("at_zero") || gain.Has("at_infinity") || gain.Has("slope_at_zero")) {
+        gain.Fail("constant", "either 'constant' or the adaptive at_zero, at_infinity, "
+                  "slope_at_zero", "both");
+      }
+      o.gain = PbvsGain::Constant(gain.GetDouble("constant"));
+    } else {
+      o.gain.at_zero = gain.GetDouble("at_zero", o.gain.at_zero);
+      o.gain.at_infinity = gain.GetDouble("at_infinity", o.gain.at_infinity);
+      o.gain.slope_at_zero = gain.GetDouble("slope_at_zero", o.gain.slope_at_zero);
+    }
+    try {
+      o.gain.Validate();
+    } catch (const std::invalid_argument& e) {
+      gain.Fail("", "a valid gain", e.what());
+    }
+  }
+  if (reader.Has("convergence")) {
+    const YamlReader c = reader.Child("convergence");
+    c.RejectUnknownKeys({"translation", "rotation_deg", "samples"});
+    o.converged_translation = c.GetDouble("translation", o.converged_translation);
+    o.converged_rotation =
+        kRadiansPerDegree * c.GetDouble("rotation_deg", o.converged_rotation / kRadiansPerDegree);
+    o.converged_samples = c.GetInt("samples", o.converged_samples);
+  }
+  if (reader.Has("timeouts")) {
+    const YamlReader t = reader.Child("timeouts");
+    t.RejectUnknownKeys({"pose", "robot_status", "command_keepalive"});
+    o.pose_timeout = t.GetDouble("pose", o.pose_timeout);
+    o.robot_status_timeout = t.GetDouble("robot_status", o.robot_status_timeout);
+    o.command_keepalive = t.GetDouble("command_keepalive", o.command_keepalive);
+  }
+  if (reader.Has("pose_period")) {
+    const YamlReader p = reader.Child("pose_period");
+    p.RejectUnknownKeys({"nominal", "max"});
+    o.nominal_pose_period = p.GetDouble("nominal", o.nominal_pose_period);
+    o.max_pose_period = p.GetDouble("max", o.max_pose_period);
+  }
+  if (reader.Has("limits")) {
+    const YamlReader l = reader.Child("limits");
+    l.RejectUnknownKeys({"velocity_factor", "position_margin", "command_base_tolerance"});
+    o.velocity_limit_factor = l.GetDouble("velocity_factor", o.velocity_limit_factor);
+    o.position_limit_margin = l.GetDouble("position_margin", o.position_limit_margin);
+    o.command_base_tolerance =
+        l.GetDouble("command_base_tolerance", o.command_base_tolerance);
+  }
+  const YamlReader excite = reader.Child("excite");
+  excite.RejectUnknownKeys({"enabled", "while_initialising", "approach_time", "motion",
+                            "model_converged"});
+  o.excite = excite.GetBool("enabled", o.excite);
+  o.excite_while_initialising =
+      excite.GetBool("while_initialising", o.excite_while_initialising);
+  o.excitation.approach_time = excite.GetDouble("approach_time", o.excitation.approach_time);
+  o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
+  if (excite.Has("model_converged")) {
+    const YamlReader m = excite.Child("model_converged");
+    m.RejectUnknownKeys({"use_flag", "min_updates"});
+    o.model_convergence.use_converged_flag =
+        m.GetBool("use_flag", o.model_convergence.use_converged_flag);
+    o.model_convergence.min_updates = m.GetInt("min_updates", o.model_convergence.min_updates);
+  }
+  if (reader.Has("reachability")) {
+    const YamlReader r = reader.Child("reachability");
+    r.RejectUnknownKeys({"min_target_depth", "position_tolerance", "rotation_tolerance_deg",
+                         "limit_margin", "recheck_period"});
+    ReachabilityOptions& reach = o.reachability;
+    reach.min_target_depth = r.GetDouble("min_target_depth", reach.min_target_depth);
+    reach.position_tolerance = r.GetDouble("position_tolerance", reach.position_tolerance);
+    reach.rotation_tolerance = kRadiansPerDegree *
+        r.GetDouble("rotation_tolerance_deg", reach.rotation_tolerance / kRadiansPerDegree);
+    reach.limit_margin = r.GetDouble("limit_margin", reach.limit_margin);
+    o.reach_recheck_period = r.GetDouble("recheck_period", o.reach_recheck_period);
+  }
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    reader.Fail("", "valid controller options", e.what());
+  }
+  return config;
+}
+
+std::string ControllerConfigToYaml(const ControllerConfig& config) {
+  const PbvsControllerOptions& o = config.controller;
+  const auto degrees = [](double radians) { return Number(radians / kRadiansPerDegree); };
+  const Vector3 rpy = RpyFromRotation(o.X_EO_desired.linear()) / kRadiansPerDegree;
+  const EllipseMotion& motion = o.excitation.motion;
+  std::ostringstream out;
+  out << "robot: " << config.robot_path << "\n"
+      << "camera: " << config.camera_path << "\n"
+      << "command_rate_hz: " << Number(config.command_rate_hz) << "\n"
+      << "status_rate_hz: " << Number(config.status_rate_hz) << "\n"
+      << "desired:\n"
+      << "  X_EO: {translation: " << List(o.X_EO_desired.translation())
+      << ", rpy_deg: " << List(rpy) << "}\n";
+  if (o.gain.is_constant()) {
+    out << "gain: {constant: " << Number(o.gain.at_zero) << "}\n";
+  } else {
+    out << "gain: {at_zero: " << Number(o.gain.at_zero) << ", at_infinity: "
+        << Number(o.gain.at_infinity) << ", slope_at_zero: " << Number(o.gain.slope_at_zero)
+        << "}\n";
+  }
+  out << "convergence: {translation: " << Number(o.converged_translation)
+      << ", rotation_deg: " << degrees(o.converged_rotation)
+      << ", samples: " << o.converged_samples << "}\n"
+      << "timeouts: {pose: " << Number(o.pose_timeout)
+      << ", robot_status: " << Number(o.robot_status_timeout)
+      << ", command_keepalive: " << Number(o.command_keepalive) << "}\n"
+      << "pose_period: {nominal: " << Number(o.nominal_pose_period)
+      << ", max: " << Number(o.max_pose_period) << "}\n"
+      << "limits: {velocity_factor: " << Number(o.velocity_limit_factor)
+      << ", position_margin: " << Number(o.position_limit_margin)
+      << ", command_base_tolerance: " << Number(o.command_base_tolerance) << "}\n"
+      << "excite:\n"
+      << "  enabled: " << (o.excite ? "true" : "false") << "\n"
+      << "  while_initialising: " << (o.excite_while_initialising ? "true" : "false") << "\n"
+      << "  approach_time: " << Number(o.excitation.approach_time) << "\n"
+      << "  motion: {center: " << List(motion.center_B) << ", radii: " << List(motion.radii)
+      << ", period: " << Number(motion.period) << ", yaw_deg: " << degrees(motion.yaw) << "}\n"
+      << "  model_converged: {use_flag: "
+      << (o.model_convergence.use_converged_flag ? "true" : "false")
+      << ", min_updates: " << o.model_convergence.min_updates << "}\n"
+      << "reachability: {min_target_depth: " << Number(o.reachability.min_target_depth)
+      << ", position_tolerance: " << Number(o.reachability.position_tolerance)
+      << ", rotation_tolerance_deg: " << degrees(o.reachability.rotation_tolerance)
+      << ", limit_margin: " << Number(o.reachability.limit_margin)
+      << ", recheck_period: " << Number(o.reach_recheck_period) << "}\n";
+  return out.str();
+}
+
+}  // namespace pbvs

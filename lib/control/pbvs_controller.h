@@ -1,0 +1,177 @@
+#pragma once
+// The PBVS controller's logic, free of LCM (app/controller_main.cpp is the bus around it):
+// which mode it is in, what it commands, and what it reports on PBVS_STATUS.
+//
+// Modes (servo_status_t::MODE_*):
+//   WAIT      until there is a fresh ROBOT_STATUS and a fresh TRACKING TARGET_POSE (to
+//             excite, INITIALISING will do with excite_while_initialising); no commands.
+//             A desired pose that fails the start-up sanity check (control/reachability.h)
+//             keeps the controller here for good, saying why.
+//   EXCITE    the paper's periodic motion (control/excitation_trajectory.h) until the model
+//             estimator has converged: TARGET_MODEL.converged, or update_count >= min_updates.
+//             Commands come from Tick() (time-driven). Skipped if the model has already
+//             converged or excitation is disabled.
+//   SERVO     PBVS (control/pbvs_law.h): on every TARGET_POSE,
+//               q_cmd = clamp(q_measured + q_dot * dt),  q_dot velocity-limited,
+//             dt the interval between poses; q_measured there is taken as the last command
+//             if the arm is within command_base_tolerance of it (joint_safety.h StepBase:
+//             quantised encoders would otherwise stall the servo). If poses pause for
+//             command_keepalive, Tick() repeats the last command, so the driver's own command
+//             timeout does not fire before pose_timeout decides. Entered only once the goal
+//             flange pose has been found reachable by inverse kinematics from the located
+//             target; otherwise it refuses (HOLD, with the reason, re-checked every
+//             reach_recheck_period).
+//   CONVERGED the estimated error stayed within the tolerances for converged_samples poses:
+//             holds the last command, for good.
+//   HOLD      the pose is stale (|reference - pose.utime| > pose_timeout, reference =
+//             max(now, latest ROBOT_STATUS utime)), not TRACKING (while exciting with
+//             excite_while_initialising: LOST), or not finite; or the robot status is stale
+//             or invalid; or the law produced NaN; or the goal was refused. Commands the
+//             position held when it began; resumes the mode it interrupted once the cause is
+//             gone.
+// Safety: poses are ignored until there is a fresh ROBOT_STATUS; every command is checked
+// finite before it leaves (otherwise no command and HOLD); positions are clamped to the
+// limits less position_limit_margin; velocities scaled to velocity_limit_factor * max.
+// Each command's source_utime is the utime of the TARGET_POSE it came from (SERVO and its
+// repeats), or of the ROBOT_STATUS it was planned on (EXCITE, HOLD, CONVERGED).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/excitation_trajectory.h"
+#include "control/pbvs_law.h"
+#include "control/reachability.h"
+#include "lcm_bridge/bus_types.h"
+#include "robot/serial_arm.h"
+
+namespace pbvs {
+
+// When the model estimator is taken to have converged (either criterion suffices).
+struct ModelConvergenceOptions {
+  bool use_converged_flag = true;  // TARGET_MODEL.converged
+  int min_updates = 10;            // TARGET_MODEL.update_count >= this; 0 disables it
+};
+
+struct PbvsControllerOptions {
+  Pose X_EO_desired = Pose::Identity();  // X_E*O, the target in the desired flange frame
+  PbvsGain gain;
+  double converged_translation = 0.0005;           // m, |p_E*E| at most this...
+  double converged_rotation = 0.008726646259971648;  // rad (0.5 deg), ...and |theta u|
+  int converged_samples = 3;                       // for this many poses in a row, >= 1
+  double pose_timeout = 0.2;                       // s, > 0
+  double robot_status_timeout = 0.2;               // s, > 0
+  double command_keepalive = 0.05;                 // s, > 0, see SERVO above
+  double nominal_pose_period = 1.0 / 30.0;         // s, dt when the interval is unknown
+  double max_pose_period = 0.1;                    // s, longer intervals use the nominal
+  double velocity_limit_factor = 0.5;              // of each joint's max_velocity, (0, 1]
+  double position_limit_margin = 0.05;             // rad, inside the joint limits, >= 0
+  double command_base_tolerance = 0.001;           // rad, >= 0, see SERVO above
+  bool excite = true;
+  // EXCITE may start and run while TARGET_POSE is INITIALISING (not only TRACKING): the
+  // motion does not use the pose, and an estimator that starts from two views needs it.
+  bool excite_while_initialising = true;
+  ExcitationOptions excitation;
+  ModelConvergenceOptions model_convergence;
+  ReachabilityOptions reachability;
+  double reach_recheck_period = 1.0;               // s, between refused reach checks, > 0
+  // Throws std::invalid_argument naming the field that is wrong.
+  void Validate() const;
+};
+
+struct ControllerOutput {
+  std::optional<RobotCommand> command;  // to publish on ROBOT_COMMAND, if any
+  ServoStatus status;                   // to publish on PBVS_STATUS
+  std::vector<std::string> events;      // mode changes and refusals, each to log once
+};
+
+const char* ServoModeName(ServoMode mode);
+
+class PbvsController {
+ public:
+  // Throws std::invalid_argument for invalid options or arm, std::runtime_error if the
+  // excitation ellipse cannot be followed from home_position (checked before anything
+  // moves). A desired pose that fails CheckDesiredPoseSanity does not throw: the controller
+  // then stays in WAIT, saying why (startup_check()).
+  PbvsController(const SerialArmOptions& arm, const Pose& X_EC, const JointVector& home_position,
+                 const PbvsControllerOptions& options);
+
+  // Inputs. A status with the wrong joint count, a non-finite position or utime <= 0 counts
+  // as invalid (HOLD until a valid one arrives), as does Reject*() for a message the bus
+  // translator refused.
+  void OnRobotStatus(const RobotStatus& status);
+  void RejectRobotStatus(const std::string& reason);
+  void OnModel(const ModelEstimate& model);
+  // Acts on the pose (SERVO step) and reports. now_utime is the bus clock (us).
+  ControllerOutput OnPose(const PoseEstimate& pose, int64_t now_utime);
+  void RejectPose(const std::string& reason);
+  // Call at the command rate: excitation and hold commands, timeouts.
+  ControllerOutput Tick(int64_t now_utime);
+
+  ServoMode mode() const { return mode_; }
+  // The start-up sanity check of the desired pose (reachable = false: refused for good).
+  const ReachabilityResult& startup_check() const { return startup_check_; }
+  const SerialArm& arm() const { return arm_; }
+  const PbvsControllerOptions& options() const { return options_; }
+
+ private:
+  struct Health {
+    bool ok = false;
+    std::string reason;  // why not ok
+  };
+  Health Assess(int64_t now_utime, bool allow_initialising) const;
+  bool RobotFresh(int64_t now_utime, std::string* reason) const;
+  bool ModelConverged() const;
+  std::string ModelSummary() const;
+
+  void Update(int64_t now_utime, ControllerOutput* out);
+  void EnterMode(ServoMode mode, const std::string& why, ControllerOutput* out);
+  void EnterHold(const std::string& reason, ControllerOutput* out);
+  void StartExcitation(int64_t now_utime, ControllerOutput* out);
+  void TryStartServo(int64_t now_utime, ControllerOutput* out);
+
+  std::optional<RobotCommand> ServoCommand(int64_t now_utime, ControllerOutput* out);
+  std::optional<RobotCommand> ExciteCommand(int64_t now_utime, ControllerOutput* out);
+  std::optional<RobotCommand> HoldCommand(int64_t now_utime) const;
+  std::optional<RobotCommand> KeepAliveCommand(int64_t now_utime) const;
+  // Records q as the last command if finite; else HOLD and nothing.
+  void Emit(std::optional<RobotCommand> command, ControllerOutput* out);
+  void FillStatus(int64_t now_utime, ControllerOutput* out) const;
+
+  SerialArm arm_;
+  Pose X_EC_;
+  JointVector home_position_;
+  PbvsControllerOptions options_;
+  PbvsLaw law_;
+  ReachabilityResult startup_check_;
+
+  std::optional<RobotStatus> robot_status_;
+  std::string robot_status_invalid_;  // non-empty: the latest status was rejected
+  std::optional<PoseEstimate> pose_;
+  std::string pose_invalid_;          // non-empty: the latest pose was rejected
+  std::optional<ModelEstimate> model_;
+
+  ServoMode mode_ = ServoMode::kWait;
+  ServoMode resume_mode_ = ServoMode::kWait;  // what HOLD interrupted
+  std::string hold_reason_;
+  std::optional<JointVector> q_hold_;
+  std::optional<JointVector> q_last_command_;
+  int64_t last_command_utime_ = 0;
+  int64_t last_command_source_utime_ = 0;
+
+  std::optional<ExcitationTrajectory> excitation_;
+  double excitation_time_ = 0.0;       // s of excitation run so far
+  int64_t excitation_clock_utime_ = 0; // when excitation_time_ was last advanced
+
+  bool servo_verified_ = false;        // the goal passed the runtime reach check
+  int64_t last_reach_check_utime_ = 0;
+  bool reach_checked_ = false;
+  std::string reach_message_;
+  int64_t last_servo_pose_utime_ = 0;
+  int converged_count_ = 0;
+  double last_gain_ = 0.0;
+  double last_velocity_scale_ = 1.0;
+};
+
+}  // namespace pbvs
