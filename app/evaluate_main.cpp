@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
       std::ofstream csv = OpenOrThrow(out_dir / "latency.csv");
       csv << "latency_ms\n";
       for (const double l : r.latency_ms) csv << l << "\n";
-      pbvs::WriteHistogram(r.latency_ms, 40, "Latency from image exposure to joint command", "ms",
-                           (out_dir / "latency_histogram.png").string());
+      pbvs::WriteHistogram(r.latency_ms, 40, "Latency from image arrival to joint command (servo)",
+                           "ms", (out_dir / "latency_histogram.png").string());
       plots.push_back((out_dir / "latency_histogram.png").string());
     }
 
@@ -180,14 +180,18 @@ int main(int argc, char** argv) {
     }
     const double p50 = Percentile(r.latency_ms, 0.5), p99 = Percentile(r.latency_ms, 0.99);
     const double latency_max = Percentile(r.latency_ms, 1.0);
+    const double exposure_p50 = Percentile(r.exposure_latency_ms, 0.5);
+    const double exposure_p99 = Percentile(r.exposure_latency_ms, 0.99);
     if (!r.servo_t.empty()) {
       out << "servo: controller " << (r.controller_converged ? "CONVERGED" : "not converged")
           << ", true final error " << kMm * r.servo_final_translation_error << " mm, "
           << kDeg * r.servo_final_rotation_error << " deg -> "
           << (r.servo_converged ? "converged" : "NOT converged") << "\n";
     }
-    out << "latency image -> command: p50 " << p50 << " ms, p99 " << p99 << " ms, max "
-        << latency_max << " ms (" << r.latency_ms.size() << " commands)\n\n";
+    out << "latency image on the bus -> command: p50 " << p50 << " ms, p99 " << p99 << " ms, max "
+        << latency_max << " ms (" << r.latency_ms.size() << " servo commands)\n";
+    out << "latency image exposure -> command: p50 " << exposure_p50 << " ms, p99 " << exposure_p99
+        << " ms (includes the camera's exposure-to-publish time)\n\n";
     out << "| channel | messages | invalid | rate (Hz) | dropped |\n|---|---|---|---|---|\n";
     for (const auto& [channel, c] : r.channels) {
       out << "| " << channel << " | " << c.count << " | " << c.invalid << " | "
@@ -214,7 +218,9 @@ int main(int argc, char** argv) {
            << ",\n  \"servo_final_error_deg\": "
            << Json(r.servo_t.empty() ? std::nan("") : kDeg * r.servo_final_rotation_error)
            << ",\n  \"latency_p50_ms\": " << Json(p50) << ",\n  \"latency_p99_ms\": " << Json(p99)
-           << ",\n  \"latency_max_ms\": " << Json(latency_max) << ",\n  \"rate_hz\": {";
+           << ",\n  \"latency_max_ms\": " << Json(latency_max)
+           << ",\n  \"exposure_latency_p50_ms\": " << Json(exposure_p50)
+           << ",\n  \"exposure_latency_p99_ms\": " << Json(exposure_p99) << ",\n  \"rate_hz\": {";
       bool first = true;
       for (const auto& [channel, c] : r.channels) {
         json << (first ? "" : ", ") << "\"" << channel << "\": " << Json(c.rate_hz);

@@ -42,9 +42,11 @@ int64_t DecodeImageHeader(const lcm::LogEvent& event, std::vector<ImageHeader>* 
 }  // namespace
 
 double ChannelRecord::Rate() const {
-  if (message_utime.size() < 2) return 0.0;
-  const double span = 1e-6 * static_cast<double>(message_utime.back() - message_utime.front());
-  return span > 0.0 ? static_cast<double>(message_utime.size() - 1) / span : 0.0;
+  // Receive times: message utimes need not be monotonic (e.g. a status repeating the utime
+  // of the pose it acted on).
+  if (receive_utime.size() < 2) return 0.0;
+  const double span = 1e-6 * static_cast<double>(receive_utime.back() - receive_utime.front());
+  return span > 0.0 ? static_cast<double>(receive_utime.size() - 1) / span : 0.0;
 }
 
 BusLog ReadBusLog(const std::string& path) {

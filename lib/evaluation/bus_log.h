@@ -18,7 +18,7 @@ struct ChannelRecord {
   std::vector<int64_t> receive_utime;  // logger receive time of each valid event
   std::vector<int64_t> message_utime;  // the message's own utime
   std::string first_error;             // why the first invalid event was refused
-  // Events per second over the span of the valid events' message utimes.
+  // Events per second over the span of the valid events' receive times.
   double Rate() const;
 };
 

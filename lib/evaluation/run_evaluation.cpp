@@ -141,9 +141,32 @@ RunEvaluation EvaluateRun(const BusLog& log, const EvaluationOptions& options) {
                                            : 0.0;
   EvaluateModel(log, options, &r);
   EvaluatePoseAndServo(log, options, &r);
+  // The command a pose produced is the first one carrying its utime while the controller
+  // servoed on it; later ones with the same source (keep-alives while poses pause) and the
+  // excitation's (a trajectory played at its own rate) are not reactions to an image.
+  std::unordered_set<int64_t> servo_sources, seen_sources;
+  for (const ServoStatus& status : log.servo_status) {
+    if (status.mode == ServoMode::kServo || status.mode == ServoMode::kConverged) {
+      servo_sources.insert(status.utime);
+    }
+  }
+  // When each image reached the bus (the logger's receive time), by exposure utime.
+  std::unordered_map<int64_t, int64_t> image_arrival;
+  const auto images = log.channels.find("CAMERA_IMAGE");
+  if (images != log.channels.end()) {
+    for (size_t i = 0; i < log.images.size() && i < images->second.receive_utime.size(); ++i) {
+      image_arrival[log.images[i].utime] = images->second.receive_utime[i];
+    }
+  }
   for (const RobotCommand& command : log.robot_command) {
-    if (command.source_utime > 0) {
-      r.latency_ms.push_back(1e-3 * static_cast<double>(command.utime - command.source_utime));
+    if (servo_sources.count(command.source_utime) &&
+        seen_sources.insert(command.source_utime).second) {
+      r.exposure_latency_ms.push_back(1e-3 *
+                                      static_cast<double>(command.utime - command.source_utime));
+      const auto arrival = image_arrival.find(command.source_utime);
+      if (arrival != image_arrival.end()) {
+        r.latency_ms.push_back(1e-3 * static_cast<double>(command.utime - arrival->second));
+      }
     }
   }
   EvaluateChannels(log, &r);

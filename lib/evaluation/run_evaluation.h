@@ -47,8 +47,12 @@ struct RunEvaluation {
   bool controller_converged = false;            // controller reached CONVERGED
   double servo_final_translation_error = -1.0;  // m, -1 without a servo
   double servo_final_rotation_error = -1.0;     // rad
-  // Latency from image exposure (command.source_utime) to the command's publish time.
+  // Latency of the first command the controller produced from an image while servoing
+  // (SERVO or CONVERGED), to its publish time: from the image's arrival on the bus (the
+  // processing chain: tracker, estimator, controller), and from its exposure
+  // (command.source_utime; adds the camera's own exposure-to-publish time).
   std::vector<double> latency_ms;
+  std::vector<double> exposure_latency_ms;
   std::map<std::string, ChannelSummary> channels;
 };
 
