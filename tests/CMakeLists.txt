@@ -49,3 +49,13 @@ add_test(NAME tracker_bad_image
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/tracker_bad_image_test.sh
                  ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(tracker_bad_image PROPERTIES TIMEOUT 60)
+
+# The closed loop (sim/launch.sh) for 60 s of sim, its replay, the estimator-kill fault
+# test, and the launcher's refusals of bad input.
+add_test(NAME closed_loop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/closed_loop_test.sh ${PROJECT_BINARY_DIR} 60)
+add_test(NAME fault_kill_estimator
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/fault_test.sh ${PROJECT_BINARY_DIR} 12)
+add_test(NAME launch_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_bad_input_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(closed_loop fault_kill_estimator PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The whole loop as real processes in a private network namespace, for DURATION s of sim
+# (default 60), through sim/launch.sh: then checks the evaluation (model RMS < 1 mm, the
+# controller CONVERGED with a true final error <= 1 mm and 0.5 deg, image-to-command latency
+# p99 < 5 ms, no process died) and that `pbvs_estimator --replay` of the recording
+# reproduces the live estimates.   closed_loop_test.sh BUILD_DIR [DURATION]
+set -euo pipefail
+build="$1"; duration="${2:-60}"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "$@"; fi
+run="$(mktemp -d /tmp/pbvs_closed_loop.XXXXXX)"
+"$root/sim/launch.sh" --build-dir "$build" --headless --duration "$duration" --run-dir "$run"
+python3 - "$run/evaluation.json" <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+checks = [
+    ("model RMS < 1 mm", e["model_rmse_mm"] is not None and e["model_rmse_mm"] < 1.0),
+    ("controller CONVERGED", e["controller_converged"]),
+    ("true final error <= 1 mm", e["servo_final_error_mm"] is not None and e["servo_final_error_mm"] <= 1.0),
+    ("true final error <= 0.5 deg", e["servo_final_error_deg"] is not None and e["servo_final_error_deg"] <= 0.5),
+    ("latency p99 < 5 ms", e["latency_p99_ms"] is not None and e["latency_p99_ms"] < 5.0),
+    ("no image lost", e["dropped"].get("CAMERA_IMAGE", 1) == 0),
+]
+for name, ok in checks:
+    print(("ok   " if ok else "FAIL ") + name)
+sys.exit(0 if all(ok for _, ok in checks) else 1)
+PY
+"$build/bin/pbvs_estimator" --replay "$run/run.lcmlog" --out "$run/replay.lcmlog" --quiet
+"$build/bin/pbvs_compare_runs" "$run/run.lcmlog" "$run/replay.lcmlog"
+echo "closed loop test passed; run in $run"
