@@ -1,5 +1,8 @@
 #include "config/camera_config.h"
 
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpXmlParserCamera.h>
+
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -8,9 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <visp3/core/vpCameraParameters.h>
-#include <visp3/core/vpXmlParserCamera.h>
-
+#include "config/yaml_format.h"
 #include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
@@ -62,8 +63,7 @@ CameraIntrinsics LoadVispIntrinsics(const YamlReader& section) {
   const std::string camera_name = section.GetString("camera_name");
   const std::string projection = section.GetString("projection", kWithoutDistortion);
   if (projection != kWithoutDistortion) {
-    section.Fail("projection",
-                 "'without_distortion' (the pinhole model has no lens distortion)",
+    section.Fail("projection", "'without_distortion' (the pinhole model has no lens distortion)",
                  "'" + projection + "'");
   }
   std::error_code error;
@@ -142,22 +142,9 @@ CameraIntrinsics LoadIntrinsicsFrom(const YamlReader& section) {
   return section.Has("visp_xml") ? LoadVispIntrinsics(section) : LoadInlineIntrinsics(section);
 }
 
-// The shortest text that reads back to the same double, so the echo shows 0.045 rather than
-// 0.044999999999999998 and still reproduces the run exactly.
-std::string FormatDouble(double value) {
-  if (value == 0.0) return "0";  // also turns -0 into 0
-  std::string text;
-  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    text = out.str();
-    if (std::stod(text) == value) break;
-  }
-  return text;
-}
-
 std::string FormatVector(const Vector3& v) {
-  return "[" + FormatDouble(v[0]) + ", " + FormatDouble(v[1]) + ", " + FormatDouble(v[2]) + "]";
+  return "[" + FormatYamlNumber(v[0]) + ", " + FormatYamlNumber(v[1]) + ", " +
+         FormatYamlNumber(v[2]) + "]";
 }
 
 }  // namespace
@@ -178,8 +165,7 @@ CameraConfig LoadCameraConfig(const YamlReader& reader) {
   if (has_xml) known.insert(known.end(), kVispKeys.begin(), kVispKeys.end());
   reader.RejectUnknownKeys(known);
   if (has_section && has_xml) {
-    reader.Fail("intrinsics", "either an 'intrinsics' section or a top-level 'visp_xml'",
-                "both");
+    reader.Fail("intrinsics", "either an 'intrinsics' section or a top-level 'visp_xml'", "both");
   }
   if (!has_section && !has_xml) {
     reader.Fail("intrinsics", "an 'intrinsics' section or a top-level 'visp_xml'",
@@ -202,16 +188,16 @@ std::string CameraConfigToYaml(const CameraConfig& config) {
   const CameraIntrinsics& k = config.intrinsics;
   std::ostringstream out;
   out << "intrinsics:\n"
-      << "  px: " << FormatDouble(k.px) << "\n"
-      << "  py: " << FormatDouble(k.py) << "\n"
-      << "  u0: " << FormatDouble(k.u0) << "\n"
-      << "  v0: " << FormatDouble(k.v0) << "\n"
+      << "  px: " << FormatYamlNumber(k.px) << "\n"
+      << "  py: " << FormatYamlNumber(k.py) << "\n"
+      << "  u0: " << FormatYamlNumber(k.u0) << "\n"
+      << "  v0: " << FormatYamlNumber(k.v0) << "\n"
       << "  width: " << k.width << "\n"
       << "  height: " << k.height << "\n"
       << "X_EC:\n"
       << "  translation: " << FormatVector(config.X_EC.translation()) << "  # m\n"
       << "  rpy: " << FormatVector(RpyFromRotation(config.X_EC.linear())) << "  # rad\n"
-      << "pixel_noise_std: " << FormatDouble(config.pixel_noise_std) << "  # px\n";
+      << "pixel_noise_std: " << FormatYamlNumber(config.pixel_noise_std) << "  # px\n";
   return out.str();
 }
 

@@ -5,21 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_format.h"
+
 namespace pbvs {
 namespace {
-
-// The value with as few significant digits (15 to 17) as read back exactly, so that the echo
-// reloads to the same options and 0.5 stays "0.5" (as camera_config.cpp does).
-std::string Number(double value) {
-  std::string text;
-  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    text = out.str();
-    if (std::stod(text) == value) break;
-  }
-  return text;
-}
 
 // Runs `options.Validate()` and reports a failure at `section`'s key path.
 template <typename Options>
@@ -41,8 +30,8 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   reader.RejectUnknownKeys({"initialization", "target_plane_height", "rough", "pose_ekf",
                             "model_ekf", "model_update_interval", "min_parallax_deg",
                             "init_min_parallax_deg", "rough_initial_model_std",
-                            "midpoint_initial_model_std", "model_converged_std",
-                            "lost_timeout", "midpoint_after_rough"});
+                            "midpoint_initial_model_std", "model_converged_std", "lost_timeout",
+                            "midpoint_after_rough"});
   DecoupledEstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
@@ -73,9 +62,8 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   if (reader.Has("pose_ekf")) {
     const YamlReader pose = reader.Child("pose_ekf");
     pose.RejectUnknownKeys({"pixel_std", "linear_acceleration_psd", "angular_acceleration_psd",
-                            "initial_position_std", "initial_angle_std",
-                            "initial_linear_rate_std", "initial_angular_rate_std",
-                            "min_features", "gate_chi2"});
+                            "initial_position_std", "initial_angle_std", "initial_linear_rate_std",
+                            "initial_angular_rate_std", "min_features", "gate_chi2"});
     PoseEkfOptions& p = o.pose_ekf;
     p.pixel_std = pose.GetDouble("pixel_std", p.pixel_std);
     p.process_noise.linear_acceleration_psd =
@@ -108,29 +96,30 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
   std::ostringstream out;
   out << "initialization: "
       << (o.initialization == InitializationMethod::kRough ? "rough" : "midpoint") << "\n"
-      << "target_plane_height: " << Number(o.target_plane_height) << "\n"
+      << "target_plane_height: " << FormatYamlNumber(o.target_plane_height) << "\n"
       << "model_update_interval: " << o.model_update_interval << "\n"
-      << "min_parallax_deg: " << Number(o.min_parallax_deg) << "\n"
-      << "init_min_parallax_deg: " << Number(o.init_min_parallax_deg) << "\n"
-      << "rough_initial_model_std: " << Number(o.rough_initial_model_std) << "\n"
-      << "midpoint_initial_model_std: " << Number(o.midpoint_initial_model_std) << "\n"
-      << "model_converged_std: " << Number(o.model_converged_std) << "\n"
-      << "lost_timeout: " << Number(o.lost_timeout) << "\n"
+      << "min_parallax_deg: " << FormatYamlNumber(o.min_parallax_deg) << "\n"
+      << "init_min_parallax_deg: " << FormatYamlNumber(o.init_min_parallax_deg) << "\n"
+      << "rough_initial_model_std: " << FormatYamlNumber(o.rough_initial_model_std) << "\n"
+      << "midpoint_initial_model_std: " << FormatYamlNumber(o.midpoint_initial_model_std) << "\n"
+      << "model_converged_std: " << FormatYamlNumber(o.model_converged_std) << "\n"
+      << "lost_timeout: " << FormatYamlNumber(o.lost_timeout) << "\n"
       << "midpoint_after_rough: " << (o.midpoint_after_rough ? "true" : "false") << "\n"
-      << "rough: {roll_step_deg: " << Number(o.rough.roll_step_deg)
+      << "rough: {roll_step_deg: " << FormatYamlNumber(o.rough.roll_step_deg)
       << ", refine_roll: " << (o.rough.refine_roll ? "true" : "false") << "}\n"
-      << "pose_ekf: {pixel_std: " << Number(o.pose_ekf.pixel_std)
+      << "pose_ekf: {pixel_std: " << FormatYamlNumber(o.pose_ekf.pixel_std)
       << ", linear_acceleration_psd: "
-      << Number(o.pose_ekf.process_noise.linear_acceleration_psd)
+      << FormatYamlNumber(o.pose_ekf.process_noise.linear_acceleration_psd)
       << ", angular_acceleration_psd: "
-      << Number(o.pose_ekf.process_noise.angular_acceleration_psd)
-      << ", initial_position_std: " << Number(o.pose_ekf.initial_position_std)
-      << ", initial_angle_std: " << Number(o.pose_ekf.initial_angle_std)
-      << ", initial_linear_rate_std: " << Number(o.pose_ekf.initial_linear_rate_std)
-      << ", initial_angular_rate_std: " << Number(o.pose_ekf.initial_angular_rate_std)
+      << FormatYamlNumber(o.pose_ekf.process_noise.angular_acceleration_psd)
+      << ", initial_position_std: " << FormatYamlNumber(o.pose_ekf.initial_position_std)
+      << ", initial_angle_std: " << FormatYamlNumber(o.pose_ekf.initial_angle_std)
+      << ", initial_linear_rate_std: " << FormatYamlNumber(o.pose_ekf.initial_linear_rate_std)
+      << ", initial_angular_rate_std: " << FormatYamlNumber(o.pose_ekf.initial_angular_rate_std)
       << ", min_features: " << o.pose_ekf.min_features
-      << ", gate_chi2: " << Number(o.pose_ekf.gate_chi2) << "}\n"
-      << "model_ekf: {measurement_noise_scale: " << Number(o.model_ekf.measurement_noise_scale)
+      << ", gate_chi2: " << FormatYamlNumber(o.pose_ekf.gate_chi2) << "}\n"
+      << "model_ekf: {measurement_noise_scale: "
+      << FormatYamlNumber(o.model_ekf.measurement_noise_scale)
       << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false") << "}\n";
   return out.str();
 }

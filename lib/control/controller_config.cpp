@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "config/motion_config.h"
+#include "config/yaml_format.h"
 #include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
@@ -14,29 +15,16 @@ namespace {
 
 constexpr double kRadiansPerDegree = M_PI / 180.0;
 
-// As few significant digits as read back exactly, so the echo reloads to the same values.
-std::string Number(double value) {
-  if (value == 0.0) value = 0.0;  // no "-0" in the echo
-  std::string text;
-  for (int digits = 6; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    text = out.str();
-    if (std::stod(text) == value) break;
-  }
-  return text;
-}
-
 std::string List(const Eigen::VectorXd& values) {
   std::string text = "[";
-  for (int i = 0; i < values.size(); ++i) text += (i ? ", " : "") + Number(values[i]);
+  for (int i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatYamlNumber(values[i]);
   return text + "]";
 }
 
 void CheckRate(const YamlReader& reader, const char* key, double rate) {
   if (!(rate >= 10.0 && rate <= 1000.0)) {
     reader.Fail(key, "a rate in [10, 1000] Hz (the robot holds after 0.1 s without commands)",
-                Number(rate));
+                FormatYamlNumber(rate));
   }
 }
 
@@ -48,8 +36,8 @@ ControllerConfig LoadControllerConfig(const std::string& path) {
 
 ControllerConfig LoadControllerConfig(const YamlReader& reader) {
   reader.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "status_rate_hz", "desired",
-                            "gain", "convergence", "timeouts", "pose_period", "limits",
-                            "excite", "reachability"});
+                            "gain", "convergence", "timeouts", "pose_period", "limits", "excite",
+                            "reachability"});
   ControllerConfig config;
   config.robot_path = reader.GetPath("robot");
   config.camera_path = reader.GetPath("camera");
@@ -70,8 +58,10 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     gain.RejectUnknownKeys({"constant", "at_zero", "at_infinity", "slope_at_zero"});
     if (gain.Has("constant")) {
       if (gain.Has("at_zero") || gain.Has("at_infinity") || gain.Has("slope_at_zero")) {
-        gain.Fail("constant", "either 'constant' or the adaptive at_zero, at_infinity, "
-                  "slope_at_zero", "both");
+        gain.Fail("constant",
+                  "either 'constant' or the adaptive at_zero, at_infinity, "
+                  "slope_at_zero",
+                  "both");
       }
       o.gain = PbvsGain::Constant(gain.GetDouble("constant"));
     } else {
@@ -111,15 +101,13 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     l.RejectUnknownKeys({"velocity_factor", "position_margin", "command_base_tolerance"});
     o.velocity_limit_factor = l.GetDouble("velocity_factor", o.velocity_limit_factor);
     o.position_limit_margin = l.GetDouble("position_margin", o.position_limit_margin);
-    o.command_base_tolerance =
-        l.GetDouble("command_base_tolerance", o.command_base_tolerance);
+    o.command_base_tolerance = l.GetDouble("command_base_tolerance", o.command_base_tolerance);
   }
   const YamlReader excite = reader.Child("excite");
-  excite.RejectUnknownKeys({"enabled", "while_initialising", "approach_time", "motion",
-                            "model_converged"});
+  excite.RejectUnknownKeys(
+      {"enabled", "while_initialising", "approach_time", "motion", "model_converged"});
   o.excite = excite.GetBool("enabled", o.excite);
-  o.excite_while_initialising =
-      excite.GetBool("while_initialising", o.excite_while_initialising);
+  o.excite_while_initialising = excite.GetBool("while_initialising", o.excite_while_initialising);
   o.excitation.approach_time = excite.GetDouble("approach_time", o.excitation.approach_time);
   o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
   if (excite.Has("model_converged")) {
@@ -136,7 +124,8 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     ReachabilityOptions& reach = o.reachability;
     reach.min_target_depth = r.GetDouble("min_target_depth", reach.min_target_depth);
     reach.position_tolerance = r.GetDouble("position_tolerance", reach.position_tolerance);
-    reach.rotation_tolerance = kRadiansPerDegree *
+    reach.rotation_tolerance =
+        kRadiansPerDegree *
         r.GetDouble("rotation_tolerance_deg", reach.rotation_tolerance / kRadiansPerDegree);
     reach.limit_margin = r.GetDouble("limit_margin", reach.limit_margin);
     o.reach_recheck_period = r.GetDouble("recheck_period", o.reach_recheck_period);
@@ -151,49 +140,50 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
 
 std::string ControllerConfigToYaml(const ControllerConfig& config) {
   const PbvsControllerOptions& o = config.controller;
-  const auto degrees = [](double radians) { return Number(radians / kRadiansPerDegree); };
+  const auto degrees = [](double radians) { return FormatYamlNumber(radians / kRadiansPerDegree); };
   const Vector3 rpy = RpyFromRotation(o.X_EO_desired.linear()) / kRadiansPerDegree;
   const EllipseMotion& motion = o.excitation.motion;
   std::ostringstream out;
   out << "robot: " << config.robot_path << "\n"
       << "camera: " << config.camera_path << "\n"
-      << "command_rate_hz: " << Number(config.command_rate_hz) << "\n"
-      << "status_rate_hz: " << Number(config.status_rate_hz) << "\n"
+      << "command_rate_hz: " << FormatYamlNumber(config.command_rate_hz) << "\n"
+      << "status_rate_hz: " << FormatYamlNumber(config.status_rate_hz) << "\n"
       << "desired:\n"
       << "  X_EO: {translation: " << List(o.X_EO_desired.translation())
       << ", rpy_deg: " << List(rpy) << "}\n";
   if (o.gain.is_constant()) {
-    out << "gain: {constant: " << Number(o.gain.at_zero) << "}\n";
+    out << "gain: {constant: " << FormatYamlNumber(o.gain.at_zero) << "}\n";
   } else {
-    out << "gain: {at_zero: " << Number(o.gain.at_zero) << ", at_infinity: "
-        << Number(o.gain.at_infinity) << ", slope_at_zero: " << Number(o.gain.slope_at_zero)
-        << "}\n";
+    out << "gain: {at_zero: " << FormatYamlNumber(o.gain.at_zero)
+        << ", at_infinity: " << FormatYamlNumber(o.gain.at_infinity)
+        << ", slope_at_zero: " << FormatYamlNumber(o.gain.slope_at_zero) << "}\n";
   }
-  out << "convergence: {translation: " << Number(o.converged_translation)
-      << ", rotation_deg: " << degrees(o.converged_rotation)
-      << ", samples: " << o.converged_samples << "}\n"
-      << "timeouts: {pose: " << Number(o.pose_timeout)
-      << ", robot_status: " << Number(o.robot_status_timeout)
-      << ", command_keepalive: " << Number(o.command_keepalive) << "}\n"
-      << "pose_period: {nominal: " << Number(o.nominal_pose_period)
-      << ", max: " << Number(o.max_pose_period) << "}\n"
-      << "limits: {velocity_factor: " << Number(o.velocity_limit_factor)
-      << ", position_margin: " << Number(o.position_limit_margin)
-      << ", command_base_tolerance: " << Number(o.command_base_tolerance) << "}\n"
+  out << "convergence: {translation: " << FormatYamlNumber(o.converged_translation)
+      << ", rotation_deg: " << degrees(o.converged_rotation) << ", samples: " << o.converged_samples
+      << "}\n"
+      << "timeouts: {pose: " << FormatYamlNumber(o.pose_timeout)
+      << ", robot_status: " << FormatYamlNumber(o.robot_status_timeout)
+      << ", command_keepalive: " << FormatYamlNumber(o.command_keepalive) << "}\n"
+      << "pose_period: {nominal: " << FormatYamlNumber(o.nominal_pose_period)
+      << ", max: " << FormatYamlNumber(o.max_pose_period) << "}\n"
+      << "limits: {velocity_factor: " << FormatYamlNumber(o.velocity_limit_factor)
+      << ", position_margin: " << FormatYamlNumber(o.position_limit_margin)
+      << ", command_base_tolerance: " << FormatYamlNumber(o.command_base_tolerance) << "}\n"
       << "excite:\n"
       << "  enabled: " << (o.excite ? "true" : "false") << "\n"
       << "  while_initialising: " << (o.excite_while_initialising ? "true" : "false") << "\n"
-      << "  approach_time: " << Number(o.excitation.approach_time) << "\n"
+      << "  approach_time: " << FormatYamlNumber(o.excitation.approach_time) << "\n"
       << "  motion: {center: " << List(motion.center_B) << ", radii: " << List(motion.radii)
-      << ", period: " << Number(motion.period) << ", yaw_deg: " << degrees(motion.yaw) << "}\n"
+      << ", period: " << FormatYamlNumber(motion.period) << ", yaw_deg: " << degrees(motion.yaw)
+      << "}\n"
       << "  model_converged: {use_flag: "
       << (o.model_convergence.use_converged_flag ? "true" : "false")
       << ", min_updates: " << o.model_convergence.min_updates << "}\n"
-      << "reachability: {min_target_depth: " << Number(o.reachability.min_target_depth)
-      << ", position_tolerance: " << Number(o.reachability.position_tolerance)
+      << "reachability: {min_target_depth: " << FormatYamlNumber(o.reachability.min_target_depth)
+      << ", position_tolerance: " << FormatYamlNumber(o.reachability.position_tolerance)
       << ", rotation_tolerance_deg: " << degrees(o.reachability.rotation_tolerance)
-      << ", limit_margin: " << Number(o.reachability.limit_margin)
-      << ", recheck_period: " << Number(o.reach_recheck_period) << "}\n";
+      << ", limit_margin: " << FormatYamlNumber(o.reachability.limit_margin)
+      << ", recheck_period: " << FormatYamlNumber(o.reach_recheck_period) << "}\n";
   return out.str();
 }
 

@@ -6,22 +6,10 @@
 #include <stdexcept>
 
 #include "config/estimator_config.h"
+#include "config/yaml_format.h"
 
 namespace pbvs {
 namespace {
-
-// The value with as few significant digits (15 to 17) as read back exactly (as in
-// config/estimator_config.cpp), so that the echo reloads to the same options.
-std::string Number(double value) {
-  std::string text;
-  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    text = out.str();
-    if (std::stod(text) == value) break;
-  }
-  return text;
-}
 
 const char* Bool(bool value) { return value ? "true" : "false"; }
 
@@ -97,18 +85,18 @@ EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
 
 std::string EstimatorNodeOptionsToYaml(const EstimatorNodeOptions& o) {
   std::ostringstream out;
-  out << "joint_history_s: " << Number(o.joint_history.span_s) << "\n"
-      << "max_wait_s: " << Number(o.max_wait_s) << "\n"
-      << "max_extrapolation_s: " << Number(o.max_extrapolation_s) << "\n"
+  out << "joint_history_s: " << FormatYamlNumber(o.joint_history.span_s) << "\n"
+      << "max_wait_s: " << FormatYamlNumber(o.max_wait_s) << "\n"
+      << "max_extrapolation_s: " << FormatYamlNumber(o.max_extrapolation_s) << "\n"
       << "max_buffered_frames: " << o.max_buffered_frames << "\n"
-      << "reinit_after_lost_s: " << Number(o.reinit_after_lost_s) << "\n"
-      << "nominal_frame_rate_hz: " << Number(o.nominal_frame_rate_hz) << "\n"
-      << "model_republish_interval_s: " << Number(o.model_republish_interval_s) << "\n"
+      << "reinit_after_lost_s: " << FormatYamlNumber(o.reinit_after_lost_s) << "\n"
+      << "nominal_frame_rate_hz: " << FormatYamlNumber(o.nominal_frame_rate_hz) << "\n"
+      << "model_republish_interval_s: " << FormatYamlNumber(o.model_republish_interval_s) << "\n"
       << "publish_predictions: " << Bool(o.publish_predictions) << "\n"
-      << "prediction: {sigma_multiplier: " << Number(o.prediction.sigma_multiplier)
-      << ", margin_px: " << Number(o.prediction.margin_px)
-      << ", min_half_size_px: " << Number(o.prediction.min_half_size_px)
-      << ", max_half_size_px: " << Number(o.prediction.max_half_size_px)
+      << "prediction: {sigma_multiplier: " << FormatYamlNumber(o.prediction.sigma_multiplier)
+      << ", margin_px: " << FormatYamlNumber(o.prediction.margin_px)
+      << ", min_half_size_px: " << FormatYamlNumber(o.prediction.min_half_size_px)
+      << ", max_half_size_px: " << FormatYamlNumber(o.prediction.max_half_size_px)
       << ", include_model_covariance: " << Bool(o.prediction.include_model_covariance) << "}\n";
   return out.str();
 }

@@ -6,24 +6,12 @@
 #include <stdexcept>
 
 #include "config/target_config.h"
+#include "config/yaml_format.h"
 
 namespace pbvs {
 namespace {
 
 constexpr char kAutoThreshold[] = "auto";
-
-// The value with as few significant digits (15 to 17) as read back exactly, so that the echo
-// reloads to the same options and 0.1 stays "0.1".
-std::string Number(double value) {
-  std::string text;
-  for (int digits = 15; digits <= std::numeric_limits<double>::max_digits10; ++digits) {
-    std::ostringstream out;
-    out << std::setprecision(digits) << value;
-    text = out.str();
-    if (std::stod(text) == value) break;
-  }
-  return text;
-}
 
 const char* Bool(bool value) { return value ? "true" : "false"; }
 
@@ -127,7 +115,8 @@ TrackerConfig LoadTrackerConfig(const YamlReader& reader) {
   config.prediction_max_age_s =
       reader.GetDouble("prediction_max_age_s", config.prediction_max_age_s);
   if (!(config.prediction_max_age_s > 0.0)) {
-    reader.Fail("prediction_max_age_s", "an age > 0 s", Number(config.prediction_max_age_s));
+    reader.Fail("prediction_max_age_s", "an age > 0 s",
+                FormatYamlNumber(config.prediction_max_age_s));
   }
   if (reader.Has("dots")) config.dots = LoadDotOptions(reader.Child("dots"));
   if (reader.Has("apriltag")) config.apriltag = LoadAprilTagOptions(reader.Child("apriltag"));
@@ -144,27 +133,28 @@ std::string TrackerConfigToYaml(const TrackerConfig& c) {
   const AprilTagTrackerOptions& a = c.apriltag;
   out << "mode: " << ToString(c.mode) << "\n"
       << "target: " << c.target_file << "\n"
-      << "prediction_max_age_s: " << Number(c.prediction_max_age_s) << "\n"
+      << "prediction_max_age_s: " << FormatYamlNumber(c.prediction_max_age_s) << "\n"
       << "dots: {threshold: "
       << (d.threshold < 0 ? std::string(kAutoThreshold) : std::to_string(d.threshold))
-      << ", area_ratio_threshold: " << Number(d.area_ratio_threshold)
-      << ", min_area_px: " << Number(d.min_area_px) << ", max_area_px: " << Number(d.max_area_px)
-      << ", min_fill_ratio: " << Number(d.min_fill_ratio)
-      << ", max_aspect_ratio: " << Number(d.max_aspect_ratio)
-      << ", max_area_change: " << Number(d.max_area_change)
-      << ", max_motion_px: " << Number(d.max_motion_px)
-      << ", default_window_half_size_px: " << Number(d.default_window_half_size_px)
+      << ", area_ratio_threshold: " << FormatYamlNumber(d.area_ratio_threshold)
+      << ", min_area_px: " << FormatYamlNumber(d.min_area_px)
+      << ", max_area_px: " << FormatYamlNumber(d.max_area_px)
+      << ", min_fill_ratio: " << FormatYamlNumber(d.min_fill_ratio)
+      << ", max_aspect_ratio: " << FormatYamlNumber(d.max_aspect_ratio)
+      << ", max_area_change: " << FormatYamlNumber(d.max_area_change)
+      << ", max_motion_px: " << FormatYamlNumber(d.max_motion_px)
+      << ", default_window_half_size_px: " << FormatYamlNumber(d.default_window_half_size_px)
       << ", border_margin_px: " << d.border_margin_px
       << ", subpixel_refinement: " << Bool(d.subpixel_refinement)
-      << ", refine_margin_px: " << Number(d.refine_margin_px)
-      << ", min_contrast: " << Number(d.min_contrast)
-      << ", ellipsoid_shape_precision: " << Number(d.ellipsoid_shape_precision)
-      << ", ellipsoid_bad_points_fraction: " << Number(d.ellipsoid_bad_points_fraction)
-      << ", size_precision: " << Number(d.size_precision) << "}\n"
-      << "apriltag: {quad_decimate: " << Number(a.quad_decimate)
-      << ", quad_sigma: " << Number(a.quad_sigma) << ", num_threads: " << a.num_threads
+      << ", refine_margin_px: " << FormatYamlNumber(d.refine_margin_px)
+      << ", min_contrast: " << FormatYamlNumber(d.min_contrast)
+      << ", ellipsoid_shape_precision: " << FormatYamlNumber(d.ellipsoid_shape_precision)
+      << ", ellipsoid_bad_points_fraction: " << FormatYamlNumber(d.ellipsoid_bad_points_fraction)
+      << ", size_precision: " << FormatYamlNumber(d.size_precision) << "}\n"
+      << "apriltag: {quad_decimate: " << FormatYamlNumber(a.quad_decimate)
+      << ", quad_sigma: " << FormatYamlNumber(a.quad_sigma) << ", num_threads: " << a.num_threads
       << ", refine_edges: " << Bool(a.refine_edges)
-      << ", decode_sharpening: " << Number(a.decode_sharpening)
+      << ", decode_sharpening: " << FormatYamlNumber(a.decode_sharpening)
       << ", centre: " << (a.centre == TagCentreMethod::kDiagonals ? "diagonals" : "detector")
       << "}\n";
   return out.str();
