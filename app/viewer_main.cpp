@@ -39,9 +39,12 @@ annotated frame (default 1) as DIR/frame_<seq>.png; --no-display (or no $DISPLAY
 URL with recv_buf_size (see README) and net.core.rmem_max raised.
 )";
 
+constexpr int64_t kFeatureWaitUtime = 30000;
+
 struct Latest {
   pbvs::ViewerInputs inputs;
   std::map<int64_t, pbvs::FeatureFrame> features_by_utime;  // features can arrive after images
+  std::map<int64_t, pbvs::PoseEstimate> poses_by_utime;     // and poses after features
   bool have_image = false;
   int64_t rejected = 0;
 };
@@ -110,7 +113,13 @@ int main(int argc, char** argv) {
         lcm.subscribeFunction<pbvs::target_pose_t>(
             "TARGET_POSE",
             +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::target_pose_t* m,
-                Latest* l) { Keep(m, &l->inputs.pose, l); },
+                Latest* l) {
+              Keep(m, &l->inputs.pose, l);
+              if (!l->inputs.pose) return;
+              l->poses_by_utime[l->inputs.pose->utime] = *l->inputs.pose;
+              while (l->poses_by_utime.size() > 30)
+                l->poses_by_utime.erase(l->poses_by_utime.begin());
+            },
             &latest);
         lcm.subscribeFunction<pbvs::target_model_t>(
             "TARGET_MODEL",
@@ -132,12 +141,24 @@ int main(int argc, char** argv) {
 
         std::unique_ptr<vpDisplayX> window;
         vpImage<vpRGBa> shown;
-        int64_t frames = 0, last_drawn_seq = -1;
+        int64_t frames = 0, last_drawn_seq = -1, pending_seq = -1, pending_since = 0;
         while (!pbvs::ShutdownRequested()) {
           lcm.handleTimeout(50);
           if (!latest.have_image || latest.inputs.image.seq == last_drawn_seq) continue;
-          // Draw the latest image with the features of that same image if they have arrived.
+          // Draw the latest image with the features and the pose of that same image (so the
+          // reprojection does not lag a moving camera): wait for them up to kFeatureWaitUtime
+          // after the image (tracker and estimator answer within a few ms).
+          if (latest.inputs.image.seq != pending_seq) {
+            pending_seq = latest.inputs.image.seq;
+            pending_since = pbvs::MonotonicUtime();
+          }
           const auto it = latest.features_by_utime.find(latest.inputs.image.utime);
+          const auto pose = latest.poses_by_utime.find(latest.inputs.image.utime);
+          if ((it == latest.features_by_utime.end() || pose == latest.poses_by_utime.end()) &&
+              pbvs::MonotonicUtime() - pending_since < kFeatureWaitUtime) {
+            continue;  // the next message, or the 50 ms receive timeout, wakes the loop
+          }
+          if (pose != latest.poses_by_utime.end()) latest.inputs.pose = pose->second;
           latest.inputs.features = it == latest.features_by_utime.end()
                                        ? std::nullopt
                                        : std::optional<pbvs::FeatureFrame>(it->second);

@@ -111,7 +111,7 @@ ColorImage DrawOverlay(const ViewerInputs& in, const PinholeCamera& camera, cons
     }
   }
 
-  std::ostringstream line1, line2;
+  std::ostringstream line1, line2, line3;
   line1 << std::fixed << std::setprecision(2) << "frame " << gray.seq;
   if (in.pose) {
     line1 << "  pose " << PoseStatusName(in.pose->status) << " (" << in.pose->num_features_used
@@ -126,12 +126,13 @@ ColorImage DrawOverlay(const ViewerInputs& in, const PinholeCamera& camera, cons
           << (in.model->converged ? " (converged)" : "");
   }
   if (in.servo) {
-    line2 << std::fixed << std::setprecision(2) << "   servo " << ServoModeName(in.servo->mode)
+    line3 << std::fixed << std::setprecision(2) << "servo " << ServoModeName(in.servo->mode)
           << " |t| " << 1e3 * in.servo->error_translation_norm << " mm |tu| "
           << in.servo->error_rotation_norm * 180.0 / M_PI << " deg";
   }
   StatusLine(&canvas, line1.str(), 0);
   if (!line2.str().empty()) StatusLine(&canvas, line2.str(), 1);
+  if (!line3.str().empty()) StatusLine(&canvas, line3.str(), 2);
 
   ColorImage out;
   out.width = canvas.cols;
