@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
       const bool status_due = pbvs::MonotonicUtime() - bus.last_status_utime() >= status_utime;
       if (out.command || status_due || !out.events.empty()) bus.Publish(out);
     }
-    std::cerr << kName << ": stopped in mode " << pbvs::ServoModeName(controller.mode()) << "\n";
+    std::cerr << kName << ": stopped in mode " << pbvs::ToString(controller.mode()) << "\n";
     return 0;
   });
 }

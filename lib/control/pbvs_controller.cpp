@@ -25,15 +25,6 @@ std::string Fixed(double value, int digits) {
   return text.str();
 }
 
-const char* PoseStatusName(PoseEstimateStatus status) {
-  switch (status) {
-    case PoseEstimateStatus::kInitialising: return "INITIALISING";
-    case PoseEstimateStatus::kTracking: return "TRACKING";
-    case PoseEstimateStatus::kLost: return "LOST";
-  }
-  return "unknown";
-}
-
 bool IsRigid(const Pose& X) {
   if (!X.matrix().allFinite()) return false;
   try {
@@ -52,17 +43,6 @@ void Require(bool ok, const char* field, const std::string& expected, double rec
 }
 
 }  // namespace
-
-const char* ServoModeName(ServoMode mode) {
-  switch (mode) {
-    case ServoMode::kWait: return "WAIT";
-    case ServoMode::kExcite: return "EXCITE";
-    case ServoMode::kServo: return "SERVO";
-    case ServoMode::kConverged: return "CONVERGED";
-    case ServoMode::kHold: return "HOLD";
-  }
-  return "UNKNOWN";
-}
 
 void PbvsControllerOptions::Validate() const {
   if (!X_EO_desired.matrix().allFinite()) {
@@ -228,7 +208,7 @@ PbvsController::Health PbvsController::Assess(int64_t now_utime,
     why << "no TARGET_POSE yet";
   } else if (pose_->status != PoseEstimateStatus::kTracking &&
              !(allow_initialising && pose_->status == PoseEstimateStatus::kInitialising)) {
-    why << "TARGET_POSE status " << PoseStatusName(pose_->status) << ", expected TRACKING"
+    why << "TARGET_POSE status " << ToString(pose_->status) << ", expected TRACKING"
         << (allow_initialising ? " or INITIALISING" : "");
   } else {
     // The pose's utime is its image's exposure; compare it with the freshest clock we have.
@@ -268,7 +248,7 @@ std::string PbvsController::ModelSummary() const {
 void PbvsController::EnterMode(ServoMode mode, const std::string& why,
                                ControllerOutput* out) {
   if (mode == mode_) return;
-  out->events.push_back(std::string(ServoModeName(mode_)) + " -> " + ServoModeName(mode) +
+  out->events.push_back(std::string(ToString(mode_)) + " -> " + ToString(mode) +
                         (why.empty() ? "" : ": " + why));
   mode_ = mode;
 }
@@ -572,7 +552,7 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
       break;
     case ServoMode::kHold:
       msg << "holding" << (q_hold_ ? "" : " (no position to command yet)") << ", resumes "
-          << ServoModeName(resume_mode_) << ": " << hold_reason_;
+          << ToString(resume_mode_) << ": " << hold_reason_;
       break;
   }
   status.message = msg.str();

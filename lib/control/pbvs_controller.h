@@ -43,6 +43,7 @@
 #include "control/excitation_trajectory.h"
 #include "control/pbvs_law.h"
 #include "control/reachability.h"
+#include "lcm_bridge/bus_names.h"
 #include "lcm_bridge/bus_types.h"
 #include "robot/serial_arm.h"
 
@@ -57,17 +58,17 @@ struct ModelConvergenceOptions {
 struct PbvsControllerOptions {
   Pose X_EO_desired = Pose::Identity();  // X_E*O, the target in the desired flange frame
   PbvsGain gain;
-  double converged_translation = 0.0005;           // m, |p_E*E| at most this...
+  double converged_translation = 0.0005;             // m, |p_E*E| at most this...
   double converged_rotation = 0.008726646259971648;  // rad (0.5 deg), ...and |theta u|
-  int converged_samples = 3;                       // for this many poses in a row, >= 1
-  double pose_timeout = 0.2;                       // s, > 0
-  double robot_status_timeout = 0.2;               // s, > 0
-  double command_keepalive = 0.05;                 // s, > 0, see SERVO above
-  double nominal_pose_period = 1.0 / 30.0;         // s, dt when the interval is unknown
-  double max_pose_period = 0.1;                    // s, longer intervals use the nominal
-  double velocity_limit_factor = 0.5;              // of each joint's max_velocity, (0, 1]
-  double position_limit_margin = 0.05;             // rad, inside the joint limits, >= 0
-  double command_base_tolerance = 0.001;           // rad, >= 0, see SERVO above
+  int converged_samples = 3;                         // for this many poses in a row, >= 1
+  double pose_timeout = 0.2;                         // s, > 0
+  double robot_status_timeout = 0.2;                 // s, > 0
+  double command_keepalive = 0.05;                   // s, > 0, see SERVO above
+  double nominal_pose_period = 1.0 / 30.0;           // s, dt when the interval is unknown
+  double max_pose_period = 0.1;                      // s, longer intervals use the nominal
+  double velocity_limit_factor = 0.5;                // of each joint's max_velocity, (0, 1]
+  double position_limit_margin = 0.05;               // rad, inside the joint limits, >= 0
+  double command_base_tolerance = 0.001;             // rad, >= 0, see SERVO above
   bool excite = true;
   // EXCITE may start and run while TARGET_POSE is INITIALISING (not only TRACKING): the
   // motion does not use the pose, and an estimator that starts from two views needs it.
@@ -75,7 +76,7 @@ struct PbvsControllerOptions {
   ExcitationOptions excitation;
   ModelConvergenceOptions model_convergence;
   ReachabilityOptions reachability;
-  double reach_recheck_period = 1.0;               // s, between refused reach checks, > 0
+  double reach_recheck_period = 1.0;  // s, between refused reach checks, > 0
   // Throws std::invalid_argument naming the field that is wrong.
   void Validate() const;
 };
@@ -85,8 +86,6 @@ struct ControllerOutput {
   ServoStatus status;                   // to publish on PBVS_STATUS
   std::vector<std::string> events;      // mode changes and refusals, each to log once
 };
-
-const char* ServoModeName(ServoMode mode);
 
 class PbvsController {
  public:
@@ -149,7 +148,7 @@ class PbvsController {
   std::optional<RobotStatus> robot_status_;
   std::string robot_status_invalid_;  // non-empty: the latest status was rejected
   std::optional<PoseEstimate> pose_;
-  std::string pose_invalid_;          // non-empty: the latest pose was rejected
+  std::string pose_invalid_;  // non-empty: the latest pose was rejected
   std::optional<ModelEstimate> model_;
 
   ServoMode mode_ = ServoMode::kWait;
@@ -161,10 +160,10 @@ class PbvsController {
   int64_t last_command_source_utime_ = 0;
 
   std::optional<ExcitationTrajectory> excitation_;
-  double excitation_time_ = 0.0;       // s of excitation run so far
-  int64_t excitation_clock_utime_ = 0; // when excitation_time_ was last advanced
+  double excitation_time_ = 0.0;        // s of excitation run so far
+  int64_t excitation_clock_utime_ = 0;  // when excitation_time_ was last advanced
 
-  bool servo_verified_ = false;        // the goal passed the runtime reach check
+  bool servo_verified_ = false;  // the goal passed the runtime reach check
   int64_t last_reach_check_utime_ = 0;
   bool reach_checked_ = false;
   std::string reach_message_;

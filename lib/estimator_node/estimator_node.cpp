@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lcm_bridge/bus_names.h"
+
 namespace pbvs {
 namespace {
 
@@ -333,13 +335,10 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
 
   const PoseEstimateStatus status_now = status();
   if (status_now != status_before && !report.initialized_now) {
-    Event("status",
-          std::string("status ") +
-              (status_now == PoseEstimateStatus::kLost       ? "LOST"
-               : status_now == PoseEstimateStatus::kTracking ? "TRACKING"
-                                                             : "INITIALISING") +
-              " at utime " + std::to_string(frame.utime),
-          now_utime);
+    Event(
+        "status",
+        std::string("status ") + ToString(status_now) + " at utime " + std::to_string(frame.utime),
+        now_utime);
   }
 
   if (estimator_.initialized()) {

@@ -2,22 +2,10 @@
 
 #include <sstream>
 
+#include "lcm_bridge/bus_names.h"
+
 namespace pbvs {
-namespace {
-
-const char* StatusName(PoseEstimateStatus status) {
-  switch (status) {
-    case PoseEstimateStatus::kInitialising:
-      return "INITIALISING";
-    case PoseEstimateStatus::kTracking:
-      return "TRACKING";
-    case PoseEstimateStatus::kLost:
-      return "LOST";
-  }
-  return "UNKNOWN";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string DescribeEstimatorBus(const EstimatorBus& bus) {
   const EstimatorNode& node = bus.node();
@@ -25,7 +13,7 @@ std::string DescribeEstimatorBus(const EstimatorBus& bus) {
   const EstimatorBusCounters& b = bus.counters();
   const DecoupledEstimator& estimator = node.estimator();
   std::ostringstream line;
-  line << "status " << StatusName(node.status()) << ", model v" << estimator.model_version();
+  line << "status " << ToString(node.status()) << ", model v" << estimator.model_version();
   if (estimator.initialized()) {
     line << " (" << estimator.model_ekf().num_updates() << " updates"
          << (estimator.model_converged() ? ", converged" : "") << ")";

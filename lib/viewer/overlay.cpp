@@ -7,39 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lcm_bridge/bus_names.h"
+
 namespace pbvs {
 namespace {
 
 const cv::Scalar kGreen(0, 200, 0), kRed(0, 0, 255), kYellow(0, 220, 255), kMagenta(255, 0, 255),
     kBlue(255, 80, 0), kWhite(255, 255, 255), kBlack(0, 0, 0);
-
-const char* ServoModeName(ServoMode mode) {
-  switch (mode) {
-    case ServoMode::kWait:
-      return "WAIT";
-    case ServoMode::kExcite:
-      return "EXCITE";
-    case ServoMode::kServo:
-      return "SERVO";
-    case ServoMode::kConverged:
-      return "CONVERGED";
-    case ServoMode::kHold:
-      return "HOLD";
-  }
-  return "?";
-}
-
-const char* PoseStatusName(PoseEstimateStatus status) {
-  switch (status) {
-    case PoseEstimateStatus::kInitialising:
-      return "INITIALISING";
-    case PoseEstimateStatus::kTracking:
-      return "TRACKING";
-    case PoseEstimateStatus::kLost:
-      return "LOST";
-  }
-  return "?";
-}
 
 cv::Point Pixel(const Vector2& uv) {
   return {static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y()))};
@@ -114,7 +88,7 @@ ColorImage DrawOverlay(const ViewerInputs& in, const PinholeCamera& camera, cons
   std::ostringstream line1, line2, line3;
   line1 << std::fixed << std::setprecision(2) << "frame " << gray.seq;
   if (in.pose) {
-    line1 << "  pose " << PoseStatusName(in.pose->status) << " (" << in.pose->num_features_used
+    line1 << "  pose " << ToString(in.pose->status) << " (" << in.pose->num_features_used
           << " features)  p_EO [" << 1e3 * in.pose->X_EO.translation().x() << ", "
           << 1e3 * in.pose->X_EO.translation().y() << ", " << 1e3 * in.pose->X_EO.translation().z()
           << "] mm";
@@ -126,8 +100,8 @@ ColorImage DrawOverlay(const ViewerInputs& in, const PinholeCamera& camera, cons
           << (in.model->converged ? " (converged)" : "");
   }
   if (in.servo) {
-    line3 << std::fixed << std::setprecision(2) << "servo " << ServoModeName(in.servo->mode)
-          << " |t| " << 1e3 * in.servo->error_translation_norm << " mm |tu| "
+    line3 << std::fixed << std::setprecision(2) << "servo " << ToString(in.servo->mode) << " |t| "
+          << 1e3 * in.servo->error_translation_norm << " mm |tu| "
           << in.servo->error_rotation_norm * 180.0 / M_PI << " deg";
   }
   StatusLine(&canvas, line1.str(), 0);
