@@ -73,7 +73,11 @@ int main(int argc, char** argv) {
     for (const char* key : kProcessKeys) {
       const std::string path = scenario.GetPath(key);
       // Parses it: a missing file or broken YAML stops the launch here, named.
-      pbvs::YamlReader::FromFile(path);
+      try {
+        pbvs::YamlReader::FromFile(path);
+      } catch (const pbvs::ConfigError& e) {
+        scenario.Fail(key, "a readable YAML config file", e.what());
+      }
       std::string variable = key;
       for (char& c : variable) c = static_cast<char>(std::toupper(c));
       std::cout << "PBVS_" << variable << "_CONFIG=" << ShellQuote(path) << "\n";
