@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "analysis/cramer_rao.h"
 #include "estimation/decoupled_estimator.h"
 #include "experiment/error_metrics.h"
 #include "experiment/view_simulator.h"
@@ -154,6 +155,28 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
     results.history.mean_errors.push_back(sum / count);
     results.history.mean_rms.push_back(stats.mean);
     results.history.p95_rms.push_back(stats.p95);
+  }
+  // The physical limit for this trajectory: the Cramér-Rao bound over every image, and over
+  // the views the paper's model EKF consumes.
+  std::vector<Pose> all_views, consumed_views;
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    const Pose X_BC = simulator.arm().ForwardKinematics(trajectory[i]) * scenario.camera.X_EC;
+    all_views.push_back(X_BC);
+    if (i % static_cast<size_t>(interval) == 0) consumed_views.push_back(X_BC);
+  }
+  try {
+    results.crlb_std_all_images =
+        ModelCramerRaoBound(simulator.camera(), layout, simulator.true_points_O(), scenario.X_BO,
+                            all_views, scenario.pixel_noise_std)
+            .model_std;
+    results.crlb_std_consumed_views =
+        ModelCramerRaoBound(simulator.camera(), layout, simulator.true_points_O(), scenario.X_BO,
+                            consumed_views, scenario.pixel_noise_std)
+            .model_std;
+  } catch (const std::exception&) {
+    // Noise-free runs (pixel std 0) and degenerate trajectories have no finite bound.
+    results.crlb_std_all_images.resize(0);
+    results.crlb_std_consumed_views.resize(0);
   }
   results.simulated_seconds = scenario.trials * scenario.duration;
   results.wall_seconds =

@@ -38,6 +38,11 @@ struct ExperimentResults {
   std::vector<std::string> coordinate_names;
   std::vector<MethodTrials> methods;
   ModelErrorHistory history;                 // decoupled EKF runs only
+  // Decoupled EKF runs: sqrt of the Cramér-Rao bound of each model coordinate (m) over
+  // every image of the trajectory and over the views the model EKF consumed (frames 0, N,
+  // 2N, ...). Empty if not computed.
+  Eigen::VectorXd crlb_std_all_images;
+  Eigen::VectorXd crlb_std_consumed_views;
   double converge_rms = 0.0, converge_within = 0.0, final_rms = 0.0, pose_error_after = 0.0;
   double simulated_seconds = 0.0;
   double wall_seconds = 0.0;

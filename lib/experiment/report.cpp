@@ -13,7 +13,7 @@ namespace {
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / M_PI;
 const char* const kPoseKeys[6] = {"x_mm", "y_mm", "z_mm", "phi_deg", "theta_deg", "psi_deg"};
-const char* const kPoseHeaders[6] = {"X (mm)", "Y (mm)", "Z (mm)",
+const char* const kPoseHeaders[6] = {"X (mm)",    "Y (mm)",      "Z (mm)",
                                      "phi (deg)", "theta (deg)", "psi (deg)"};
 
 double PoseScale(int axis) { return axis < 3 ? kMm : kDeg; }
@@ -62,9 +62,8 @@ std::string Json(double value) {
 
 std::string JsonStats(const std::vector<double>& samples) {
   const SampleStatistics s = Summarize(samples);
-  return "{\"mean\": " + Json(s.mean) + ", \"std\": " + Json(s.std) + ", \"p95\": " +
-         Json(s.p95) + ", \"max\": " + Json(s.max) + ", \"count\": " + std::to_string(s.count) +
-         "}";
+  return "{\"mean\": " + Json(s.mean) + ", \"std\": " + Json(s.std) + ", \"p95\": " + Json(s.p95) +
+         ", \"max\": " + Json(s.max) + ", \"count\": " + std::to_string(s.count) + "}";
 }
 
 // A JSON string literal: quotes, backslashes and every control character escaped.
@@ -119,6 +118,16 @@ void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
     out << " " << Cell(RmsColumn(m.model_errors), 2) << " | " << Cell(MaxColumn(m.model_errors), 2)
         << " |\n";
   }
+  if (r.crlb_std_all_images.size() > 0) {
+    const Eigen::VectorXd* bounds[2] = {&r.crlb_std_consumed_views, &r.crlb_std_all_images};
+    const char* names[2] = {"sqrt(CRLB), consumed views", "sqrt(CRLB), all images"};
+    for (int b = 0; b < 2; ++b) {
+      out << "| " << names[b] << " |";
+      for (int i = 0; i < bounds[b]->size(); ++i)
+        out << " " << Fixed(kMm * (*bounds[b])[i], 3) << " |";
+      out << " " << Fixed(kMm * RootMeanSquare(*bounds[b]), 3) << " | |\n";
+    }
+  }
   out << "\n### Pose errors" << (r.history.times.empty() ? "" : " (mean over t >= ")
       << (r.history.times.empty() ? "" : Fixed(r.pose_error_after, 0) + " s)") << "\n\n| Method |";
   for (const char* header : kPoseHeaders) out << " " << header << " |";
@@ -164,6 +173,13 @@ void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
     if (m.name == "dekf") dekf = &m;
     if (m.name == "ideal_model") ideal = &m;
   }
+  if (dekf != nullptr && r.crlb_std_all_images.size() > 0) {
+    const double rms = Summarize(RmsColumn(dekf->model_errors)).mean / kMm;
+    out << "- final model RMS / sqrt(CRLB) RMS: "
+        << Fixed(rms / RootMeanSquare(r.crlb_std_consumed_views), 2)
+        << " over the views the model EKF consumed, "
+        << Fixed(rms / RootMeanSquare(r.crlb_std_all_images), 2) << " over all images\n";
+  }
   if (dekf != nullptr && ideal != nullptr) {
     out << "- pose error ratio dekf / ideal_model (mean over trials):";
     for (int i = 0; i < 6; ++i) {
@@ -174,8 +190,7 @@ void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
     out << "\n";
   }
   out << "\nSimulated " << Fixed(r.simulated_seconds, 0) << " s in " << Fixed(r.wall_seconds, 2)
-      << " s wall time (" << Fixed(r.simulated_seconds / r.wall_seconds, 0)
-      << "x real time).\n\n";
+      << " s wall time (" << Fixed(r.simulated_seconds / r.wall_seconds, 0) << "x real time).\n\n";
 }
 
 void WriteJsonReport(const ExperimentResults& r, std::ostream& out) {
@@ -206,6 +221,19 @@ void WriteJsonReport(const ExperimentResults& r, std::ostream& out) {
     out << "\n    }";
   }
   out << "\n  }";
+  if (r.crlb_std_all_images.size() > 0) {
+    const Eigen::VectorXd* bounds[2] = {&r.crlb_std_consumed_views, &r.crlb_std_all_images};
+    const char* names[2] = {"consumed_views", "all_images"};
+    out << ",\n  \"crlb_std_mm\": {";
+    for (int b = 0; b < 2; ++b) {
+      out << (b ? ", " : "") << "\"" << names[b] << "\": {";
+      for (int i = 0; i < bounds[b]->size(); ++i) {
+        out << JsonString(r.coordinate_names[i]) << ": " << Json(kMm * (*bounds[b])[i]) << ", ";
+      }
+      out << "\"rms\": " << Json(kMm * RootMeanSquare(*bounds[b])) << "}";
+    }
+    out << "}";
+  }
   if (!r.history.times.empty()) {
     out << ",\n  \"model_rmse_mm_history\": {\"t_s\": [";
     for (size_t k = 0; k < r.history.times.size(); ++k) {
