@@ -30,6 +30,9 @@ pose_ekf:
   # model EKF has updated the initial model, widened by the model's own uncertainty, and
   # overridden when it would reject most features (the prediction is wrong, not they).
   gate_chi2: 13.8
+  # Predict the relative pose by the end-effector motion the encoders measured between
+  # frames (not in the paper, which uses the constant-velocity model alone).
+  ego_motion: false
 
 model_ekf:
   measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise

@@ -63,7 +63,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     const YamlReader pose = reader.Child("pose_ekf");
     pose.RejectUnknownKeys({"pixel_std", "linear_acceleration_psd", "angular_acceleration_psd",
                             "initial_position_std", "initial_angle_std", "initial_linear_rate_std",
-                            "initial_angular_rate_std", "min_features", "gate_chi2"});
+                            "initial_angular_rate_std", "min_features", "gate_chi2", "ego_motion"});
     PoseEkfOptions& p = o.pose_ekf;
     p.pixel_std = pose.GetDouble("pixel_std", p.pixel_std);
     p.process_noise.linear_acceleration_psd =
@@ -78,6 +78,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
         pose.GetDouble("initial_angular_rate_std", p.initial_angular_rate_std);
     p.min_features = pose.GetInt("min_features", p.min_features);
     p.gate_chi2 = pose.GetDouble("gate_chi2", p.gate_chi2);
+    p.ego_motion = pose.GetBool("ego_motion", p.ego_motion);
     ValidateSection(pose, p, "pose EKF options");
   }
   if (reader.Has("model_ekf")) {
@@ -117,7 +118,8 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << ", initial_linear_rate_std: " << FormatYamlNumber(o.pose_ekf.initial_linear_rate_std)
       << ", initial_angular_rate_std: " << FormatYamlNumber(o.pose_ekf.initial_angular_rate_std)
       << ", min_features: " << o.pose_ekf.min_features
-      << ", gate_chi2: " << FormatYamlNumber(o.pose_ekf.gate_chi2) << "}\n"
+      << ", gate_chi2: " << FormatYamlNumber(o.pose_ekf.gate_chi2)
+      << ", ego_motion: " << (o.pose_ekf.ego_motion ? "true" : "false") << "}\n"
       << "model_ekf: {measurement_noise_scale: "
       << FormatYamlNumber(o.model_ekf.measurement_noise_scale)
       << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false") << "}\n";

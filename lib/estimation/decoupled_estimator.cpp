@@ -14,8 +14,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
     std::ostringstream msg;
-    msg << "decoupled estimator: " << name << ": expected a finite number > 0, received "
-        << value;
+    msg << "decoupled estimator: " << name << ": expected a finite number > 0, received " << value;
     throw std::invalid_argument(msg.str());
   }
 }
@@ -31,17 +30,21 @@ bool AllFound(const View& view) {
 
 const char* ToString(EstimatorStatus status) {
   switch (status) {
-    case EstimatorStatus::kInitialising: return "INITIALISING";
-    case EstimatorStatus::kTracking: return "TRACKING";
-    case EstimatorStatus::kLost: return "LOST";
+    case EstimatorStatus::kInitialising:
+      return "INITIALISING";
+    case EstimatorStatus::kTracking:
+      return "TRACKING";
+    case EstimatorStatus::kLost:
+      return "LOST";
   }
   return "UNKNOWN";
 }
 
 void DecoupledEstimatorOptions::Validate() const {
   if (!std::isfinite(target_plane_height)) {
-    throw std::invalid_argument("decoupled estimator: target_plane_height: expected a finite "
-                                "number, received NaN or infinity");
+    throw std::invalid_argument(
+        "decoupled estimator: target_plane_height: expected a finite "
+        "number, received NaN or infinity");
   }
   rough.Validate();
   pose_ekf.Validate();
@@ -61,8 +64,7 @@ void DecoupledEstimatorOptions::Validate() const {
 }
 
 DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const TargetLayout& layout,
-                                       const Pose& X_EC,
-                                       const DecoupledEstimatorOptions& options)
+                                       const Pose& X_EC, const DecoupledEstimatorOptions& options)
     : camera_(camera),
       layout_(layout),
       X_EC_(X_EC),
@@ -91,8 +93,8 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   }
   if (has_frame_ && view.utime <= last_utime_) {
     std::ostringstream msg;
-    msg << "decoupled estimator: expected frames in time order, received utime "
-        << view.utime << " after " << last_utime_;
+    msg << "decoupled estimator: expected frames in time order, received utime " << view.utime
+        << " after " << last_utime_;
     throw std::invalid_argument(msg.str());
   }
   EstimatorFrameReport report;
@@ -102,16 +104,21 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
     TryInitialize(view, &report);
     return report;
   }
-  pose_ekf_.Predict(1e-6 * static_cast<double>(view.utime - last_utime_));
+  const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
+  if (options_.pose_ekf.ego_motion && !history_.empty()) {
+    pose_ekf_.PredictWithEgoMotion(dt, view.X_BE.inverse() * history_.back().X_BE);
+  } else {
+    pose_ekf_.Predict(dt);
+  }
   last_utime_ = view.utime;
   // The gate (pose_ekf.gate_chi2) needs a model to judge features by: not the initial one
   // (the rough model is planar and cm off, and its errors bias the pose so that good
   // features look like outliers), only one the model EKF has updated, and it allows for that
   // model's remaining uncertainty.
   const bool gate = options_.pose_ekf.gate_chi2 > 0.0 && model_ekf_.num_updates() > 0;
-  const PoseUpdateResult update = pose_ekf_.Update(
-      view.uv_px, view.found, model_points_O_,
-      gate ? model_ekf_.point_covariances() : std::vector<Matrix3>(), gate);
+  const PoseUpdateResult update =
+      pose_ekf_.Update(view.uv_px, view.found, model_points_O_,
+                       gate ? model_ekf_.point_covariances() : std::vector<Matrix3>(), gate);
   report.pose_updated = update.updated;
   report.num_features_used = update.num_used;
   report.num_features_gated = update.num_gated;

@@ -1,10 +1,9 @@
 #include "estimation/pose_ekf.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
 
 #include "geometry/roll_pitch_yaw.h"
 
@@ -56,8 +55,9 @@ void PoseEkf::Initialize(const PoseVector& W_EO, const PoseVector& W_EO_dot) {
 
 void PoseEkf::Initialize(const PoseState& x, const PoseCovariance& P) {
   if (!x.allFinite() || !P.allFinite()) {
-    throw std::invalid_argument("pose EKF: expected a finite initial state and covariance, "
-                                "received NaN or infinity");
+    throw std::invalid_argument(
+        "pose EKF: expected a finite initial state and covariance, "
+        "received NaN or infinity");
   }
   x_ = x;
   P_ = P;
@@ -76,16 +76,22 @@ void PoseEkf::Predict(double dt) {
   P_ = A * P_ * A.transpose() + PoseProcessCovariance(dt, options_.process_noise);
 }
 
+void PoseEkf::PredictWithEgoMotion(double dt, const Pose& X_EkEkm1) {
+  if (!initialized_) throw std::logic_error("pose EKF: PredictWithEgoMotion before Initialize");
+  PoseCovariance F;
+  x_ = EgoMotionTransition(x_, X_EkEkm1, dt, &F);
+  P_ = F * P_ * F.transpose() + PoseProcessCovariance(dt, options_.process_noise);
+}
+
 PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,
                                  const Eigen::Matrix3Xd& points_O,
-                                 const std::vector<Matrix3>& point_covariances,
-                                 bool apply_gate) {
+                                 const std::vector<Matrix3>& point_covariances, bool apply_gate) {
   if (!initialized_) throw std::logic_error("pose EKF: Update before Initialize");
   const int p = static_cast<int>(points_O.cols());
   if (uv_px.cols() != p || static_cast<int>(found.size()) != p) {
     std::ostringstream msg;
-    msg << "pose EKF update: expected " << p << " features (the model's), received "
-        << uv_px.cols() << " positions and " << found.size() << " flags";
+    msg << "pose EKF update: expected " << p << " features (the model's), received " << uv_px.cols()
+        << " positions and " << found.size() << " flags";
     throw std::invalid_argument(msg.str());
   }
   if (!point_covariances.empty() && static_cast<int>(point_covariances.size()) != p) {

@@ -21,6 +21,9 @@ struct PoseEkfOptions {
   double initial_linear_rate_std = 0.05;   // m/s
   double initial_angular_rate_std = 0.3;   // rad/s
   int min_features = 3;            // fewer: predict only
+  // Predict with the encoders' end-effector motion (PredictWithEgoMotion) instead of the
+  // paper's pure constant-velocity model, wherever the caller has that motion.
+  bool ego_motion = false;
   // Per-feature chi-square gate on the normalised innovation (2 dof); 0 disables it.
   double gate_chi2 = 0.0;
   void Validate() const;
@@ -46,6 +49,10 @@ class PoseEkf {
   // x_{k,k-1} = A2 x_{k-1,k-1}, P_{k,k-1} = A2 P A2^T + Q_{k-1}. Predict and Update throw
   // std::logic_error before Initialize.
   void Predict(double dt);
+  // The ego-motion-aided prediction (pose_process_model.h): the relative pose moved by the
+  // end-effector motion X_{E_k E_{k-1}} measured by the encoders, P = F P F^T + Q. Throws
+  // std::logic_error before Initialize.
+  void PredictWithEgoMotion(double dt, const Pose& X_EkEkm1);
   // The measurement update with the features flagged in `found` (uv_px: 2 x p, layout
   // order) and the model points_O (3 x p). `point_covariances` (empty, or one 3 x 3 per
   // point, in O) is the model's own uncertainty: the gate adds J_j Sigma_j J_j^T

@@ -16,4 +16,14 @@ struct PoseProcessNoise {
 PoseCovariance PoseTransitionMatrix(double dt);  // A2
 PoseCovariance PoseProcessCovariance(double dt, const PoseProcessNoise& noise);  // Q
 
+// Ego-motion-aided prediction (not in the paper): the target is stationary, so the relative
+// pose moves by the end-effector's own motion, which the encoders measure:
+//   X_{E_k}O = X_{E_k E_{k-1}} X_{E_{k-1}}O,   X_{E_k E_{k-1}} = X_BE_k^-1 X_BE_{k-1}.
+// The rates keep the constant-velocity model for what remains (calibration and encoder
+// errors): W_k = f(W_{k-1}) + dt * Wdot_{k-1}, Wdot_k = Wdot_{k-1}. Returns the predicted
+// state and writes the transition Jacobian F = dx_k/dx_{k-1} (rpy part via the space-frame
+// angular-rate map of R = Rz Ry Rx). Throws std::domain_error at gimbal lock (theta = +-pi/2).
+PoseState EgoMotionTransition(const PoseState& x, const Pose& X_EkEkm1, double dt,
+                              PoseCovariance* F);
+
 }  // namespace pbvs

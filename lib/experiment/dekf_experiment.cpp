@@ -46,7 +46,8 @@ TrialRecord RunTrial(const Scenario& scenario, const ViewSimulator& simulator,
   TrialRecord record;
   const int64_t frame_period_us = static_cast<int64_t>(std::llround(1e6 / scenario.camera_rate));
   int64_t last_utime = 0;
-  double last_bad_time = 0.0;  // the last time the model RMS was at or above converge_rms
+  Pose last_X_BE = Pose::Identity();  // the encoders' end-effector pose at the last frame
+  double last_bad_time = 0.0;         // the last time the model RMS was at or above converge_rms
   for (size_t i = 0; i < trajectory.size(); ++i) {
     const int64_t utime = static_cast<int64_t>(i) * frame_period_us;
     const double t = static_cast<double>(i) / scenario.camera_rate;
@@ -60,10 +61,16 @@ TrialRecord RunTrial(const Scenario& scenario, const ViewSimulator& simulator,
       record.rough_pose_errors = PoseVectorErrors(estimator.X_EO(), frame.X_EO_true);
       record.initialized = true;
     } else if (ideal.initialized()) {
-      ideal.Predict(1e-6 * static_cast<double>(utime - last_utime));
+      const double dt = 1e-6 * static_cast<double>(utime - last_utime);
+      if (scenario.estimator.pose_ekf.ego_motion) {
+        ideal.PredictWithEgoMotion(dt, frame.view.X_BE.inverse() * last_X_BE);
+      } else {
+        ideal.Predict(dt);
+      }
       ideal.Update(frame.view.uv_px, frame.view.found, simulator.true_points_O());
     }
     last_utime = utime;
+    last_X_BE = frame.view.X_BE;
     if (!estimator.initialized()) {
       record.model_errors.push_back(Eigen::VectorXd::Constant(layout.num_free(), std::nan("")));
       last_bad_time = t;
