@@ -8,19 +8,7 @@
 #include "config/yaml_format.h"
 
 namespace pbvs {
-namespace {
-
-// Runs `options.Validate()` and reports a failure at `section`'s key path.
-template <typename Options>
-void ValidateSection(const YamlReader& section, const Options& options, const std::string& what) {
-  try {
-    options.Validate();
-  } catch (const std::invalid_argument& e) {
-    section.Fail("", "valid " + what, e.what());
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 DecoupledEstimatorOptions LoadEstimatorOptions(const std::string& path) {
   return LoadEstimatorOptions(YamlReader::FromFile(path));
@@ -57,7 +45,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     rough.RejectUnknownKeys({"roll_step_deg", "refine_roll"});
     o.rough.roll_step_deg = rough.GetDouble("roll_step_deg", o.rough.roll_step_deg);
     o.rough.refine_roll = rough.GetBool("refine_roll", o.rough.refine_roll);
-    ValidateSection(rough, o.rough, "rough estimator options");
+    rough.Check("", "valid rough estimator options", [&] { o.rough.Validate(); });
   }
   if (reader.Has("pose_ekf")) {
     const YamlReader pose = reader.Child("pose_ekf");
@@ -79,7 +67,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     p.min_features = pose.GetInt("min_features", p.min_features);
     p.gate_chi2 = pose.GetDouble("gate_chi2", p.gate_chi2);
     p.ego_motion = pose.GetBool("ego_motion", p.ego_motion);
-    ValidateSection(pose, p, "pose EKF options");
+    pose.Check("", "valid pose EKF options", [&] { p.Validate(); });
   }
   if (reader.Has("model_ekf")) {
     const YamlReader model = reader.Child("model_ekf");
@@ -87,9 +75,9 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     o.model_ekf.frame_noise = model.GetBool("frame_noise", o.model_ekf.frame_noise);
     o.model_ekf.measurement_noise_scale =
         model.GetDouble("measurement_noise_scale", o.model_ekf.measurement_noise_scale);
-    ValidateSection(model, o.model_ekf, "model EKF options");
+    model.Check("", "valid model EKF options", [&] { o.model_ekf.Validate(); });
   }
-  ValidateSection(reader, o, "estimator options");
+  reader.Check("", "valid estimator options", [&] { o.Validate(); });
   return o;
 }
 

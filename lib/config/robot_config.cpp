@@ -57,15 +57,10 @@ RobotConfig LoadRobotConfig(const YamlReader& reader) {
   }
   config.encoder_resolution = reader.GetDouble("encoder_resolution", 0.0);
   if (config.encoder_resolution < 0.0) {
-    reader.Fail("encoder_resolution", "a step >= 0 rad",
-                std::to_string(config.encoder_resolution));
+    reader.Fail("encoder_resolution", "a step >= 0 rad", std::to_string(config.encoder_resolution));
   }
   // The arm's own checks (unique joint names, finite poses) as a ConfigError naming the file.
-  try {
-    config.arm.Validate();
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("joints", "a valid arm", e.what());
-  }
+  reader.Check("joints", "a valid arm", [&] { config.arm.Validate(); });
   return config;
 }
 

@@ -1,13 +1,13 @@
 #include "config/yaml_reader.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
-
-#include <yaml-cpp/yaml.h>
 
 #include "geometry/roll_pitch_yaw.h"
 
@@ -58,8 +58,7 @@ std::string Describe(const YAML::Node& node) {
 
 // yaml-cpp keeps every duplicate key and lookups silently return the first one, which hides
 // a pasted-over value; reject them at load time instead.
-void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
-                         const std::string& path) {
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& file, const std::string& path) {
   if (node.IsMap()) {
     std::unordered_map<std::string, int> first_line;
     for (const auto& entry : node) {
@@ -69,8 +68,7 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& file,
       if (!inserted) {
         throw ConfigError(FormatMessage(file, JoinPath(path, key), "each key once",
                                         "it again at line " + std::to_string(line) +
-                                            " (first at line " + std::to_string(it->second) +
-                                            ")"));
+                                            " (first at line " + std::to_string(it->second) + ")"));
       }
       RejectDuplicateKeys(entry.second, file, JoinPath(path, key));
     }
@@ -286,17 +284,16 @@ bool YamlReader::GetBool(const std::string& key, bool default_value) const {
   return Has(key) ? GetBool(key) : default_value;
 }
 
-std::string YamlReader::GetString(const std::string& key,
-                                  const std::string& default_value) const {
+std::string YamlReader::GetString(const std::string& key, const std::string& default_value) const {
   return Has(key) ? GetString(key) : default_value;
 }
 
 Eigen::VectorXd YamlReader::GetVector(const std::string& key, int expected_size) const {
   const YAML::Node value = impl_->Require(key);
   const std::string path = impl_->PathOf(key);
-  const std::string expected =
-      expected_size < 0 ? "a list of numbers"
-                        : "a list of " + std::to_string(expected_size) + " numbers";
+  const std::string expected = expected_size < 0
+                                   ? "a list of numbers"
+                                   : "a list of " + std::to_string(expected_size) + " numbers";
   if (!value.IsSequence()) impl_->FailAt(path, expected, Describe(value));
   const int size = static_cast<int>(value.size());
   if (expected_size >= 0 && size != expected_size) {
@@ -341,13 +338,22 @@ Pose YamlReader::GetPose(const std::string& key) const {
   }
   const Vector3 p = pose.GetVector("translation", 3);
   const Vector3 rpy = has_rpy ? Vector3(pose.GetVector("rpy", 3))
-                               : Vector3(pose.GetVector("rpy_deg", 3) * (M_PI / 180.0));
+                              : Vector3(pose.GetVector("rpy_deg", 3) * (M_PI / 180.0));
   return MakePose(RotationFromRpy(rpy), p);
 }
 
 void YamlReader::Fail(const std::string& key, const std::string& expected,
                       const std::string& received) const {
   impl_->FailAt(impl_->PathOf(key), expected, received);
+}
+
+void YamlReader::Check(const std::string& key, const std::string& expected,
+                       const std::function<void()>& check) const {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    Fail(key, expected, e.what());
+  }
 }
 
 }  // namespace pbvs

@@ -4,12 +4,12 @@
 //   config/camera.yaml: key 'intrinsics.px': expected a finite number > 0, received -3
 // Only this file and yaml_reader.cpp include yaml-cpp.
 
+#include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/pose.h"
 
@@ -62,6 +62,12 @@ class YamlReader {
   // A pose written as {translation: [x, y, z] (m), rpy: [phi, theta, psi] (rad)} with
   // R = Rz(phi) Ry(theta) Rx(psi), or with `rpy_deg` in degrees instead of `rpy`.
   Pose GetPose(const std::string& key) const;
+
+  // Runs a library check (typically an options struct's Validate()) and reports the
+  // std::invalid_argument it throws as Fail(key, expected, its message), so that the
+  // library's own validation still names this file and key.
+  void Check(const std::string& key, const std::string& expected,
+             const std::function<void()>& check) const;
 
   // Builds the error message for a value that parsed but is out of range.
   [[noreturn]] void Fail(const std::string& key, const std::string& expected,

@@ -69,11 +69,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
       o.gain.at_infinity = gain.GetDouble("at_infinity", o.gain.at_infinity);
       o.gain.slope_at_zero = gain.GetDouble("slope_at_zero", o.gain.slope_at_zero);
     }
-    try {
-      o.gain.Validate();
-    } catch (const std::invalid_argument& e) {
-      gain.Fail("", "a valid gain", e.what());
-    }
+    gain.Check("", "a valid gain", [&] { o.gain.Validate(); });
   }
   if (reader.Has("convergence")) {
     const YamlReader c = reader.Child("convergence");
@@ -130,11 +126,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     reach.limit_margin = r.GetDouble("limit_margin", reach.limit_margin);
     o.reach_recheck_period = r.GetDouble("recheck_period", o.reach_recheck_period);
   }
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("", "valid controller options", e.what());
-  }
+  reader.Check("", "valid controller options", [&] { o.Validate(); });
   return config;
 }
 

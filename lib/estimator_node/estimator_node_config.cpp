@@ -29,11 +29,7 @@ FeaturePredictionOptions LoadPredictionOptions(const YamlReader& section) {
   o.max_half_size_px = section.GetDouble("max_half_size_px", o.max_half_size_px);
   o.include_model_covariance =
       section.GetBool("include_model_covariance", o.include_model_covariance);
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    section.Fail("", "valid feature prediction options", e.what());
-  }
+  section.Check("", "valid feature prediction options", [&] { o.Validate(); });
   return o;
 }
 
@@ -69,17 +65,10 @@ EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
       reader.GetDouble("model_republish_interval_s", o.model_republish_interval_s);
   o.publish_predictions = reader.GetBool("publish_predictions", o.publish_predictions);
   if (reader.Has("prediction")) o.prediction = LoadPredictionOptions(reader.Child("prediction"));
-  try {
-    o.Validate();
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("", "valid estimator node options", e.what());
-  }
+  reader.Check("", "valid estimator node options", [&] { o.Validate(); });
   // A target the camera or the arm cannot serve is a config error too.
-  try {
-    MakeEstimatorNode(config);
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("", "camera, robot, target and estimator configs that fit together", e.what());
-  }
+  reader.Check("", "camera, robot, target and estimator configs that fit together",
+               [&] { MakeEstimatorNode(config); });
   return config;
 }
 

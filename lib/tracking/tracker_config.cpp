@@ -15,16 +15,6 @@ constexpr char kAutoThreshold[] = "auto";
 
 const char* Bool(bool value) { return value ? "true" : "false"; }
 
-// Runs `check` and reports an std::invalid_argument at `section`'s key path.
-template <typename Check>
-void ValidateSection(const YamlReader& section, const std::string& what, const Check& check) {
-  try {
-    check();
-  } catch (const std::invalid_argument& e) {
-    section.Fail("", what, e.what());
-  }
-}
-
 DotTrackerOptions LoadDotOptions(const YamlReader& section) {
   section.RejectUnknownKeys(
       {"threshold", "area_ratio_threshold", "min_area_px", "max_area_px", "min_fill_ratio",
@@ -59,7 +49,7 @@ DotTrackerOptions LoadDotOptions(const YamlReader& section) {
   o.ellipsoid_bad_points_fraction =
       section.GetDouble("ellipsoid_bad_points_fraction", o.ellipsoid_bad_points_fraction);
   o.size_precision = section.GetDouble("size_precision", o.size_precision);
-  ValidateSection(section, "valid dot tracker options", [&] { o.Validate(); });
+  section.Check("", "valid dot tracker options", [&] { o.Validate(); });
   return o;
 }
 
@@ -80,7 +70,7 @@ AprilTagTrackerOptions LoadAprilTagOptions(const YamlReader& section) {
   } else {
     section.Fail("centre", "'diagonals' or 'detector'", "'" + centre + "'");
   }
-  ValidateSection(section, "valid AprilTag tracker options", [&] { o.Validate(); });
+  section.Check("", "valid AprilTag tracker options", [&] { o.Validate(); });
   return o;
 }
 
@@ -121,9 +111,8 @@ TrackerConfig LoadTrackerConfig(const YamlReader& reader) {
   if (reader.Has("dots")) config.dots = LoadDotOptions(reader.Child("dots"));
   if (reader.Has("apriltag")) config.apriltag = LoadAprilTagOptions(reader.Child("apriltag"));
   // The selected front-end checks its options against the target (labels, diameters).
-  ValidateSection(reader,
-                  "a " + ToString(config.mode) + " tracker that fits '" + config.target_file + "'",
-                  [&] { MakeFeatureTracker(config); });
+  reader.Check("", "a " + ToString(config.mode) + " tracker that fits '" + config.target_file + "'",
+               [&] { MakeFeatureTracker(config); });
   return config;
 }
 

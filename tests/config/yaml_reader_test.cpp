@@ -338,3 +338,25 @@ TEST(YamlReaderTest, FileErrors) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(YamlReaderCheckTest, ReportsALibraryCheckAtTheKey) {
+  const YamlReader reader = YamlReader::FromString("gain: {lambda: -1}\n", "controller.yaml");
+  const YamlReader gain = reader.Child("gain");
+  gain.Check("lambda", "a gain > 0", [] {});  // a passing check does nothing
+  try {
+    gain.Check("lambda", "a gain > 0", [] { throw std::invalid_argument("lambda is -1"); });
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("controller.yaml"), std::string::npos) << message;
+    EXPECT_NE(message.find("gain.lambda"), std::string::npos) << message;
+    EXPECT_NE(message.find("expected a gain > 0"), std::string::npos) << message;
+    EXPECT_NE(message.find("lambda is -1"), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+}  // namespace pbvs
