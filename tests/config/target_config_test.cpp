@@ -34,9 +34,7 @@ std::string ErrorOf(const std::string& text) {
 
 void ExpectMessage(const std::string& message, const std::string& key_path,
                    const std::string& expected, const std::string& received) {
-  EXPECT_TRUE(Contains(message, std::string(kSource) + ": key '" + key_path + "': expected "));
-  EXPECT_TRUE(Contains(message, expected));
-  EXPECT_TRUE(Contains(message, ", received " + received));
+  test::ExpectKeyMessage(message, kSource, key_path, expected, received);
 }
 
 TEST(TargetConfigTest, ShippedConfigIsThePapersTarget) {

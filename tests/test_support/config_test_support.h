@@ -20,6 +20,16 @@ inline ::testing::AssertionResult Contains(const std::string& text, const std::s
   return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
 }
 
+// A config error message names the file and the key path, and says what was expected and
+// what was received: "<source>: key '<key_path>': expected <expected>, received <received>".
+inline void ExpectKeyMessage(const std::string& message, const std::string& source,
+                             const std::string& key_path, const std::string& expected,
+                             const std::string& received) {
+  EXPECT_TRUE(Contains(message, source + ": key '" + key_path + "': expected "));
+  EXPECT_TRUE(Contains(message, expected));
+  EXPECT_TRUE(Contains(message, ", received " + received));
+}
+
 // Runs `body`, expects an `Exception` and returns its message ("" and a failure otherwise).
 template <typename Exception, typename Body>
 std::string ErrorOf(const Body& body) {

@@ -5,24 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include "image_test_support.h"
+
 namespace pbvs {
 namespace {
-
-CameraIntrinsics OddIntrinsics() {
-  CameraIntrinsics k;
-  k.px = 812.5;
-  k.py = 771.25;
-  k.u0 = 331.3;
-  k.v0 = 228.7;
-  k.width = 640;
-  k.height = 480;
-  return k;
-}
 
 // Window pixel k (GL y up) has its sample point at k + 0.5; image pixel i (centre at
 // u = i + kPixelCentre) is the window block [s i, s i + s), whose middle is s (i + 0.5).
 TEST(PinholeProjectionMatrixTest, MapsProjectedPixelsToTheirSupersampledWindowBlocks) {
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   const PinholeCamera camera(k);
   const Eigen::Matrix4d P = PinholeProjectionMatrix(k, 0.01, 10.0);
   std::mt19937 rng(3);
@@ -42,7 +33,7 @@ TEST(PinholeProjectionMatrixTest, MapsProjectedPixelsToTheirSupersampledWindowBl
 // [-0.5, 0.5) x [-0.5, 0.5).
 TEST(PinholeProjectionMatrixTest, PixelCentresFollowTheBusConvention) {
   EXPECT_DOUBLE_EQ(kPixelCentre, 0.0);
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   const Eigen::Matrix4d P = PinholeProjectionMatrix(k, 0.01, 10.0);
   // A point projecting to u = v = -0.5 sits on the image's top-left corner: window (0, 0).
   const Vector3 corner_C = PinholeCamera(k).Ray(Vector2(-0.5, -0.5)) * 0.5;
@@ -53,7 +44,7 @@ TEST(PinholeProjectionMatrixTest, PixelCentresFollowTheBusConvention) {
 }
 
 TEST(PinholeProjectionMatrixTest, DepthRunsFromMinusOneAtNearToPlusOneAtFar) {
-  const Eigen::Matrix4d P = PinholeProjectionMatrix(OddIntrinsics(), 0.02, 5.0);
+  const Eigen::Matrix4d P = PinholeProjectionMatrix(test::OddIntrinsics(), 0.02, 5.0);
   const auto ndc_z = [&](double z) {
     const Eigen::Vector4d clip = P * Eigen::Vector4d(0.01, -0.02, z, 1.0);
     return clip.z() / clip.w();
@@ -64,8 +55,8 @@ TEST(PinholeProjectionMatrixTest, DepthRunsFromMinusOneAtNearToPlusOneAtFar) {
 }
 
 TEST(PinholeProjectionMatrixTest, RejectsBadClipPlanes) {
-  EXPECT_THROW(PinholeProjectionMatrix(OddIntrinsics(), 0.0, 1.0), std::invalid_argument);
-  EXPECT_THROW(PinholeProjectionMatrix(OddIntrinsics(), 1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(PinholeProjectionMatrix(test::OddIntrinsics(), 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(PinholeProjectionMatrix(test::OddIntrinsics(), 1.0, 0.5), std::invalid_argument);
 }
 
 }  // namespace

@@ -18,6 +18,19 @@
 namespace pbvs {
 namespace test {
 
+// Intrinsics with nothing round (px != py, the principal point off centre), so that a swapped
+// axis or a half-pixel error in the projection shows.
+inline CameraIntrinsics OddIntrinsics() {
+  CameraIntrinsics k;
+  k.px = 812.5;
+  k.py = 771.25;
+  k.u0 = 331.3;
+  k.v0 = 228.7;
+  k.width = 640;
+  k.height = 480;
+  return k;
+}
+
 inline std::string ShippedCameraSimConfig() {
   return std::string(PBVS_SOURCE_DIR) + "/config/camera_sim.yaml";
 }

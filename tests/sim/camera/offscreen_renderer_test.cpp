@@ -18,17 +18,6 @@ namespace {
 using test::FindDarkBlobs;
 using test::NearestBlob;
 
-CameraIntrinsics OddIntrinsics() {
-  CameraIntrinsics k;
-  k.px = 812.5;
-  k.py = 771.25;
-  k.u0 = 331.3;
-  k.v0 = 228.7;
-  k.width = 640;
-  k.height = 480;
-  return k;
-}
-
 // A black disc of `diameter` centred on p_C, facing the camera (in the plane Z = const, whose
 // perspective image is an exact circle about the projected centre).
 FlatMesh FrontalDisc(const Vector3& p_C, double diameter) {
@@ -50,7 +39,7 @@ FlatMesh FrontalDisc(const Vector3& p_C, double diameter) {
 // the bus. 3 mm dots at 0.2 .. 0.3 m are 8 .. 12 px across, at random sub-pixel positions
 // over the whole image, 150 per setting.
 TEST(OffscreenRendererTest, DotCentroidsLandOnThePinholeProjection) {
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   const PinholeCamera camera(k);
   for (int supersampling : {1, 3}) {
     OffscreenRendererOptions options;
@@ -109,7 +98,7 @@ TEST(OffscreenRendererTest, DotCentroidsLandOnThePinholeProjection) {
 }
 
 TEST(OffscreenRendererTest, NearerSurfacesHideFartherOnes) {
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   OffscreenRenderer renderer(k);
   RenderScene scene;
   scene.background_gray = 1.0;
@@ -136,7 +125,7 @@ TEST(OffscreenRendererTest, NearerSurfacesHideFartherOnes) {
 TEST(OffscreenRendererTest, TexturesAppearTheRightWayRound) {
   // A 2 x 2 texture: dark top-left texel. Its quad spans the view with t = 0 at the top
   // (small v) and s = 0 on the left (small u).
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   OffscreenRenderer renderer(k);
   RenderScene scene;
   GrayTexture texture;
@@ -159,7 +148,7 @@ TEST(OffscreenRendererTest, TexturesAppearTheRightWayRound) {
 }
 
 TEST(OffscreenRendererTest, RejectsMalformedScenesAndOptions) {
-  const CameraIntrinsics k = OddIntrinsics();
+  const CameraIntrinsics k = test::OddIntrinsics();
   OffscreenRendererOptions bad;
   bad.supersampling = 0;
   EXPECT_THROW(OffscreenRenderer(k, bad), std::invalid_argument);
