@@ -104,7 +104,7 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
   std::vector<int> used;
   // A feature whose model point the current pose puts behind the camera has no prediction
   // to compare with (a diverged pose): leave it out rather than fail.
-  const Pose X_CO = measurement_model_.X_EC().inverse() * X_EO();
+  const Pose X_CO = measurement_model_.X_CE() * X_EO();
   for (int j = 0; j < p; ++j) {
     if (found[j] && uv_px.col(j).allFinite() &&
         (X_CO * points_O.col(j)).z() >= PinholeCamera::kMinDepth) {

@@ -28,6 +28,7 @@ class PoseMeasurementModel {
 
   const PinholeCamera& camera() const { return camera_; }
   const Pose& X_EC() const { return X_EC_; }
+  const Pose& X_CE() const { return X_CE_; }
 
  private:
   PinholeCamera camera_;

@@ -50,7 +50,7 @@ FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
   ahead.Predict(dt);
   const PoseMeasurementModel& model = ahead.measurement_model();
   const PinholeCamera& camera = model.camera();
-  const Pose X_CO = model.X_EC().inverse() * ahead.X_EO();
+  const Pose X_CO = model.X_CE() * ahead.X_EO();
   const Matrix3 R_CO = X_CO.linear();
   const double r = ahead.options().pixel_std * ahead.options().pixel_std;
   const double focal_px = std::max(camera.intrinsics().px, camera.intrinsics().py);
