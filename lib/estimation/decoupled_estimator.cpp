@@ -19,26 +19,7 @@ void RequirePositive(double value, const char* name) {
   }
 }
 
-bool AllFound(const View& view) {
-  for (size_t j = 0; j < view.found.size(); ++j) {
-    if (!view.found[j] || !view.uv_px.col(j).allFinite()) return false;
-  }
-  return true;
-}
-
 }  // namespace
-
-const char* ToString(EstimatorStatus status) {
-  switch (status) {
-    case EstimatorStatus::kInitialising:
-      return "INITIALISING";
-    case EstimatorStatus::kTracking:
-      return "TRACKING";
-    case EstimatorStatus::kLost:
-      return "LOST";
-  }
-  return "UNKNOWN";
-}
 
 void DecoupledEstimatorOptions::Validate() const {
   if (!std::isfinite(target_plane_height)) {
@@ -63,6 +44,18 @@ void DecoupledEstimatorOptions::Validate() const {
   RequirePositive(lost_timeout, "lost_timeout");
 }
 
+StartOptions StartOptionsOf(const DecoupledEstimatorOptions& options) {
+  StartOptions start;
+  start.method = options.initialization;
+  start.target_plane_height = options.target_plane_height;
+  start.rough = options.rough;
+  start.pixel_std = options.pose_ekf.pixel_std;
+  start.min_parallax = options.init_min_parallax_deg * kDegToRad;
+  start.rough_model_std = options.rough_initial_model_std;
+  start.midpoint_model_std = options.midpoint_initial_model_std;
+  return start;
+}
+
 DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const TargetLayout& layout,
                                        const Pose& X_EC, const DecoupledEstimatorOptions& options)
     : camera_(camera),
@@ -70,7 +63,8 @@ DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const Target
       X_EC_(X_EC),
       options_(options),
       pose_ekf_(camera, X_EC, options.pose_ekf),
-      model_ekf_(layout, options.model_ekf) {
+      model_ekf_(layout, options.model_ekf),
+      start_(camera, layout, X_EC, StartOptionsOf(options)) {
   options_.Validate();
 }
 
@@ -101,7 +95,14 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   has_frame_ = true;
   if (!initialized()) {
     last_utime_ = view.utime;
-    TryInitialize(view, &report);
+    if (const std::optional<StartEstimate> start = start_.Offer(view)) {
+      InitializeFrom(start->points_O, start->X_EO, start->model_std, view);
+      if (start->method == InitializationMethod::kRough && options_.midpoint_after_rough) {
+        midpoint_anchor_ = view;
+        midpoint_pending_ = true;
+      }
+      report.initialized_now = true;
+    }
     return report;
   }
   const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
@@ -148,6 +149,7 @@ void DecoupledEstimator::Reset() {
   model_ekf_ = ModelEkf(layout_, options_.model_ekf);
   model_points_O_.resize(3, 0);
   history_.clear();
+  start_.Reset();
   midpoint_anchor_.reset();
   midpoint_pending_ = false;
   status_ = EstimatorStatus::kInitialising;
@@ -156,7 +158,7 @@ void DecoupledEstimator::Reset() {
 }
 
 bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {
-  if (!AllFound(view)) return false;
+  if (!AllFeaturesFound(view)) return false;
   ModelMeasurement measurement;
   std::string why;
   if (!BuildModelMeasurement(camera_, layout_, X_EC_, *midpoint_anchor_, view,
@@ -171,44 +173,6 @@ bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {
                  PoseRatesOf(pose_ekf_.state()));
   midpoint_anchor_.reset();
   midpoint_pending_ = false;
-  return true;
-}
-
-bool DecoupledEstimator::TryInitialize(const View& view, EstimatorFrameReport* report) {
-  if (options_.initialization == InitializationMethod::kRough) {
-    if (!AllFound(view)) return false;
-    const Pose X_BC = view.X_BE * X_EC_;
-    double depth = 0.0;
-    RoughEstimate rough;
-    try {
-      depth = TablePlaneDepth(X_BC, options_.target_plane_height);
-      rough = EstimateRough(camera_, layout_, view.uv_px, X_EC_, depth, options_.rough);
-    } catch (const std::domain_error&) {
-      return false;  // degenerate view: wait for a better one
-    }
-    InitializeFrom(rough.points_O, rough.X_EO, options_.rough_initial_model_std, view);
-    if (options_.midpoint_after_rough) {
-      midpoint_anchor_ = view;
-      midpoint_pending_ = true;
-    }
-  } else {
-    if (!midpoint_anchor_) {
-      if (AllFound(view)) midpoint_anchor_ = view;
-      return false;
-    }
-    ModelMeasurement measurement;
-    std::string why;
-    if (!AllFound(view) ||
-        !BuildModelMeasurement(camera_, layout_, X_EC_, *midpoint_anchor_, view,
-                               options_.pose_ekf.pixel_std,
-                               options_.init_min_parallax_deg * kDegToRad, &measurement, &why)) {
-      return false;
-    }
-    // The midpoint model (eq. 9) in the frame of eq. (8); AllFound means every point is in.
-    const TargetFrame frame = EstablishTargetFrame(layout_, measurement.points_E);
-    InitializeFrom(frame.points_O, frame.X_AO, options_.midpoint_initial_model_std, view);
-  }
-  report->initialized_now = true;
   return true;
 }
 

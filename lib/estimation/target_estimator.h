@@ -1,0 +1,63 @@
+#pragma once
+// The common interface of the online estimators of the target model beta_O and the target's
+// pose W_EO in the end-effector frame: the decoupled EKF (decoupled_estimator.h) and the
+// baselines the paper compares it with (augmented-state EKF, dual EKF, ideal-model pose
+// EKF). One camera frame with its encoder pose in, the current estimate out.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimation/model_ekf.h"
+#include "estimation/model_measurement.h"
+#include "geometry/pose.h"
+
+namespace pbvs {
+
+enum class EstimatorStatus { kInitialising = 0, kTracking = 1, kLost = 2 };
+const char* ToString(EstimatorStatus status);
+
+// What happened in the last ProcessFrame call. The model_update fields are filled by the
+// estimators that update the model from view pairs (the decoupled EKF).
+struct EstimatorFrameReport {
+  bool initialized_now = false;
+  bool pose_updated = false;
+  int num_features_used = 0;
+  int num_features_gated = 0;
+  bool gate_overridden = false;       // the pose EKF's gate rejected most features: all used
+  bool switched_to_midpoint = false;  // midpoint_after_rough replaced the rough start
+  bool model_update_attempted = false;
+  bool model_updated = false;
+  std::string model_skip_reason;  // when attempted but not updated
+  ModelUpdateResult model_update;
+};
+
+class TargetEstimator {
+ public:
+  virtual ~TargetEstimator() = default;
+
+  // "dekf", "augmented", "dual", "ideal_model": the estimator's name in tables and configs.
+  virtual std::string name() const = 0;
+  // One camera frame with the encoder-derived X_BE at its exposure time. Frames must come in
+  // time order; an older frame, or one without p positions and p flags, throws
+  // std::invalid_argument and changes nothing.
+  virtual EstimatorFrameReport ProcessFrame(const View& view) = 0;
+  // Forgets everything learnt: the next usable frame initialises again.
+  virtual void Reset() = 0;
+
+  virtual bool initialized() const = 0;
+  virtual EstimatorStatus status() const = 0;
+  // W_EO = [X Y Z phi theta psi] and its per-axis std; meaningless before initialisation.
+  virtual PoseVector pose() const = 0;
+  virtual PoseVector pose_std() const = 0;
+  Pose X_EO() const { return PoseFromVector(pose()); }
+  // The model the estimator currently believes (3 x p, in O), beta_O and its covariance
+  // ((3p-6) x (3p-6); zero for an estimator that is given the model).
+  virtual Eigen::Matrix3Xd points_O() const = 0;
+  virtual Eigen::VectorXd beta_O() const = 0;
+  virtual Eigen::MatrixXd model_covariance() const = 0;
+  virtual bool model_converged() const = 0;
+};
+
+}  // namespace pbvs
