@@ -144,6 +144,20 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   return report;
 }
 
+void DecoupledEstimator::StartFrom(const StartEstimate& start, const View& view) {
+  ValidateStart(layout_, start);
+  if (has_frame_ && view.utime <= last_utime_) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: expected a start view after utime " << last_utime_
+        << ", received utime " << view.utime;
+    throw std::invalid_argument(msg.str());
+  }
+  Reset();
+  has_frame_ = true;
+  last_utime_ = view.utime;
+  InitializeFrom(start.points_O, start.X_EO, start.model_std, view);
+}
+
 void DecoupledEstimator::Reset() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
   model_ekf_ = ModelEkf(layout_, options_.model_ekf);

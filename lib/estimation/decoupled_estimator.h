@@ -56,6 +56,7 @@ class DecoupledEstimator final : public TargetEstimator {
   // Forgets the pose, the model and the view history: the next usable frame initialises
   // again (as after construction). Frames must still come after last_utime(), and
   // model_version() keeps counting, so that consumers see the new model as a change.
+  void StartFrom(const StartEstimate& start, const View& view) override;
   void Reset() override;
 
   std::string name() const override { return "dekf"; }

@@ -1,5 +1,6 @@
 #include "estimation/estimator_start.h"
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,19 @@ bool AllFeaturesFound(const View& view) {
     if (!view.found[j] || !view.uv_px.col(j).allFinite()) return false;
   }
   return true;
+}
+
+void ValidateStart(const TargetLayout& layout, const StartEstimate& start) {
+  if (start.points_O.cols() != layout.num_points() || !start.points_O.allFinite() ||
+      !start.X_EO.matrix().allFinite() || !(start.model_std > 0.0)) {
+    std::ostringstream msg;
+    msg << "estimator start: expected " << layout.num_points()
+        << " finite points, a finite pose and a model_std > 0, received " << start.points_O.cols()
+        << " points"
+        << (start.points_O.allFinite() && start.X_EO.matrix().allFinite() ? "" : " (not finite)")
+        << " and model_std " << start.model_std;
+    throw std::invalid_argument(msg.str());
+  }
 }
 
 EstimatorStart::EstimatorStart(const PinholeCamera& camera, const TargetLayout& layout,

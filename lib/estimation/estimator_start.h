@@ -56,4 +56,7 @@ class EstimatorStart {
 // Every feature of the view is flagged and finite.
 bool AllFeaturesFound(const View& view);
 
+// Throws std::invalid_argument unless `start` has p finite points and a model_std > 0.
+void ValidateStart(const TargetLayout& layout, const StartEstimate& start);
+
 }  // namespace pbvs

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "estimation/estimator_start.h"
 #include "estimation/model_ekf.h"
 #include "estimation/model_measurement.h"
 #include "geometry/pose.h"
@@ -43,6 +44,11 @@ class TargetEstimator {
   // time order; an older frame, or one without p positions and p flags, throws
   // std::invalid_argument and changes nothing.
   virtual EstimatorFrameReport ProcessFrame(const View& view) = 0;
+  // Initialises from a start found elsewhere (a perturbed truth in the experiments, a prior
+  // model) as if `view` had produced it, replacing any current estimate; `view` counts as
+  // processed (the next frame must be newer). Throws std::invalid_argument for a start
+  // without p points or a non-positive model_std.
+  virtual void StartFrom(const StartEstimate& start, const View& view) = 0;
   // Forgets everything learnt: the next usable frame initialises again.
   virtual void Reset() = 0;
 
