@@ -15,9 +15,9 @@ TEST(EstimatorFactoryTest, NamesRoundTrip) {
 
 TEST(EstimatorFactoryTest, UnknownNameListsTheKnownOnes) {
   const std::string message =
-      ErrorOf<std::invalid_argument>([] { ParseEstimatorMethod("kalman"); });
-  EXPECT_TRUE(Contains(message, "expected one of dekf"));
-  EXPECT_TRUE(Contains(message, "received \"kalman\""));
+      test::ErrorOf<std::invalid_argument>([] { ParseEstimatorMethod("kalman"); });
+  EXPECT_TRUE(test::Contains(message, "expected one of dekf"));
+  EXPECT_TRUE(test::Contains(message, "received \"kalman\""));
 }
 
 }  // namespace
