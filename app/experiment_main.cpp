@@ -1,8 +1,11 @@
 // pbvs_experiment: the offline experiment runner (in-process, simulated time, no rendering).
 // Runs a scenario of config/scenarios/ and prints the paper's tables as Markdown.
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "config/command_line.h"
 #include "config/estimator_config.h"
@@ -11,27 +14,39 @@
 #include "experiment/report.h"
 #include "experiment/scenario.h"
 #include "experiment/scenario_lookup.h"
+#include "experiment/study.h"
+#include "experiment/study_report.h"
 #include "experiment/two_view_experiment.h"
 
 namespace {
 
 constexpr const char* kUsage = R"(usage: pbvs_experiment SCENARIO [options]
+       pbvs_experiment --study STUDY --out DIR [--trials N] [--quiet]
 
 SCENARIO is a scenario file, or the name of one in config/scenarios/ (e.g. paper_dekf,
-paper_table1, paper_table2).
+paper_table1, paper_table2). STUDY is a study file or the name of one in config/studies/
+(e.g. accuracy): every variant of it is run, and DIR gets <variant>.md, <variant>.json,
+<variant>_model_rmse.png and summary.md (all variants' tables and one row per variant).
 
 options:
   --trials N     Monte Carlo trials (default: the scenario's), seeds seed..seed+N-1
   --seed S       first seed (default: the scenario's)
   --json FILE    write the results as JSON (schema in README.md)
   --csv FILE     write the model error against time as CSV (decoupled-EKF scenarios)
+  --study STUDY  run a study instead of one scenario (needs --out)
+  --out DIR      the study's output directory (created if missing)
   --quiet        no progress lines on stderr
   --help         this text
 )";
 
-void WriteFile(const std::string& path, const pbvs::ExperimentResults& results, bool json) {
+std::ofstream OpenOutput(const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  return out;
+}
+
+void WriteFile(const std::string& path, const pbvs::ExperimentResults& results, bool json) {
+  std::ofstream out = OpenOutput(path);
   if (json) {
     pbvs::WriteJsonReport(results, out);
   } else {
@@ -39,40 +54,85 @@ void WriteFile(const std::string& path, const pbvs::ExperimentResults& results, 
   }
 }
 
+pbvs::ExperimentResults Run(const pbvs::Scenario& scenario, bool quiet) {
+  std::cerr << "pbvs_experiment: scenario '" << scenario.name << "' from " << scenario.file << ", "
+            << scenario.trials << " trials from seed " << scenario.seed << ", "
+            << scenario.target.labels.size() << " features, pixel noise "
+            << scenario.pixel_noise_std << " px, encoder step " << scenario.encoder_resolution
+            << " rad\n";
+  if (!quiet) {
+    std::cerr << "estimator options:\n" << pbvs::EstimatorOptionsToYaml(scenario.estimator);
+  }
+  const int report_every = std::max(1, scenario.trials / 10);
+  auto progress = [&](int done, int total) {
+    if (!quiet && (done % report_every == 0 || done == total)) {
+      std::cerr << "  trial " << done << "/" << total << "\n";
+    }
+  };
+  return scenario.kind == pbvs::ScenarioKind::kTwoView
+             ? pbvs::RunTwoViewExperiment(scenario, progress)
+             : pbvs::RunDecoupledEkfExperiment(scenario, progress);
+}
+
+int RunStudy(const pbvs::CommandLine& cli) {
+  if (!cli.Has("out")) throw std::runtime_error("--study: expected --out DIR, received none");
+  const pbvs::Study study = pbvs::LoadStudy(pbvs::FindStudyFile(cli.Get("study", "")));
+  const std::string out_dir = cli.Get("out", "");
+  std::filesystem::create_directories(out_dir);
+  const bool quiet = cli.Has("quiet");
+  std::vector<pbvs::ExperimentResults> all;
+  for (size_t v = 0; v < study.variants.size(); ++v) {
+    pbvs::Scenario scenario = study.variants[v].scenario;
+    scenario.trials = cli.GetInt("trials", scenario.trials, 1);
+    std::cerr << "pbvs_experiment: study '" << study.name << "' variant " << v + 1 << "/"
+              << study.variants.size() << "\n";
+    all.push_back(Run(scenario, quiet));
+    const std::string stem = out_dir + "/" + study.variants[v].name;
+    std::ofstream markdown = OpenOutput(stem + ".md");
+    pbvs::WriteMarkdownReport(all.back(), markdown);
+    WriteFile(stem + ".json", all.back(), true);
+    if (scenario.kind == pbvs::ScenarioKind::kDecoupledEkf) {
+      pbvs::WriteModelRmsePlot(all.back(), stem + "_model_rmse.png");
+    }
+  }
+  std::ofstream summary = OpenOutput(out_dir + "/summary.md");
+  summary << "# Study " << study.name << "\n\n" << study.description << "\n\n";
+  pbvs::WriteStudySummary(study, all, summary);
+  summary << "\n";
+  for (const pbvs::ExperimentResults& results : all) pbvs::WriteMarkdownReport(results, summary);
+  pbvs::WriteStudySummary(study, all, std::cout);
+  std::cerr << "pbvs_experiment: wrote " << out_dir << "/summary.md and " << all.size()
+            << " variants' reports and plots\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    const pbvs::CommandLine cli(argc, argv, {"trials", "seed", "json", "csv"}, {"quiet", "help"});
+    const pbvs::CommandLine cli(argc, argv, {"trials", "seed", "json", "csv", "study", "out"},
+                                {"quiet", "help"});
     if (cli.Has("help")) {
       std::cout << kUsage;
       return 0;
+    }
+    if (cli.Has("study")) {
+      if (!cli.positional().empty()) {
+        std::cerr << "pbvs_experiment: --study takes no scenario, received '"
+                  << cli.positional()[0] << "'\n\n" << kUsage;
+        return 2;
+      }
+      return RunStudy(cli);
     }
     if (cli.positional().size() != 1) {
       std::cerr << "pbvs_experiment: expected one scenario, received "
                 << cli.positional().size() << " arguments\n\n" << kUsage;
       return 2;
     }
-    const bool quiet = cli.Has("quiet");
     pbvs::Scenario scenario = pbvs::LoadScenario(pbvs::FindScenarioFile(cli.positional()[0]));
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
     scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
-    std::cerr << "pbvs_experiment: scenario '" << scenario.name << "' from " << scenario.file
-              << ", " << scenario.trials << " trials from seed " << scenario.seed << ", "
-              << scenario.target.labels.size() << " features, pixel noise "
-              << scenario.pixel_noise_std << " px, encoder step " << scenario.encoder_resolution
-              << " rad\n";
-    if (!quiet) std::cerr << "estimator options:\n" << pbvs::EstimatorOptionsToYaml(scenario.estimator);
-    const int report_every = std::max(1, scenario.trials / 10);
-    auto progress = [&](int done, int total) {
-      if (!quiet && (done % report_every == 0 || done == total)) {
-        std::cerr << "  trial " << done << "/" << total << "\n";
-      }
-    };
-    const pbvs::ExperimentResults results =
-        scenario.kind == pbvs::ScenarioKind::kTwoView
-            ? pbvs::RunTwoViewExperiment(scenario, progress)
-            : pbvs::RunDecoupledEkfExperiment(scenario, progress);
+    const pbvs::ExperimentResults results = Run(scenario, cli.Has("quiet"));
     pbvs::WriteMarkdownReport(results, std::cout);
     if (cli.Has("json")) WriteFile(cli.Get("json", ""), results, true);
     if (cli.Has("csv")) WriteFile(cli.Get("csv", ""), results, false);

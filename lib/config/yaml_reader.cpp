@@ -104,6 +104,20 @@ YAML::Node ParseDocument(const std::string& text, const std::string& source_name
   return root;
 }
 
+// A deep copy of `base` with `overrides` merged in (mappings recursively, anything else
+// replaced).
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& overrides) {
+  if (!base.IsMap() || !overrides.IsMap()) return YAML::Clone(overrides);
+  YAML::Node merged = YAML::Clone(base);
+  for (const auto& entry : overrides) {
+    const std::string key = entry.first.Scalar();
+    const YAML::Node& old_value = base[key];
+    merged[key] =
+        old_value.IsDefined() ? Merge(old_value, entry.second) : YAML::Clone(entry.second);
+  }
+  return merged;
+}
+
 }  // namespace
 
 struct YamlReader::Impl {
@@ -205,6 +219,16 @@ YamlReader YamlReader::FromString(const std::string& text, const std::string& so
   impl->file = source_name;
   impl->directory = ".";
   impl->node = ParseDocument(text, source_name);
+  return YamlReader(std::move(impl));
+}
+
+YamlReader YamlReader::WithOverrides(const YamlReader& overrides,
+                                     const std::string& source_name) const {
+  auto impl = std::make_shared<Impl>();
+  impl->file = source_name;
+  impl->directory = impl_->directory;
+  impl->key_path = impl_->key_path;
+  impl->node = Merge(impl_->node, overrides.impl_->node);
   return YamlReader(std::move(impl));
 }
 

@@ -28,6 +28,12 @@ class YamlReader {
   // Parses text; `source_name` stands in for the file name in messages.
   static YamlReader FromString(const std::string& text, const std::string& source_name);
 
+  // This mapping with `overrides` (a mapping) merged in: a key present in both takes the
+  // override's value, recursively for mappings (a sequence is replaced whole). Paths keep
+  // resolving relative to this file; messages name `source_name`, e.g. "base.yaml (variant
+  // noise_1px of study.yaml)". (Every reader is a mapping: documents and sections must be.)
+  YamlReader WithOverrides(const YamlReader& overrides, const std::string& source_name) const;
+
   const std::string& file() const;
   const std::string& key_path() const;  // "" at the top, else "a.b[2].c"
   // Directory of the file (for resolving relative paths in it), "." for strings.

@@ -2,101 +2,61 @@
 
 #include <chrono>
 #include <cmath>
-#include <random>
 
 #include "analysis/cramer_rao.h"
-#include "estimation/decoupled_estimator.h"
 #include "experiment/error_metrics.h"
+#include "experiment/estimator_trial.h"
 #include "experiment/view_simulator.h"
 
 namespace pbvs {
 namespace {
 
-// Running sums of the pose errors over the evaluation window.
-struct PoseErrorAccumulator {
-  PoseVector sum = PoseVector::Zero();
-  int count = 0;
-  void Add(const PoseVector& errors) {
-    sum += errors;
-    ++count;
+// The Cramér-Rao bound's std over `frames` (all frames if empty), or an empty vector where
+// the bound does not exist (noise-free runs, degenerate view sets).
+Eigen::VectorXd BoundStd(const Scenario& scenario, const ViewSimulator& simulator,
+                         const TrialRecord& trial, const std::vector<int>& frames) {
+  std::vector<Pose> X_BC;
+  if (frames.empty()) {
+    X_BC = trial.X_BC_true;
+  } else {
+    for (int i : frames) X_BC.push_back(trial.X_BC_true[static_cast<size_t>(i)]);
   }
-  PoseVector Mean() const {
-    return count > 0 ? PoseVector(sum / count) : PoseVector::Constant(std::nan(""));
+  try {
+    return ModelCramerRaoBound(simulator.camera(), simulator.layout(), simulator.true_points_O(),
+                               scenario.X_BO, X_BC, scenario.pixel_noise_std)
+        .model_std;
+  } catch (const std::exception&) {
+    return Eigen::VectorXd();
   }
-};
+}
 
-struct TrialRecord {
-  std::vector<Eigen::VectorXd> model_errors;  // per frame
-  Eigen::VectorXd rough_model_errors;
-  PoseVector rough_pose_errors;
-  PoseVector dekf_pose_errors, ideal_pose_errors;
-  double time_to_converge = std::nan("");
-  bool converged = false;
-  bool initialized = false;
-};
+// The start's row: how the primary estimator started ("rough", "midpoint", ...).
+std::string StartName(const Scenario& scenario, int primary) {
+  if (scenario.start.method != StartMethod::kEstimatorConfig || primary < 0) {
+    return ToString(scenario.start.method);
+  }
+  return scenario.estimators[static_cast<size_t>(primary)].options.initialization ==
+                 InitializationMethod::kRough
+             ? "rough"
+             : "midpoint";
+}
 
-TrialRecord RunTrial(const Scenario& scenario, const ViewSimulator& simulator,
-                     const std::vector<JointVector>& trajectory, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  const TargetLayout& layout = simulator.layout();
-  DecoupledEstimator estimator(simulator.camera(), layout, scenario.camera.X_EC,
-                               scenario.estimator);
-  PoseEkf ideal(simulator.camera(), scenario.camera.X_EC, scenario.estimator.pose_ekf);
-  PoseErrorAccumulator dekf_errors, ideal_errors;
-  TrialRecord record;
-  const int64_t frame_period_us = static_cast<int64_t>(std::llround(1e6 / scenario.camera_rate));
-  int64_t last_utime = 0;
-  Pose last_X_BE = Pose::Identity();  // the encoders' end-effector pose at the last frame
-  double last_bad_time = 0.0;         // the last time the model RMS was at or above converge_rms
-  for (size_t i = 0; i < trajectory.size(); ++i) {
-    const int64_t utime = static_cast<int64_t>(i) * frame_period_us;
-    const double t = static_cast<double>(i) / scenario.camera_rate;
-    const SimulatedFrame frame = simulator.Simulate(utime, trajectory[i], &rng);
-    const EstimatorFrameReport report = estimator.ProcessFrame(frame.view);
-    if (report.initialized_now) {
-      // The ideal-model filter starts from the same pose as the decoupled one.
-      ideal.Initialize(estimator.pose_ekf().pose());
-      record.rough_model_errors =
-          ModelCoordinateErrors(layout, estimator.points_O(), simulator.true_points_O());
-      record.rough_pose_errors = PoseVectorErrors(estimator.X_EO(), frame.X_EO_true);
-      record.initialized = true;
-    } else if (ideal.initialized()) {
-      const double dt = 1e-6 * static_cast<double>(utime - last_utime);
-      if (scenario.estimator.pose_ekf.ego_motion) {
-        ideal.PredictWithEgoMotion(dt, frame.view.X_BE.inverse() * last_X_BE);
-      } else {
-        ideal.Predict(dt);
-      }
-      ideal.Update(frame.view.uv_px, frame.view.found, simulator.true_points_O());
-    }
-    last_utime = utime;
-    last_X_BE = frame.view.X_BE;
-    if (!estimator.initialized()) {
-      record.model_errors.push_back(Eigen::VectorXd::Constant(layout.num_free(), std::nan("")));
-      last_bad_time = t;
-      continue;
-    }
-    const Eigen::VectorXd errors =
-        ModelCoordinateErrors(layout, estimator.points_O(), simulator.true_points_O());
-    record.model_errors.push_back(errors);
-    if (RootMeanSquare(errors) >= scenario.evaluation.converge_rms) last_bad_time = t;
-    if (t >= scenario.evaluation.pose_error_after) {
-      dekf_errors.Add(PoseVectorErrors(estimator.X_EO(), frame.X_EO_true));
-      ideal_errors.Add(PoseVectorErrors(ideal.X_EO(), frame.X_EO_true));
-    }
+void AddTrial(const EstimatorTrialRecord& record, MethodTrials* method) {
+  if (!record.initialized) {
+    ++method->failures;
+    method->diverged.push_back(true);
+    method->divergence_reasons.push_back(record.divergence_reason);
+    return;
   }
-  const double final_rms = RootMeanSquare(record.model_errors.back());
-  const double end_time = static_cast<double>(trajectory.size() - 1) / scenario.camera_rate;
-  // Converged from the first frame after the last one at or above the threshold.
-  if (record.initialized && last_bad_time < end_time) {
-    record.time_to_converge = last_bad_time + 1.0 / scenario.camera_rate;
-  }
-  record.converged = std::isfinite(record.time_to_converge) &&
-                     record.time_to_converge <= scenario.evaluation.converge_within &&
-                     final_rms < scenario.evaluation.final_rms;
-  record.dekf_pose_errors = dekf_errors.Mean();
-  record.ideal_pose_errors = ideal_errors.Mean();
-  return record;
+  method->model_errors.push_back(record.final_model_errors);
+  method->pose_errors.push_back(record.pose_errors);
+  method->time_to_converge.push_back(record.time_to_converge);
+  method->converged.push_back(record.converged);
+  method->diverged.push_back(record.diverged);
+  if (record.diverged) method->divergence_reasons.push_back(record.divergence_reason);
+  method->nees.push_back(record.final_nees);
+  method->mean_nis_per_dof.push_back(record.mean_nis_per_dof);
+  method->seconds_per_frame.push_back(record.seconds_per_frame);
 }
 
 }  // namespace
@@ -107,6 +67,7 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
   const ViewSimulator simulator(scenario);
   const std::vector<JointVector> trajectory = simulator.PlanEllipse();
   const TargetLayout& layout = simulator.layout();
+  const int primary = PrimaryEstimatorIndex(scenario);
 
   ExperimentResults results;
   results.scenario = scenario.name;
@@ -118,73 +79,97 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
   results.converge_within = scenario.evaluation.converge_within;
   results.final_rms = scenario.evaluation.final_rms;
   results.pose_error_after = scenario.evaluation.pose_error_after;
-  MethodTrials rough("rough"), dekf("dekf"), ideal("ideal_model");
-  ideal.has_model = false;
-  // Model errors per frame over trials, for the history.
-  std::vector<std::vector<Eigen::VectorXd>> per_frame(trajectory.size());
-  for (int trial = 0; trial < scenario.trials; ++trial) {
-    const TrialRecord record =
-        RunTrial(scenario, simulator, trajectory, scenario.seed + static_cast<uint64_t>(trial));
-    if (!record.initialized) {
-      ++rough.failures, ++dekf.failures, ++ideal.failures;
-    } else {
-      rough.model_errors.push_back(record.rough_model_errors);
-      rough.pose_errors.push_back(record.rough_pose_errors);
-      dekf.model_errors.push_back(record.model_errors.back());
-      dekf.pose_errors.push_back(record.dekf_pose_errors);
-      dekf.time_to_converge.push_back(record.time_to_converge);
-      dekf.converged.push_back(record.converged);
-      ideal.model_errors.push_back(Eigen::VectorXd::Zero(layout.num_free()));
-      ideal.pose_errors.push_back(record.ideal_pose_errors);
-      for (size_t i = 0; i < trajectory.size(); ++i) {
-        per_frame[i].push_back(record.model_errors[i]);
+  if (primary >= 0) results.primary = scenario.estimators[static_cast<size_t>(primary)].name;
+
+  MethodTrials start_method(StartName(scenario, primary));
+  std::vector<MethodTrials> methods;
+  for (const ScenarioEstimator& e : scenario.estimators) {
+    methods.emplace_back(e.name);
+    methods.back().has_model = std::string(ToString(e.method)) != "ideal_model";
+  }
+  // Per estimator, per history sample: the squared model RMS of each trial.
+  std::vector<std::vector<std::vector<double>>> history_squares(methods.size());
+  // The primary's per-coordinate errors every N frames, for results.history.
+  std::vector<std::vector<Eigen::VectorXd>> update_errors;
+  for (int trial_index = 0; trial_index < scenario.trials; ++trial_index) {
+    const TrialRecord trial = RunEstimatorTrial(
+        scenario, simulator, trajectory, scenario.seed + static_cast<uint64_t>(trial_index));
+    if (trial_index == 0) {
+      results.crlb_std_all_images = BoundStd(scenario, simulator, trial, {});
+      for (size_t k = 0; k < methods.size(); ++k) {
+        methods[k].consumed_frames = trial.estimators[k].consumed_frames;
+        if (!methods[k].consumed_frames.empty()) {
+          methods[k].crlb_std_consumed =
+              BoundStd(scenario, simulator, trial, methods[k].consumed_frames);
+        }
+      }
+      if (primary >= 0) {
+        results.crlb_std_consumed_views = methods[static_cast<size_t>(primary)].crlb_std_consumed;
+        if (results.crlb_std_all_images.size() == 0) results.crlb_std_consumed_views.resize(0);
       }
     }
-    if (progress) progress(trial + 1, scenario.trials);
-  }
-  results.methods = {rough, dekf, ideal};
-
-  // History at each model update time (every N frames) and at the first frame.
-  const int interval = scenario.estimator.model_update_interval;
-  for (size_t i = 0; i < trajectory.size(); i += static_cast<size_t>(interval)) {
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(layout.num_free());
-    std::vector<double> rms;
-    int count = 0;
-    for (const Eigen::VectorXd& errors : per_frame[i]) {
-      if (!errors.allFinite()) continue;
-      sum += errors;
-      rms.push_back(RootMeanSquare(errors));
-      ++count;
+    for (size_t k = 0; k < methods.size(); ++k) {
+      const EstimatorTrialRecord& record = trial.estimators[k];
+      AddTrial(record, &methods[k]);
+      auto& squares = history_squares[k];
+      if (squares.size() < record.history_rms.size()) squares.resize(record.history_rms.size());
+      for (size_t s = 0; s < record.history_rms.size(); ++s) {
+        squares[s].push_back(record.history_rms[s] * record.history_rms[s]);
+      }
     }
-    if (count == 0) continue;
-    const SampleStatistics stats = Summarize(rms);
-    results.history.times.push_back(static_cast<double>(i) / scenario.camera_rate);
-    results.history.mean_errors.push_back(sum / count);
-    results.history.mean_rms.push_back(stats.mean);
-    results.history.p95_rms.push_back(stats.p95);
+    if (primary >= 0) {
+      const EstimatorTrialRecord& record = trial.estimators[static_cast<size_t>(primary)];
+      if (record.initialized) {
+        start_method.model_errors.push_back(record.start_model_errors);
+        start_method.pose_errors.push_back(record.start_pose_errors);
+        if (update_errors.size() < record.update_errors.size()) {
+          update_errors.resize(record.update_errors.size());
+        }
+        for (size_t s = 0; s < record.update_errors.size(); ++s) {
+          update_errors[s].push_back(record.update_errors[s]);
+        }
+      } else {
+        ++start_method.failures;
+      }
+    }
+    if (progress) progress(trial_index + 1, scenario.trials);
   }
-  // The physical limit for this trajectory: the Cramér-Rao bound over every image, and over
-  // the views the paper's model EKF consumes.
-  std::vector<Pose> all_views, consumed_views;
-  for (size_t i = 0; i < trajectory.size(); ++i) {
-    const Pose X_BC = simulator.arm().ForwardKinematics(trajectory[i]) * scenario.camera.X_EC;
-    all_views.push_back(X_BC);
-    if (i % static_cast<size_t>(interval) == 0) consumed_views.push_back(X_BC);
+  const double history_dt =
+      std::max(1, static_cast<int>(std::lround(scenario.evaluation.history_interval *
+                                               scenario.camera_rate))) /
+      scenario.camera_rate;
+  for (size_t k = 0; k < methods.size(); ++k) {
+    for (size_t s = 0; s < history_squares[k].size(); ++s) {
+      const SampleStatistics squares = Summarize(history_squares[k][s]);
+      if (squares.count == 0) continue;
+      methods[k].history_times.push_back(static_cast<double>(s) * history_dt);
+      methods[k].history_rmse.push_back(std::sqrt(squares.mean));
+    }
   }
-  try {
-    results.crlb_std_all_images =
-        ModelCramerRaoBound(simulator.camera(), layout, simulator.true_points_O(), scenario.X_BO,
-                            all_views, scenario.pixel_noise_std)
-            .model_std;
-    results.crlb_std_consumed_views =
-        ModelCramerRaoBound(simulator.camera(), layout, simulator.true_points_O(), scenario.X_BO,
-                            consumed_views, scenario.pixel_noise_std)
-            .model_std;
-  } catch (const std::exception&) {
-    // Noise-free runs (pixel std 0) and degenerate trajectories have no finite bound.
-    results.crlb_std_all_images.resize(0);
-    results.crlb_std_consumed_views.resize(0);
+  if (primary >= 0) {
+    results.methods.push_back(start_method);
+    // The primary's history at each of its model update times (every N frames).
+    const double update_dt =
+        scenario.estimators[static_cast<size_t>(primary)].options.model_update_interval /
+        scenario.camera_rate;
+    for (size_t s = 0; s < update_errors.size(); ++s) {
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(layout.num_free());
+      std::vector<double> rms;
+      for (const Eigen::VectorXd& errors : update_errors[s]) {
+        if (!errors.allFinite()) continue;
+        sum += errors;
+        rms.push_back(RootMeanSquare(errors));
+      }
+      if (rms.empty()) continue;
+      const SampleStatistics stats = Summarize(rms);
+      results.history.times.push_back(static_cast<double>(s) * update_dt);
+      results.history.mean_errors.push_back(sum / static_cast<double>(rms.size()));
+      results.history.mean_rms.push_back(stats.mean);
+      results.history.p95_rms.push_back(stats.p95);
+    }
   }
+  for (MethodTrials& m : methods) results.methods.push_back(std::move(m));
+  results.num_frames = static_cast<int>(trajectory.size());
   results.simulated_seconds = scenario.trials * scenario.duration;
   results.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

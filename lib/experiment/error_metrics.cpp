@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "geometry/roll_pitch_yaw.h"
 
@@ -53,6 +55,51 @@ SampleStatistics Summarize(const std::vector<double>& samples) {
   stats.p95 = finite[std::max<size_t>(rank, 1) - 1];
   stats.max = finite.back();
   return stats;
+}
+
+double RootMeanSquareOverTrials(const std::vector<Eigen::VectorXd>& samples) {
+  double sum = 0.0;
+  int count = 0;
+  for (const Eigen::VectorXd& sample : samples) {
+    for (int i = 0; i < sample.size(); ++i) {
+      if (!std::isfinite(sample[i])) continue;
+      sum += sample[i] * sample[i];
+      ++count;
+    }
+  }
+  return count > 0 ? std::sqrt(sum / count) : std::nan("");
+}
+
+Eigen::VectorXd RootMeanSquarePerCoordinate(const std::vector<Eigen::VectorXd>& samples) {
+  if (samples.empty()) return Eigen::VectorXd();
+  const Eigen::Index n = samples.front().size();
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXi count = Eigen::VectorXi::Zero(n);
+  for (const Eigen::VectorXd& sample : samples) {
+    for (Eigen::Index i = 0; i < std::min(n, sample.size()); ++i) {
+      if (!std::isfinite(sample[i])) continue;
+      sum[i] += sample[i] * sample[i];
+      ++count[i];
+    }
+  }
+  Eigen::VectorXd rms(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    rms[i] = count[i] > 0 ? std::sqrt(sum[i] / count[i]) : std::nan("");
+  }
+  return rms;
+}
+
+NeesBand MeanNeesBand95(int dof, int trials) {
+  if (dof < 1 || trials < 1) {
+    throw std::invalid_argument("NEES band: expected dof >= 1 and trials >= 1, received dof " +
+                                std::to_string(dof) + " and " + std::to_string(trials) +
+                                " trials");
+  }
+  constexpr double kZ975 = 1.959963984540054;  // the standard normal's 97.5 % quantile
+  const double k = static_cast<double>(dof) * trials;
+  const double a = 2.0 / (9.0 * k);
+  auto quantile = [&](double z) { return k * std::pow(1.0 - a + z * std::sqrt(a), 3); };
+  return NeesBand{quantile(-kZ975) / trials, quantile(kZ975) / trials};
 }
 
 }  // namespace pbvs

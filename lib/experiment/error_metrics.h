@@ -31,4 +31,20 @@ struct SampleStatistics {
 // Statistics of the finite samples (non-finite ones are left out of every figure).
 SampleStatistics Summarize(const std::vector<double>& samples);
 
+// sqrt of the mean of the squares of every finite entry of every sample: the RMS error over
+// trials and coordinates, comparable with the RMS of sqrt(CRLB) (NaN if there is none).
+double RootMeanSquareOverTrials(const std::vector<Eigen::VectorXd>& samples);
+// The same per coordinate.
+Eigen::VectorXd RootMeanSquarePerCoordinate(const std::vector<Eigen::VectorXd>& samples);
+
+// The 95 % band of the mean over `trials` independent normalised estimation errors squared
+// of a consistent estimator with `dof` degrees of freedom: the 2.5 % and 97.5 % quantiles of
+// chi-square(trials * dof) / trials (Wilson-Hilferty approximation, within 0.1 % for
+// trials * dof >= 30).
+struct NeesBand {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+NeesBand MeanNeesBand95(int dof, int trials);
+
 }  // namespace pbvs

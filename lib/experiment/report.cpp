@@ -95,6 +95,92 @@ double FractionTrue(const std::vector<bool>& flags) {
   return static_cast<double>(count) / flags.size();
 }
 
+const MethodTrials* FindMethod(const ExperimentResults& r, const std::string& name) {
+  for (const MethodTrials& m : r.methods) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+// The bundle adjustment over the same views as `m` consumed, if it was run.
+const MethodTrials* SameViewsBundleAdjustment(const ExperimentResults& r, const MethodTrials& m) {
+  if (m.consumed_frames.empty()) return nullptr;
+  if (static_cast<int>(m.consumed_frames.size()) == r.num_frames) {
+    return FindMethod(r, kBundleAdjustmentAllImages);
+  }
+  const MethodTrials* primary = FindMethod(r, r.primary);
+  if (primary != nullptr && primary->consumed_frames == m.consumed_frames) {
+    return FindMethod(r, kBundleAdjustmentConsumedViews);
+  }
+  return nullptr;
+}
+
+std::string Ratio(double numerator, double denominator) {
+  return Fixed(numerator / denominator, 2);
+}
+
+std::string Percent(const std::vector<bool>& flags) {
+  return flags.empty() ? "n/a" : Fixed(100.0 * FractionTrue(flags), 0);
+}
+
+// Mean NEES with its 95 % band for a consistent filter.
+std::string NeesCell(const MethodTrials& m, int dof) {
+  std::vector<double> finite;
+  for (double v : m.nees) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  if (finite.empty()) return "n/a";
+  const NeesBand band = MeanNeesBand95(dof, static_cast<int>(finite.size()));
+  return Fixed(Summarize(finite).mean, 1) + " [" + Fixed(band.lower, 1) + ", " +
+         Fixed(band.upper, 1) + "]";
+}
+
+// Every estimator on one line: final accuracy against the bounds and the batch solution,
+// convergence, divergence, consistency, pose and cost.
+void WriteSideBySide(const ExperimentResults& r, std::ostream& out) {
+  const bool has_bound = r.crlb_std_all_images.size() > 0;
+  const double all_bound = has_bound ? RootMeanSquare(r.crlb_std_all_images) : std::nan("");
+  const int dof = static_cast<int>(r.coordinate_names.size());
+  out << "### Estimators side by side\n\n"
+      << "Final model RMSE over trials and coordinates; ratios to the RMS of sqrt(CRLB) over "
+         "the views the estimator consumed and over all images, and to the bundle "
+         "adjustment's RMSE on the same views; NEES of beta_O at the end, mean over trials "
+         "[95 % band of a consistent filter, "
+      << dof << " dof]; pose errors mean over t >= " << Fixed(r.pose_error_after, 0)
+      << " s.\n\n"
+      << "| Estimator | RMSE (mm) | / CRLB own views | / CRLB all images | / BA same views | "
+         "converged % | diverged % | NEES | X (mm) | Y (mm) | Z (mm) | phi (deg) | "
+         "theta (deg) | psi (deg) | us/frame |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const MethodTrials& m : r.methods) {
+    if (m.diverged.empty() && !m.offline) continue;  // the start's row
+    const double rmse = RootMeanSquareOverTrials(m.model_errors);
+    const MethodTrials* ba = SameViewsBundleAdjustment(r, m);
+    out << "| " << m.name << " | " << (m.has_model ? Fixed(kMm * rmse, 3) : "given") << " | "
+        << (m.crlb_std_consumed.size() > 0 && m.has_model
+                ? Ratio(rmse, RootMeanSquare(m.crlb_std_consumed))
+                : "n/a")
+        << " | " << (m.has_model && has_bound ? Ratio(rmse, all_bound) : "n/a") << " | "
+        << (ba != nullptr && ba != &m ? Ratio(rmse, RootMeanSquareOverTrials(ba->model_errors))
+                                      : "n/a")
+        << " | " << Percent(m.converged) << " | " << Percent(m.diverged) << " | "
+        << (m.has_model ? NeesCell(m, dof) : "n/a") << " |";
+    for (int i = 0; i < 6; ++i) {
+      out << " "
+          << (m.pose_errors.empty() ? "n/a" : Fixed(Summarize(PoseColumn(m.pose_errors, i)).mean, 3))
+          << " |";
+    }
+    out << " " << (m.seconds_per_frame.empty() ? "n/a" : Fixed(1e6 * Summarize(m.seconds_per_frame).mean, 1))
+        << " |\n";
+  }
+  out << "\n";
+  for (const MethodTrials& m : r.methods) {
+    if (m.divergence_reasons.empty()) continue;
+    out << "- " << m.name << " diverged in " << m.divergence_reasons.size() << " trials, e.g.: "
+        << m.divergence_reasons.front() << "\n";
+  }
+}
+
 }  // namespace
 
 void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
@@ -140,6 +226,12 @@ void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
   for (const MethodTrials& m : r.methods) {
     if (m.failures > 0) out << "\n" << m.name << ": no estimate in " << m.failures << " trials.\n";
   }
+  bool online = false;
+  for (const MethodTrials& m : r.methods) online = online || !m.diverged.empty();
+  if (online) {
+    out << "\n";
+    WriteSideBySide(r, out);
+  }
   if (r.history.times.empty()) {
     out << "\n";
     return;
@@ -172,13 +264,6 @@ void WriteMarkdownReport(const ExperimentResults& r, std::ostream& out) {
   for (const MethodTrials& m : r.methods) {
     if (m.name == "dekf") dekf = &m;
     if (m.name == "ideal_model") ideal = &m;
-  }
-  if (dekf != nullptr && r.crlb_std_all_images.size() > 0) {
-    const double rms = Summarize(RmsColumn(dekf->model_errors)).mean / kMm;
-    out << "- final model RMS / sqrt(CRLB) RMS: "
-        << Fixed(rms / RootMeanSquare(r.crlb_std_consumed_views), 2)
-        << " over the views the model EKF consumed, "
-        << Fixed(rms / RootMeanSquare(r.crlb_std_all_images), 2) << " over all images\n";
   }
   if (dekf != nullptr && ideal != nullptr) {
     out << "- pose error ratio dekf / ideal_model (mean over trials):";
@@ -213,6 +298,36 @@ void WriteJsonReport(const ExperimentResults& r, std::ostream& out) {
     out << "},\n      \"model_rmse_mm_stats\": " << JsonStats(RmsColumn(m.model_errors))
         << ",\n      \"model_max_error_mm_stats\": " << JsonStats(MaxColumn(m.model_errors))
         << ",\n      \"failures\": " << m.failures;
+    out << ",\n      \"model_rmse_over_trials_mm\": "
+        << Json(kMm * RootMeanSquareOverTrials(m.model_errors));
+    if (m.crlb_std_consumed.size() > 0) {
+      out << ",\n      \"crlb_consumed_views_rms_mm\": "
+          << Json(kMm * RootMeanSquare(m.crlb_std_consumed))
+          << ",\n      \"consumed_views\": " << m.consumed_frames.size();
+    }
+    if (const MethodTrials* ba = SameViewsBundleAdjustment(r, m); ba != nullptr && ba != &m) {
+      out << ",\n      \"ratio_to_bundle_adjustment\": "
+          << Json(RootMeanSquareOverTrials(m.model_errors) /
+                  RootMeanSquareOverTrials(ba->model_errors));
+    }
+    if (!m.diverged.empty()) {
+      std::vector<double> finite_nees;
+      for (double v : m.nees) {
+        if (std::isfinite(v)) finite_nees.push_back(v);
+      }
+      out << ",\n      \"diverged_fraction\": " << Json(FractionTrue(m.diverged))
+          << ",\n      \"nees_mean\": " << Json(Summarize(finite_nees).mean)
+          << ",\n      \"us_per_frame\": " << Json(1e6 * Summarize(m.seconds_per_frame).mean)
+          << ",\n      \"model_rmse_mm_history\": {\"t_s\": [";
+      for (size_t k = 0; k < m.history_times.size(); ++k) {
+        out << (k ? ", " : "") << Json(m.history_times[k]);
+      }
+      out << "], \"rmse\": [";
+      for (size_t k = 0; k < m.history_rmse.size(); ++k) {
+        out << (k ? ", " : "") << Json(kMm * m.history_rmse[k]);
+      }
+      out << "]}";
+    }
     if (!m.converged.empty()) {
       out << ",\n      \"time_to_1mm_s\": " << Json(Summarize(m.time_to_converge).mean)
           << ",\n      \"time_to_1mm_s_stats\": " << JsonStats(m.time_to_converge)

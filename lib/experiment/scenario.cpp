@@ -35,15 +35,109 @@ void RequirePositive(const YamlReader& reader, const std::string& key, double va
   if (!(value > 0.0)) reader.Fail(key, "a number > 0", std::to_string(value));
 }
 
+ScenarioStart LoadStart(const YamlReader& reader) {
+  reader.RejectUnknownKeys({"method", "model_std", "position_std", "angle_std_deg"});
+  ScenarioStart start;
+  const std::string method = reader.GetString("method", "estimator");
+  const StartMethod methods[] = {StartMethod::kEstimatorConfig, StartMethod::kRough,
+                                 StartMethod::kMidpoint, StartMethod::kPerturbedTruth};
+  bool known = false;
+  for (StartMethod candidate : methods) {
+    if (method == ToString(candidate)) start.method = candidate, known = true;
+  }
+  if (!known) {
+    reader.Fail("method", "estimator, rough, midpoint or perturbed_truth", "'" + method + "'");
+  }
+  start.model_std = reader.GetDouble("model_std", start.model_std);
+  start.position_std = reader.GetDouble("position_std", start.position_std);
+  start.angle_std = kDegToRad * reader.GetDouble("angle_std_deg", start.angle_std / kDegToRad);
+  RequirePositive(reader, "model_std", start.model_std);
+  if (start.position_std < 0.0) {
+    reader.Fail("position_std", "a std >= 0 m", std::to_string(start.position_std));
+  }
+  if (start.angle_std < 0.0) {
+    reader.Fail("angle_std_deg", "a std >= 0 deg", std::to_string(start.angle_std / kDegToRad));
+  }
+  return start;
+}
+
+// An entry of `estimators`: a method name ("dekf"), or {name, method, estimator: FILE}.
+ScenarioEstimator LoadScenarioEstimator(const YamlReader& entry,
+                                        const DecoupledEstimatorOptions& default_options) {
+  entry.RejectUnknownKeys({"name", "method", "estimator"});
+  ScenarioEstimator estimator;
+  const std::string method = entry.GetString("method");
+  entry.Check("method", "an estimator method",
+              [&] { estimator.method = ParseEstimatorMethod(method); });
+  estimator.name = entry.GetString("name", method);
+  estimator.options = entry.Has("estimator")
+                          ? LoadEstimatorOptions(ReferencedFile(entry, "estimator"))
+                          : default_options;
+  return estimator;
+}
+
+void LoadEstimators(const YamlReader& reader, Scenario* s) {
+  if (!reader.Has("estimators")) {
+    s->estimators = {{"dekf", EstimatorMethod::kDecoupled, s->estimator},
+                     {"ideal_model", ParseEstimatorMethod("ideal_model"), s->estimator}};
+    return;
+  }
+  for (const YamlReader& entry : reader.Sequence("estimators")) {
+    s->estimators.push_back(LoadScenarioEstimator(entry, s->estimator));
+    for (size_t i = 0; i + 1 < s->estimators.size(); ++i) {
+      if (s->estimators[i].name == s->estimators.back().name) {
+        entry.Fail("name", "a name no other estimator of the scenario has",
+                   "'" + s->estimators.back().name + "' twice");
+      }
+    }
+  }
+  if (s->estimators.empty()) reader.Fail("estimators", "at least one estimator", "none");
+  bool has_primary = false;
+  for (const ScenarioEstimator& e : s->estimators) {
+    has_primary = has_primary || e.method == EstimatorMethod::kDecoupled;
+  }
+  if (!has_primary && (s->bundle_adjustment_consumed)) {
+    reader.Fail("estimators", "a dekf estimator (its consumed views feed the bundle adjustment)",
+                "none of method dekf");
+  }
+}
+
+void LoadBundleAdjustment(const YamlReader& reader, Scenario* s) {
+  if (!reader.Has("bundle_adjustment")) return;
+  const YamlReader ba = reader.Child("bundle_adjustment");
+  ba.RejectUnknownKeys({"consumed_views", "all_images"});
+  s->bundle_adjustment_consumed = ba.GetBool("consumed_views", false);
+  s->bundle_adjustment_all = ba.GetBool("all_images", false);
+}
+
 }  // namespace
 
+const char* ToString(StartMethod method) {
+  switch (method) {
+    case StartMethod::kEstimatorConfig:
+      return "estimator";
+    case StartMethod::kRough:
+      return "rough";
+    case StartMethod::kMidpoint:
+      return "midpoint";
+    case StartMethod::kPerturbedTruth:
+      return "perturbed_truth";
+  }
+  return "unknown";
+}
+
 Scenario LoadScenario(const std::string& path) {
-  const YamlReader reader = YamlReader::FromFile(path);
+  Scenario s = LoadScenario(YamlReader::FromFile(path));
+  s.file = path;
+  return s;
+}
+
+Scenario LoadScenario(const YamlReader& reader) {
   reader.RejectUnknownKeys({"name", "description", "kind", "camera", "robot", "target",
                             "estimator", "world", "noise", "trials", "seed", "two_view",
                             "dekf"});
   Scenario s;
-  s.file = path;
+  s.file = reader.file();
   s.name = reader.GetString("name");
   s.description = reader.GetString("description", "");
   const std::string kind = reader.GetString("kind");
@@ -93,7 +187,8 @@ Scenario LoadScenario(const std::string& path) {
     for (const YamlReader& view : views) s.views.push_back(LoadView(view));
   } else {
     const YamlReader dekf = reader.Child("dekf");
-    dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation"});
+    dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation", "start",
+                            "estimators", "bundle_adjustment"});
     s.duration = dekf.GetDouble("duration", s.duration);
     s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
     RequirePositive(dekf, "duration", s.duration);
@@ -101,13 +196,17 @@ Scenario LoadScenario(const std::string& path) {
     s.motion = LoadEllipseMotion(dekf.Child("motion"));
     if (dekf.Has("evaluation")) {
       const YamlReader evaluation = dekf.Child("evaluation");
-      evaluation.RejectUnknownKeys(
-          {"converge_rms", "converge_within", "final_rms", "pose_error_after"});
+      evaluation.RejectUnknownKeys({"converge_rms", "converge_within", "final_rms",
+                                    "pose_error_after", "divergence_rms", "history_interval"});
       ScenarioEvaluation& e = s.evaluation;
       e.converge_rms = evaluation.GetDouble("converge_rms", e.converge_rms);
       e.converge_within = evaluation.GetDouble("converge_within", e.converge_within);
       e.final_rms = evaluation.GetDouble("final_rms", e.final_rms);
       e.pose_error_after = evaluation.GetDouble("pose_error_after", e.pose_error_after);
+      e.divergence_rms = evaluation.GetDouble("divergence_rms", e.divergence_rms);
+      e.history_interval = evaluation.GetDouble("history_interval", e.history_interval);
+      RequirePositive(evaluation, "divergence_rms", e.divergence_rms);
+      RequirePositive(evaluation, "history_interval", e.history_interval);
       RequirePositive(evaluation, "converge_rms", e.converge_rms);
       RequirePositive(evaluation, "final_rms", e.final_rms);
       if (e.pose_error_after >= s.duration) {
@@ -121,6 +220,9 @@ Scenario LoadScenario(const std::string& path) {
                     std::to_string(s.evaluation.pose_error_after) + " s)",
                 std::to_string(s.duration));
     }
+    if (dekf.Has("start")) s.start = LoadStart(dekf.Child("start"));
+    LoadBundleAdjustment(dekf, &s);
+    LoadEstimators(dekf, &s);
   }
   return s;
 }

@@ -9,23 +9,32 @@ namespace {
 
 bool IsReadable(const std::string& path) { return std::ifstream(path).good(); }
 
-}  // namespace
-
-std::string FindScenarioFile(const std::string& name_or_path) {
+// `what` is "scenario" or "study", looked up in config/<what>s/.
+std::string FindConfigFile(const std::string& what, const std::string& name_or_path) {
   if (IsReadable(name_or_path)) return name_or_path;
-  std::vector<std::string> candidates = {"config/scenarios/" + name_or_path + ".yaml"};
+  const std::string folder = "config/" + what + "s/";
+  std::vector<std::string> candidates = {folder + name_or_path + ".yaml"};
 #ifdef PBVS_SOURCE_DIR
-  candidates.push_back(std::string(PBVS_SOURCE_DIR) + "/config/scenarios/" + name_or_path +
-                       ".yaml");
+  candidates.push_back(std::string(PBVS_SOURCE_DIR) + "/" + folder + name_or_path + ".yaml");
 #endif
   std::string looked;
   for (const std::string& candidate : candidates) {
     if (IsReadable(candidate)) return candidate;
     looked += " " + candidate;
   }
-  throw std::runtime_error("scenario '" + name_or_path +
-                           "': expected a scenario file or a name in config/scenarios/, found "
-                           "neither (looked at " + name_or_path + looked + ")");
+  throw std::runtime_error(what + " '" + name_or_path + "': expected a " + what +
+                           " file or a name in " + folder + ", found neither (looked at " +
+                           name_or_path + looked + ")");
+}
+
+}  // namespace
+
+std::string FindScenarioFile(const std::string& name_or_path) {
+  return FindConfigFile("scenario", name_or_path);
+}
+
+std::string FindStudyFile(const std::string& name_or_path) {
+  return FindConfigFile("study", name_or_path);
 }
 
 }  // namespace pbvs

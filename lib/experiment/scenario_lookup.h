@@ -8,5 +8,7 @@ namespace pbvs {
 // under the working directory and then under the source tree the binary was built from.
 // Throws std::runtime_error listing the places it looked.
 std::string FindScenarioFile(const std::string& name_or_path);
+// The same for a study, in config/studies/.
+std::string FindStudyFile(const std::string& name_or_path);
 
 }  // namespace pbvs

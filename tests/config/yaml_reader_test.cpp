@@ -358,5 +358,39 @@ TEST(YamlReaderCheckTest, ReportsALibraryCheckAtTheKey) {
   }
 }
 
+TEST(YamlReaderTest, WithOverridesMergesMappingsAndReplacesTheRest) {
+  const YamlReader base = Read(
+      "a: 1\n"
+      "b: {c: 2, d: {e: 3, f: 4}}\n"
+      "list: [1, 2, 3]\n");
+  const YamlReader overrides = Read("b: {d: {f: 40}, g: 5}\nlist: [7]\nh: x\n");
+  const YamlReader merged = base.WithOverrides(overrides, "merged source");
+  EXPECT_EQ(merged.GetInt("a"), 1);
+  EXPECT_EQ(merged.Child("b").GetInt("c"), 2);
+  EXPECT_EQ(merged.Child("b").Child("d").GetInt("e"), 3);
+  EXPECT_EQ(merged.Child("b").Child("d").GetInt("f"), 40);
+  EXPECT_EQ(merged.Child("b").GetInt("g"), 5);
+  EXPECT_EQ(merged.GetIntList("list"), std::vector<int>{7});
+  EXPECT_EQ(merged.GetString("h"), "x");
+  EXPECT_EQ(merged.file(), "merged source");
+  // The base itself is unchanged.
+  EXPECT_EQ(base.Child("b").Child("d").GetInt("f"), 4);
+  EXPECT_FALSE(base.Has("h"));
+  // Messages name the merged source.
+  EXPECT_TRUE(Contains(ErrorOf([&] { merged.GetDouble("h"); }), "merged source: key 'h'"));
+}
+
+TEST(YamlReaderTest, WithOverridesKeepsTheBaseDirectoryForPaths) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "pbvs_overrides";
+  std::filesystem::create_directories(dir / "sub");
+  const std::string file = (dir / "sub" / "base.yaml").string();
+  std::ofstream(file) << "target: ../t.yaml\n";
+  const YamlReader merged =
+      YamlReader::FromFile(file).WithOverrides(Read("target: ../other.yaml\n"), "variant");
+  EXPECT_EQ(std::filesystem::path(merged.GetPath("target")).lexically_normal(),
+            (dir / "other.yaml").lexically_normal());
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace pbvs

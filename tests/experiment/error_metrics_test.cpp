@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -127,6 +128,38 @@ TEST(ModelCoordinateErrorsTest, FreeCoordinatesOnly) {
   expected[8] = 0.003;
   EXPECT_TRUE(errors.isApprox(expected, 1e-9)) << errors.transpose();
   EXPECT_EQ(ModelCoordinateErrors(layout, truth, truth).norm(), 0.0);
+}
+
+TEST(RootMeanSquareOverTrialsTest, EveryFiniteEntryOfEverySample) {
+  Eigen::VectorXd a(2), b(2);
+  a << 3.0, 4.0;
+  b << 0.0, std::nan("");
+  EXPECT_DOUBLE_EQ(RootMeanSquareOverTrials({a, b}), std::sqrt(25.0 / 3.0));
+  EXPECT_TRUE(std::isnan(RootMeanSquareOverTrials({})));
+  const Eigen::VectorXd per = RootMeanSquarePerCoordinate({a, b});
+  ASSERT_EQ(per.size(), 2);
+  EXPECT_DOUBLE_EQ(per[0], std::sqrt(9.0 / 2.0));
+  EXPECT_DOUBLE_EQ(per[1], 4.0);
+}
+
+TEST(MeanNeesBand95Test, MatchesChiSquareTables) {
+  // chi-square(100): 2.5 % and 97.5 % quantiles 74.222 and 129.561 (tables); the band of the
+  // mean over 10 trials of 10 dof is those over 10.
+  const NeesBand band = MeanNeesBand95(10, 10);
+  EXPECT_NEAR(band.lower, 7.4222, 0.005 * 7.4222);
+  EXPECT_NEAR(band.upper, 12.9561, 0.005 * 12.9561);
+  // It narrows around the dof as trials grow.
+  const NeesBand wide = MeanNeesBand95(9, 5);
+  const NeesBand narrow = MeanNeesBand95(9, 100);
+  EXPECT_LT(wide.lower, narrow.lower);
+  EXPECT_GT(wide.upper, narrow.upper);
+  EXPECT_LT(narrow.lower, 9.0);
+  EXPECT_GT(narrow.upper, 9.0);
+}
+
+TEST(MeanNeesBand95Test, RejectsEmptyInput) {
+  EXPECT_THROW(MeanNeesBand95(0, 10), std::invalid_argument);
+  EXPECT_THROW(MeanNeesBand95(9, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -240,6 +240,61 @@ TEST(ScenarioTest, PoseErrorWindowMustFallInsideTheRun) {
                 "dekf.duration", "a run longer than evaluation.pose_error_after", "10");
 }
 
+TEST(ScenarioTest, EstimatorsStartAndBundleAdjustment) {
+  const test::TempDir dir;
+  // Without a list: the decoupled EKF and the ideal-model filter, no batch solution.
+  const Scenario plain = LoadScenario(dir.Write("plain.yaml", DekfText()));
+  ASSERT_EQ(plain.estimators.size(), 2u);
+  EXPECT_EQ(plain.estimators[0].name, "dekf");
+  EXPECT_EQ(plain.estimators[1].name, "ideal_model");
+  EXPECT_EQ(plain.start.method, StartMethod::kEstimatorConfig);
+  EXPECT_FALSE(plain.bundle_adjustment_consumed);
+  EXPECT_FALSE(plain.bundle_adjustment_all);
+
+  const std::string text =
+      DekfText() +
+      "  start: {method: perturbed_truth, model_std: 0.004, position_std: 0.02, "
+      "angle_std_deg: 3}\n"
+      "  bundle_adjustment: {consumed_views: true, all_images: true}\n"
+      "  estimators:\n"
+      "    - {method: dekf}\n"
+      "    - {name: dekf_ego, method: dekf, estimator: " +
+      test::SourceConfigDir() + "/estimator_ego_motion.yaml}\n";
+  const Scenario s = LoadScenario(dir.Write("full.yaml", text));
+  EXPECT_EQ(s.start.method, StartMethod::kPerturbedTruth);
+  EXPECT_EQ(s.start.model_std, 0.004);
+  EXPECT_EQ(s.start.position_std, 0.02);
+  EXPECT_NEAR(s.start.angle_std, 3.0 * M_PI / 180.0, 1e-15);
+  EXPECT_TRUE(s.bundle_adjustment_consumed);
+  EXPECT_TRUE(s.bundle_adjustment_all);
+  ASSERT_EQ(s.estimators.size(), 2u);
+  EXPECT_EQ(s.estimators[0].name, "dekf");  // the method names an unnamed entry
+  EXPECT_FALSE(s.estimators[0].options.pose_ekf.ego_motion);
+  EXPECT_EQ(s.estimators[1].name, "dekf_ego");
+  EXPECT_TRUE(s.estimators[1].options.pose_ekf.ego_motion);  // its own estimator file
+}
+
+TEST(ScenarioTest, EstimatorAndStartErrors) {
+  const test::TempDir dir;
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  estimators: [{method: kalman}]\n"),
+                "dekf.estimators[0].method", "an estimator method", "\"kalman\"");
+  ExpectMessage(dir,
+                ErrorOf(dir, DekfText() + "  estimators: [{method: dekf}, {method: dekf}]\n"),
+                "dekf.estimators[1].name", "a name no other estimator", "'dekf' twice");
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  estimators: []\n"), "dekf.estimators",
+                "at least one estimator", "none");
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  start: {method: oracle}\n"),
+                "dekf.start.method", "estimator, rough, midpoint or perturbed_truth",
+                "'oracle'");
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  start: {method: rough, model_std: 0}\n"),
+                "dekf.start.model_std", "a number > 0", "0");
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  bundle_adjustment: {views: all}\n"),
+                "dekf.bundle_adjustment.views", "one of the known keys",
+                "the unknown key 'views'");
+  ExpectMessage(dir, ErrorOf(dir, DekfText() + "  evaluation: {divergence_rms: -1}\n"),
+                "dekf.evaluation.divergence_rms", "a number > 0", "-1");
+}
+
 TEST(ScenarioTest, UnknownKeys) {
   const test::TempDir dir;
   ExpectMessage(dir, ErrorOf(dir, TwoViewText() + "trails: 3\n"), "trails",
