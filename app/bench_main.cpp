@@ -1,12 +1,14 @@
 // pbvs_bench: Google Benchmark suite of the estimator's per-frame stages on the paper_dekf
 // scenario (config/scenarios/paper_dekf.yaml): pose-EKF step, model-EKF update, midpoint of
-// p points, rough estimation, and a whole decoupled-estimator frame.
+// p points, rough estimation, and a whole decoupled-estimator frame; and, offline, batch
+// bundle adjustment of a whole run.
 
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "analysis/bundle_adjustment.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimation/model_ekf.h"
 #include "estimation/model_measurement.h"
@@ -127,6 +129,34 @@ void BM_EstimatorFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimatorFrame);
+
+// Offline, so no per-frame budget: bundle adjustment of the whole 60 s run (1800 views x
+// 5 points) from the true model and pose perturbed by a few mm, 1-2 cm and 2 degrees.
+void BM_BundleAdjustment(benchmark::State& state) {
+  const Fixture& f = Fixture::Get();
+  std::vector<View> views;
+  for (const SimulatedFrame& frame : f.frames) views.push_back(frame.view);
+  const TargetLayout& layout = f.simulator->layout();
+  Eigen::VectorXd beta = layout.ModelVectorFromPoints(f.simulator->true_points_O());
+  for (int i = 0; i < beta.size(); ++i) beta[i] += (i % 2 == 0 ? 0.003 : -0.003);
+  const Eigen::Matrix3Xd start_points_O = layout.PointsFromModelVector(beta);
+  const Pose start_X_BO =
+      f.scenario.X_BO *
+      MakePose(Eigen::AngleAxisd(2.0 * M_PI / 180.0, Vector3(1.0, 1.0, 0.0).normalized())
+                   .toRotationMatrix(),
+               Vector3(0.015, -0.01, 0.01));
+  BundleAdjustmentResult result;
+  for (auto _ : state) {
+    result = AdjustBundle(f.simulator->camera(), layout, f.scenario.camera.X_EC, views,
+                          start_points_O, start_X_BO, f.scenario.pixel_noise_std);
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["views"] = result.num_views;
+  state.counters["iterations"] = result.iterations;
+  state.counters["rms_px"] = result.rms_px;
+  state.SetLabel("offline");
+}
+BENCHMARK(BM_BundleAdjustment)->Unit(benchmark::kMillisecond);
 
 // The simulated camera (config/camera_sim.yaml) rendering the paper_dekf motion.
 struct CameraFixture {
