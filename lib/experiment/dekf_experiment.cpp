@@ -1,8 +1,10 @@
 #include "experiment/dekf_experiment.h"
 
+#include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
 
+#include "analysis/bundle_adjustment.h"
 #include "analysis/cramer_rao.h"
 #include "experiment/error_metrics.h"
 #include "experiment/estimator_trial.h"
@@ -28,6 +30,45 @@ Eigen::VectorXd BoundStd(const Scenario& scenario, const ViewSimulator& simulato
   } catch (const std::exception&) {
     return Eigen::VectorXd();
   }
+}
+
+// The batch bundle adjustment of one trial over `frames` (every frame if empty), started
+// where the primary estimator started. A run that does not converge, or throws, counts as a
+// failure of the method and as diverged.
+void AddBundleAdjustment(const Scenario& scenario, const ViewSimulator& simulator,
+                         const TrialRecord& trial, const std::vector<int>& frames,
+                         MethodTrials* method) {
+  if (!trial.has_start) {
+    ++method->failures;
+    return;
+  }
+  std::vector<View> views;
+  if (frames.empty()) {
+    views = trial.views;
+  } else {
+    for (int i : frames) views.push_back(trial.views[static_cast<size_t>(i)]);
+  }
+  const TargetLayout& layout = simulator.layout();
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const BundleAdjustmentResult ba =
+        AdjustBundle(simulator.camera(), layout, scenario.camera.X_EC, views, trial.start_points_O,
+                     trial.start_X_BO, scenario.pixel_noise_std);
+    const Eigen::VectorXd truth = layout.ModelVectorFromPoints(simulator.true_points_O());
+    const Eigen::VectorXd e = ba.beta_O - truth;
+    method->model_errors.push_back(e.cwiseAbs());
+    method->diverged.push_back(!ba.converged);
+    if (!ba.converged) method->divergence_reasons.push_back(ba.termination);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(ba.model_covariance);
+    method->nees.push_back(ldlt.info() == Eigen::Success ? e.dot(ldlt.solve(e)) : std::nan(""));
+  } catch (const std::exception& error) {
+    ++method->failures;
+    method->diverged.push_back(true);
+    method->divergence_reasons.push_back(std::string("threw: ") + error.what());
+  }
+  method->seconds_per_frame.push_back(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+      static_cast<double>(views.size()));
 }
 
 // The start's row: how the primary estimator started ("rough", "midpoint", ...).
@@ -87,13 +128,15 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
     methods.emplace_back(e.name);
     methods.back().has_model = std::string(ToString(e.method)) != "ideal_model";
   }
+  MethodTrials ba_consumed(kBundleAdjustmentConsumedViews), ba_all(kBundleAdjustmentAllImages);
+  ba_consumed.offline = ba_all.offline = true;
   // Per estimator, per history sample: the squared model RMS of each trial.
   std::vector<std::vector<std::vector<double>>> history_squares(methods.size());
   // The primary's per-coordinate errors every N frames, for results.history.
   std::vector<std::vector<Eigen::VectorXd>> update_errors;
   for (int trial_index = 0; trial_index < scenario.trials; ++trial_index) {
-    const TrialRecord trial = RunEstimatorTrial(
-        scenario, simulator, trajectory, scenario.seed + static_cast<uint64_t>(trial_index));
+    const TrialRecord trial = RunEstimatorTrial(scenario, simulator, trajectory,
+                                                scenario.seed + static_cast<uint64_t>(trial_index));
     if (trial_index == 0) {
       results.crlb_std_all_images = BoundStd(scenario, simulator, trial, {});
       for (size_t k = 0; k < methods.size(); ++k) {
@@ -107,6 +150,18 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
         results.crlb_std_consumed_views = methods[static_cast<size_t>(primary)].crlb_std_consumed;
         if (results.crlb_std_all_images.size() == 0) results.crlb_std_consumed_views.resize(0);
       }
+    }
+    if (scenario.bundle_adjustment_consumed && primary >= 0) {
+      const std::vector<int>& frames =
+          trial.estimators[static_cast<size_t>(primary)].consumed_frames;
+      if (frames.empty()) {
+        ++ba_consumed.failures;  // the primary never updated its model: nothing to adjust
+      } else {
+        AddBundleAdjustment(scenario, simulator, trial, frames, &ba_consumed);
+      }
+    }
+    if (scenario.bundle_adjustment_all) {
+      AddBundleAdjustment(scenario, simulator, trial, {}, &ba_all);
     }
     for (size_t k = 0; k < methods.size(); ++k) {
       const EstimatorTrialRecord& record = trial.estimators[k];
@@ -135,8 +190,8 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
     if (progress) progress(trial_index + 1, scenario.trials);
   }
   const double history_dt =
-      std::max(1, static_cast<int>(std::lround(scenario.evaluation.history_interval *
-                                               scenario.camera_rate))) /
+      std::max(1, static_cast<int>(
+                      std::lround(scenario.evaluation.history_interval * scenario.camera_rate))) /
       scenario.camera_rate;
   for (size_t k = 0; k < methods.size(); ++k) {
     for (size_t s = 0; s < history_squares[k].size(); ++s) {
@@ -169,6 +224,17 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
     }
   }
   for (MethodTrials& m : methods) results.methods.push_back(std::move(m));
+  if (scenario.bundle_adjustment_consumed && primary >= 0) {
+    ba_consumed.consumed_frames = results.methods[static_cast<size_t>(primary) + 1].consumed_frames;
+    ba_consumed.crlb_std_consumed = results.crlb_std_consumed_views;
+    results.methods.push_back(std::move(ba_consumed));
+  }
+  if (scenario.bundle_adjustment_all) {
+    for (int i = 0; i < static_cast<int>(trajectory.size()); ++i)
+      ba_all.consumed_frames.push_back(i);
+    ba_all.crlb_std_consumed = results.crlb_std_all_images;
+    results.methods.push_back(std::move(ba_all));
+  }
   results.num_frames = static_cast<int>(trajectory.size());
   results.simulated_seconds = scenario.trials * scenario.duration;
   results.wall_seconds =

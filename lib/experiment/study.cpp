@@ -22,7 +22,7 @@ bool IsFileNameSafe(const std::string& name) {
 
 Study LoadStudy(const std::string& path) {
   const YamlReader reader = YamlReader::FromFile(path);
-  reader.RejectUnknownKeys({"name", "description", "base", "trials", "variants"});
+  reader.RejectUnknownKeys({"name", "description", "base", "trials", "overrides", "variants"});
   Study study;
   study.file = path;
   study.name = reader.GetString("name");
@@ -32,7 +32,12 @@ Study LoadStudy(const std::string& path) {
   if (!std::filesystem::is_regular_file(base_path, error)) {
     reader.Fail("base", "the path of an existing scenario file", "'" + base_path + "'");
   }
-  const YamlReader base = YamlReader::FromFile(base_path);
+  // The study's own overrides apply to every variant, before the variant's.
+  const YamlReader base =
+      reader.Has("overrides")
+          ? YamlReader::FromFile(base_path).WithOverrides(
+                reader.Child("overrides"), base_path + " (with the overrides of " + path + ")")
+          : YamlReader::FromFile(base_path);
   const bool has_trials = reader.Has("trials");
   const int trials = reader.GetInt("trials", 1);
   if (trials < 1) reader.Fail("trials", "at least 1", std::to_string(trials));

@@ -24,7 +24,8 @@ struct Study {
 };
 
 // Keys: name, description, base (a scenario file, relative to the study), trials (optional,
-// for every variant), variants: [{name, description, overrides: {scenario keys}}]. The
+// for every variant), overrides (optional, for every variant), variants: [{name,
+// description, overrides: {scenario keys}}]. The
 // overrides are merged into the base scenario's YAML, so relative paths in them resolve
 // against the base scenario's directory. Throws ConfigError naming the file, the key (for a
 // variant's own keys, "<study> (variant <name>)"), expected and received.
