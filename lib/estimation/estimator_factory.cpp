@@ -1,11 +1,17 @@
 #include "estimation/estimator_factory.h"
 
+#include <sstream>
 #include <stdexcept>
+
+#include "estimation/augmented_state_ekf.h"
+#include "estimation/dual_ekf.h"
+#include "estimation/ideal_model_estimator.h"
 
 namespace pbvs {
 namespace {
 
-constexpr EstimatorMethod kMethods[] = {EstimatorMethod::kDecoupled};
+constexpr EstimatorMethod kMethods[] = {EstimatorMethod::kDecoupled, EstimatorMethod::kAugmented,
+                                        EstimatorMethod::kDual, EstimatorMethod::kIdealModel};
 
 }  // namespace
 
@@ -13,6 +19,12 @@ const char* ToString(EstimatorMethod method) {
   switch (method) {
     case EstimatorMethod::kDecoupled:
       return "dekf";
+    case EstimatorMethod::kAugmented:
+      return "augmented";
+    case EstimatorMethod::kDual:
+      return "dual";
+    case EstimatorMethod::kIdealModel:
+      return "ideal_model";
   }
   return "unknown";
 }
@@ -39,10 +51,24 @@ std::unique_ptr<TargetEstimator> MakeEstimator(EstimatorMethod method,
                                                const PinholeCamera& camera,
                                                const TargetLayout& layout, const Pose& X_EC,
                                                const DecoupledEstimatorOptions& options,
-                                               const Eigen::Matrix3Xd& /*true_points_O*/) {
+                                               const Eigen::Matrix3Xd& true_points_O) {
   switch (method) {
     case EstimatorMethod::kDecoupled:
       return std::make_unique<DecoupledEstimator>(camera, layout, X_EC, options);
+    case EstimatorMethod::kAugmented:
+      return std::make_unique<AugmentedStateEkf>(camera, layout, X_EC, options);
+    case EstimatorMethod::kDual:
+      return std::make_unique<DualEkf>(camera, layout, X_EC, options);
+    case EstimatorMethod::kIdealModel:
+      if (true_points_O.cols() != layout.num_points()) {
+        std::ostringstream msg;
+        msg << "estimator method ideal_model: expected the true model (3 x " << layout.num_points()
+            << " points, simulation only), received "
+            << (true_points_O.size() == 0 ? std::string("none")
+                                          : "3 x " + std::to_string(true_points_O.cols()));
+        throw std::invalid_argument(msg.str());
+      }
+      return std::make_unique<IdealModelEstimator>(camera, layout, X_EC, options, true_points_O);
   }
   throw std::invalid_argument("estimator method: unknown value");
 }

@@ -28,6 +28,9 @@ struct EstimatorFrameReport {
   int num_features_gated = 0;
   bool gate_overridden = false;       // the pose EKF's gate rejected most features: all used
   bool switched_to_midpoint = false;  // midpoint_after_rough replaced the rough start
+  // The state became NaN or infinite (or hit gimbal lock) in this frame: the estimator reset
+  // itself and initialises again on a later frame.
+  bool reset_non_finite = false;
   bool model_update_attempted = false;
   bool model_updated = false;
   std::string model_skip_reason;  // when attempted but not updated

@@ -1,0 +1,64 @@
+#pragma once
+// The augmented-state EKF baseline behind TargetEstimator (name "augmented"): the filter of
+// augmented_state_filter.h (pose and model in one state, updated on the image coordinates
+// only), started exactly like the decoupled EKF (EstimatorStart with the same options) so
+// that the two are compared from the same initial estimate. Read the observability note in
+// augmented_state_filter.h: without options.pose_ekf.ego_motion the model's scale stays
+// where the start put it.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "camera/pinhole_camera.h"
+#include "estimation/augmented_state_filter.h"
+#include "estimation/decoupled_estimator.h"
+#include "estimation/estimator_start.h"
+#include "estimation/target_estimator.h"
+#include "target/target_layout.h"
+
+namespace pbvs {
+
+class AugmentedStateEkf final : public TargetEstimator {
+ public:
+  // Reads options.pose_ekf (noise, initial stds, min_features, ego_motion, gate_chi2), the
+  // start options (StartOptionsOf), lost_timeout and model_converged_std; the model EKF's and
+  // the model update schedule's options do not apply.
+  AugmentedStateEkf(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
+                    const DecoupledEstimatorOptions& options);
+
+  std::string name() const override { return "augmented"; }
+  EstimatorFrameReport ProcessFrame(const View& view) override;
+  void StartFrom(const StartEstimate& start, const View& view) override;
+  // Forgets the estimate; frames must still come after last_utime().
+  void Reset() override;
+
+  bool initialized() const override { return initialized_; }
+  EstimatorStatus status() const override { return status_; }
+  PoseVector pose() const override { return filter_.pose(); }
+  PoseVector pose_std() const override { return filter_.pose_std(); }
+  Eigen::Matrix3Xd points_O() const override { return filter_.points_O(); }
+  Eigen::VectorXd beta_O() const override { return filter_.beta_O(); }
+  Eigen::MatrixXd model_covariance() const override { return filter_.model_covariance(); }
+  bool model_converged() const override;
+  const AugmentedStateFilter& filter() const { return filter_; }
+  int64_t last_utime() const { return last_utime_; }
+
+ private:
+  void InitializeFrom(const StartEstimate& start, const View& view);
+
+  PinholeCamera camera_;
+  TargetLayout layout_;
+  Pose X_EC_;
+  DecoupledEstimatorOptions options_;
+  AugmentedStateFilter filter_;
+  EstimatorStart start_;
+  bool initialized_ = false;
+  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  bool has_frame_ = false;
+  int64_t last_utime_ = 0;
+  int64_t last_update_utime_ = 0;
+  Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
+};
+
+}  // namespace pbvs

@@ -1,0 +1,193 @@
+#include "estimation/augmented_state_filter.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "estimation/model_projection.h"
+#include "estimation/pose_process_model.h"
+#include "geometry/roll_pitch_yaw.h"
+
+namespace pbvs {
+
+Eigen::VectorXd AugmentedTransition(const Eigen::VectorXd& x, double dt,
+                                    const std::optional<Pose>& X_EkEkm1, Eigen::MatrixXd* F) {
+  if (x.size() < kPoseStateSize) {
+    std::ostringstream msg;
+    msg << "augmented transition: expected a state of at least " << kPoseStateSize
+        << " entries, received " << x.size();
+    throw std::invalid_argument(msg.str());
+  }
+  if (!std::isfinite(dt) || dt < 0.0) {
+    std::ostringstream msg;
+    msg << "augmented transition: expected dt >= 0 s, received " << dt;
+    throw std::invalid_argument(msg.str());
+  }
+  const PoseState x_pose = x.head<kPoseStateSize>();
+  PoseCovariance F_pose;
+  Eigen::VectorXd x_next = x;  // beta_O: A1 = I
+  if (X_EkEkm1) {
+    x_next.head<kPoseStateSize>() = EgoMotionTransition(x_pose, *X_EkEkm1, dt, &F_pose);
+  } else {
+    F_pose = PoseTransitionMatrix(dt);
+    x_next.head<kPoseStateSize>() = F_pose * x_pose;
+  }
+  F->setIdentity(x.size(), x.size());
+  F->topLeftCorner<kPoseStateSize, kPoseStateSize>() = F_pose;
+  return x_next;
+}
+
+AugmentedStateFilter::AugmentedStateFilter(const PinholeCamera& camera, const TargetLayout& layout,
+                                           const Pose& X_EC, const PoseEkfOptions& options)
+    : measurement_model_(camera, X_EC),
+      layout_(layout),
+      options_(options),
+      x_(Eigen::VectorXd::Zero(kPoseStateSize + layout.num_free())),
+      P_(Eigen::MatrixXd::Identity(kPoseStateSize + layout.num_free(),
+                                   kPoseStateSize + layout.num_free())) {
+  options_.Validate();
+}
+
+void AugmentedStateFilter::Initialize(const PoseVector& W_EO, const Eigen::VectorXd& beta_O,
+                                      double model_std, const PoseVector& W_EO_dot) {
+  const int n = layout_.num_free();
+  if (beta_O.size() != n) {
+    std::ostringstream msg;
+    msg << "augmented-state EKF: expected a model vector of " << n << " entries, received "
+        << beta_O.size();
+    throw std::invalid_argument(msg.str());
+  }
+  if (!W_EO.allFinite() || !W_EO_dot.allFinite() || !beta_O.allFinite() ||
+      !std::isfinite(model_std) || model_std <= 0.0) {
+    std::ostringstream msg;
+    msg << "augmented-state EKF: expected a finite start and a model_std > 0, received "
+        << "model_std " << model_std
+        << (W_EO.allFinite() && W_EO_dot.allFinite() && beta_O.allFinite() ? ""
+                                                                           : " and NaN or inf");
+    throw std::invalid_argument(msg.str());
+  }
+  x_.resize(kPoseStateSize + n);
+  x_.head<kPoseStateSize>() = PoseStateFrom(W_EO, W_EO_dot);
+  x_.tail(n) = beta_O;
+  P_ = Eigen::MatrixXd::Zero(kPoseStateSize + n, kPoseStateSize + n);
+  for (int i = 0; i < 6; ++i) {
+    const double pose_std = i < 3 ? options_.initial_position_std : options_.initial_angle_std;
+    const double rate_std =
+        i < 3 ? options_.initial_linear_rate_std : options_.initial_angular_rate_std;
+    P_(PositionIndexOf(i), PositionIndexOf(i)) = pose_std * pose_std;
+    P_(RateIndexOf(i), RateIndexOf(i)) = rate_std * rate_std;
+  }
+  P_.bottomRightCorner(n, n).diagonal().setConstant(model_std * model_std);
+  initialized_ = true;
+}
+
+void AugmentedStateFilter::Predict(double dt) {
+  if (!initialized_) throw std::logic_error("augmented-state EKF: Predict before Initialize");
+  Propagate(dt, std::nullopt);
+}
+
+void AugmentedStateFilter::PredictWithEgoMotion(double dt, const Pose& X_EkEkm1) {
+  if (!initialized_) {
+    throw std::logic_error("augmented-state EKF: PredictWithEgoMotion before Initialize");
+  }
+  Propagate(dt, X_EkEkm1);
+}
+
+void AugmentedStateFilter::Propagate(double dt, const std::optional<Pose>& X_EkEkm1) {
+  Eigen::MatrixXd F;
+  x_ = AugmentedTransition(x_, dt, X_EkEkm1, &F);
+  // Only the pose block is driven by noise (white acceleration); F carries the pose-model
+  // cross-covariance F_pose P_xb along unchanged in beta.
+  P_ = F * P_ * F.transpose();
+  P_.topLeftCorner<kPoseStateSize, kPoseStateSize>() +=
+      PoseProcessCovariance(dt, options_.process_noise);
+}
+
+PoseUpdateResult AugmentedStateFilter::Update(const Eigen::Matrix2Xd& uv_px,
+                                              const std::vector<bool>& found) {
+  if (!initialized_) throw std::logic_error("augmented-state EKF: Update before Initialize");
+  const int p = layout_.num_points();
+  if (uv_px.cols() != p || static_cast<int>(found.size()) != p) {
+    std::ostringstream msg;
+    msg << "augmented-state EKF update: expected " << p << " features, received " << uv_px.cols()
+        << " positions and " << found.size() << " flags";
+    throw std::invalid_argument(msg.str());
+  }
+  PoseUpdateResult result;
+  const PoseState x_pose = pose_state();
+  const Eigen::Matrix3Xd points_O = this->points_O();
+  const Pose X_CO = measurement_model_.X_CE() * PoseFromVector(PoseVectorOf(x_pose));
+  std::vector<int> used = UsableFeatures(uv_px, found, X_CO, points_O);
+  const int n = layout_.num_free();
+  const double r = options_.pixel_std * options_.pixel_std;
+  Eigen::VectorXd predicted;
+  Eigen::MatrixXd H;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (static_cast<int>(used.size()) < options_.min_features) {
+      result.num_gated = static_cast<int>(result.gated.size());
+      return result;
+    }
+    // H = [dG/dx_pose, dG/dbeta_O] at the a priori state.
+    Eigen::MatrixXd H_pose;
+    measurement_model_.PredictWithJacobian(x_pose, points_O, used, &predicted, &H_pose);
+    H.resize(H_pose.rows(), kPoseStateSize + n);
+    H.leftCols<kPoseStateSize>() = H_pose;
+    H.rightCols(n) =
+        ModelProjectionJacobian(measurement_model_.camera(), layout_, X_CO, points_O, used);
+    if (pass == 1 || options_.gate_chi2 <= 0.0) break;
+    const Eigen::MatrixXd PHt = P_ * H.transpose();
+    std::vector<int> kept;
+    for (int k = 0; k < static_cast<int>(used.size()); ++k) {
+      const Eigen::Matrix2d S_k =
+          H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
+      const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
+      if (nu.dot(S_k.ldlt().solve(nu)) > options_.gate_chi2) {
+        result.gated.push_back(used[k]);
+      } else {
+        kept.push_back(used[k]);
+      }
+    }
+    if (kept.size() == used.size()) break;
+    // A gate that rejects most features says the prediction is off, not the measurements.
+    if (2 * kept.size() < used.size()) {
+      result.gate_overridden = true;
+      result.gated.clear();
+      break;
+    }
+    used = kept;
+  }
+  result.num_gated = static_cast<int>(result.gated.size());
+  const int m = static_cast<int>(used.size());
+  Eigen::VectorXd z(2 * m);
+  for (int k = 0; k < m; ++k) z.segment<2>(2 * k) = uv_px.col(used[k]);
+  const Eigen::VectorXd innovation = z - predicted;
+  // K = P H^T (R + H P H^T)^-1 (section IV, for the augmented state).
+  const Eigen::MatrixXd PHt = P_ * H.transpose();
+  Eigen::MatrixXd S = H * PHt;
+  S.diagonal().array() += r;
+  const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
+  x_ += K * innovation;
+  // Joseph form keeps P symmetric positive definite despite rounding.
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P_.rows(), P_.cols()) - K * H;
+  P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
+  P_ = (0.5 * (P_ + P_.transpose())).eval();
+  for (const int i : {kPhi, kTheta, kPsi}) x_[i] = WrapAngle(x_[i]);
+  result.updated = true;
+  result.num_used = m;
+  result.innovation_rms_px = std::sqrt(innovation.squaredNorm() / (2 * m));
+  return result;
+}
+
+PoseVector AugmentedStateFilter::pose_std() const {
+  PoseVector s;
+  for (int i = 0; i < 6; ++i) s[i] = std::sqrt(P_(PositionIndexOf(i), PositionIndexOf(i)));
+  return s;
+}
+
+Eigen::MatrixXd AugmentedStateFilter::model_covariance() const {
+  const int n = layout_.num_free();
+  return P_.bottomRightCorner(n, n);
+}
+
+}  // namespace pbvs

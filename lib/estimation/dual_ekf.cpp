@@ -1,0 +1,156 @@
+#include "estimation/dual_ekf.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <stdexcept>
+
+#include "estimation/model_projection.h"
+#include "estimation/view_checks.h"
+
+namespace pbvs {
+namespace {
+
+const char kWho[] = "dual EKF";
+
+}  // namespace
+
+DualEkf::DualEkf(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
+                 const DecoupledEstimatorOptions& options)
+    : camera_(camera),
+      layout_(layout),
+      X_EC_(X_EC),
+      options_(options),
+      pose_ekf_(camera, X_EC, options.pose_ekf),
+      beta_(Eigen::VectorXd::Zero(layout.num_free())),
+      P_beta_(Eigen::MatrixXd::Zero(layout.num_free(), layout.num_free())),
+      start_(camera, layout, X_EC, StartOptionsOf(options)) {
+  options_.Validate();
+}
+
+bool DualEkf::model_converged() const {
+  if (!initialized()) return false;
+  return P_beta_.diagonal().maxCoeff() <
+         options_.model_converged_std * options_.model_converged_std;
+}
+
+EstimatorFrameReport DualEkf::ProcessFrame(const View& view) {
+  CheckView(kWho, layout_, view, has_frame_, last_utime_);
+  EstimatorFrameReport report;
+  has_frame_ = true;
+  if (!initialized()) {
+    last_utime_ = view.utime;
+    if (const std::optional<StartEstimate> start = start_.Offer(view)) {
+      InitializeFrom(*start, view);
+      report.initialized_now = true;
+    }
+    return report;
+  }
+  const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
+  last_utime_ = view.utime;
+  PoseUpdateResult update;
+  bool numeric_failure = false;
+  try {
+    if (options_.pose_ekf.ego_motion) {
+      pose_ekf_.PredictWithEgoMotion(dt, view.X_BE.inverse() * previous_X_BE_);
+    } else {
+      pose_ekf_.Predict(dt);
+    }
+    const PoseState x_prior = pose_ekf_.state();
+    const Eigen::Matrix3Xd points_O = this->points_O();
+    const bool gate = options_.pose_ekf.gate_chi2 > 0.0;
+    update = pose_ekf_.Update(view.uv_px, view.found, points_O,
+                              gate ? PointCovariancesOf(layout_, P_beta_) : std::vector<Matrix3>(),
+                              gate);
+    if (update.updated) {
+      // The features the pose filter used: PoseEkf::Update's selection at the same a
+      // priori pose, less those its gate rejected.
+      const Pose X_CO =
+          pose_ekf_.measurement_model().X_CE() * PoseFromVector(PoseVectorOf(x_prior));
+      std::vector<int> used;
+      for (const int j : UsableFeatures(view.uv_px, view.found, X_CO, points_O)) {
+        if (std::find(update.gated.begin(), update.gated.end(), j) == update.gated.end()) {
+          used.push_back(j);
+        }
+      }
+      UpdateModel(view, x_prior, used);
+    }
+  } catch (const std::domain_error&) {
+    numeric_failure = true;  // gimbal lock in the ego-motion transition
+  }
+  previous_X_BE_ = view.X_BE;
+  if (numeric_failure || !pose_ekf_.state().allFinite() || !pose_ekf_.covariance().allFinite() ||
+      !beta_.allFinite() || !P_beta_.allFinite()) {
+    Reset();
+    report.reset_non_finite = true;
+    return report;
+  }
+  report.pose_updated = update.updated;
+  report.num_features_used = update.num_used;
+  report.num_features_gated = update.num_gated;
+  report.gate_overridden = update.gate_overridden;
+  if (update.updated) {
+    status_ = EstimatorStatus::kTracking;
+    last_update_utime_ = view.utime;
+  } else if (1e-6 * static_cast<double>(view.utime - last_update_utime_) > options_.lost_timeout) {
+    status_ = EstimatorStatus::kLost;
+  }
+  return report;
+}
+
+void DualEkf::UpdateModel(const View& view, const PoseState& x_prior,
+                          const std::vector<int>& used) {
+  const PoseMeasurementModel& measurement_model = pose_ekf_.measurement_model();
+  const Eigen::Matrix3Xd points_O = this->points_O();
+  const Pose X_CO = measurement_model.X_CE() * PoseFromVector(PoseVectorOf(x_prior));
+  Eigen::VectorXd predicted;
+  Eigen::MatrixXd H_pose;
+  measurement_model.PredictWithJacobian(x_prior, points_O, used, &predicted, &H_pose);
+  const Eigen::MatrixXd H =
+      ModelProjectionJacobian(measurement_model.camera(), layout_, X_CO, points_O, used);
+  const int m = static_cast<int>(used.size());
+  Eigen::VectorXd z(2 * m);
+  for (int k = 0; k < m; ++k) z.segment<2>(2 * k) = view.uv_px.col(used[k]);
+  const Eigen::VectorXd innovation = z - predicted;
+  // The model EKF of section IV with the image output equation: A1 = I, so the prediction
+  // leaves beta and P unchanged; K = P H^T (R + H P H^T)^-1 with R = sigma^2 I.
+  const double r = options_.pose_ekf.pixel_std * options_.pose_ekf.pixel_std;
+  const Eigen::MatrixXd PHt = P_beta_ * H.transpose();
+  Eigen::MatrixXd S = H * PHt;
+  S.diagonal().array() += r;
+  const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
+  beta_ += K * innovation;
+  // Joseph form keeps P symmetric positive definite despite rounding.
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P_beta_.rows(), P_beta_.cols()) - K * H;
+  P_beta_ = I_KH * P_beta_ * I_KH.transpose() + r * K * K.transpose();
+  P_beta_ = (0.5 * (P_beta_ + P_beta_.transpose())).eval();
+}
+
+void DualEkf::StartFrom(const StartEstimate& start, const View& view) {
+  ValidateStart(layout_, start);
+  CheckStartView(kWho, view, has_frame_, last_utime_);
+  Reset();
+  has_frame_ = true;
+  last_utime_ = view.utime;
+  InitializeFrom(start, view);
+}
+
+void DualEkf::Reset() {
+  pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
+  beta_.setZero();
+  P_beta_.setZero();
+  start_.Reset();
+  status_ = EstimatorStatus::kInitialising;
+  last_update_utime_ = 0;
+}
+
+void DualEkf::InitializeFrom(const StartEstimate& start, const View& view) {
+  const int n = layout_.num_free();
+  beta_ = layout_.ModelVectorFromPoints(start.points_O);
+  P_beta_ = start.model_std * start.model_std * Eigen::MatrixXd::Identity(n, n);
+  pose_ekf_.Initialize(PoseVectorFromPose(start.X_EO));
+  status_ = EstimatorStatus::kTracking;
+  last_update_utime_ = view.utime;
+  previous_X_BE_ = view.X_BE;
+}
+
+}  // namespace pbvs

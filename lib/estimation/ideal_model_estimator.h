@@ -1,0 +1,70 @@
+#pragma once
+// The ideal-model baseline behind TargetEstimator (name "ideal_model"): the pose EKF given
+// the true target model, as in the paper's experiments, where "a separate pose estimation
+// EKF using the constant 'ideal' target model operates simultaneously" (section V.B) to
+// compare the decoupled EKF's pose with. Simulation only: the true model comes from the
+// scenario. It starts at the pose of the same start as the other estimators (EstimatorStart
+// with the same options) and discards that start's model.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "camera/pinhole_camera.h"
+#include "estimation/decoupled_estimator.h"
+#include "estimation/estimator_start.h"
+#include "estimation/pose_ekf.h"
+#include "estimation/target_estimator.h"
+#include "target/target_layout.h"
+
+namespace pbvs {
+
+class IdealModelEstimator final : public TargetEstimator {
+ public:
+  // true_points_O: 3 x p, finite, in the layout's target frame (Fig. 2: the coordinates
+  // the frame fixes are zero); throws std::invalid_argument otherwise. Reads
+  // options.pose_ekf, the start options (StartOptionsOf) and lost_timeout.
+  IdealModelEstimator(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
+                      const DecoupledEstimatorOptions& options,
+                      const Eigen::Matrix3Xd& true_points_O);
+
+  std::string name() const override { return "ideal_model"; }
+  EstimatorFrameReport ProcessFrame(const View& view) override;
+  // Starts at start.X_EO; start.points_O must still be valid (ValidateStart) but is unused.
+  void StartFrom(const StartEstimate& start, const View& view) override;
+  // Forgets the pose (never the true model); frames must still come after last_utime().
+  void Reset() override;
+
+  bool initialized() const override { return pose_ekf_.initialized(); }
+  EstimatorStatus status() const override { return status_; }
+  PoseVector pose() const override { return pose_ekf_.pose(); }
+  PoseVector pose_std() const override { return pose_ekf_.pose_std(); }
+  Eigen::Matrix3Xd points_O() const override { return points_O_; }
+  Eigen::VectorXd beta_O() const override { return layout_.ModelVectorFromPoints(points_O_); }
+  Eigen::MatrixXd model_covariance() const override;
+  bool model_converged() const override { return true; }
+  const PoseEkf& pose_ekf() const { return pose_ekf_; }
+  int64_t last_utime() const { return last_utime_; }
+
+ private:
+  void InitializeFrom(const StartEstimate& start, const View& view);
+
+  PinholeCamera camera_;
+  TargetLayout layout_;
+  Pose X_EC_;
+  DecoupledEstimatorOptions options_;
+  Eigen::Matrix3Xd points_O_;
+  PoseEkf pose_ekf_;
+  EstimatorStart start_;
+  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  bool has_frame_ = false;
+  int64_t last_utime_ = 0;
+  int64_t last_update_utime_ = 0;
+  Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
+};
+
+// Throws std::invalid_argument unless points_O is 3 x p, finite, and zero in the
+// coordinates the layout's target frame fixes (to within 1e-9 m).
+void ValidateTrueModel(const TargetLayout& layout, const Eigen::Matrix3Xd& points_O);
+
+}  // namespace pbvs

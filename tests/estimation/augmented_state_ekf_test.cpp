@@ -1,0 +1,140 @@
+#include "estimation/augmented_state_ekf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support/estimator_contract.h"
+#include "test_support/orbit_frames.h"
+#include "test_support/paper_target.h"
+#include "test_support/synthetic_scene.h"
+#include "test_support/test_checks.h"
+
+namespace pbvs {
+namespace {
+
+using test::OrbitFrameAt;
+using test::PaperLayout;
+using test::SyntheticScene;
+
+// Exact pixels and encoders. With ego motion the true rates are zero, and a small process
+// noise keeps them from absorbing the mismatch between the encoders' metric motion and a
+// wrongly scaled model. The assumed pixel noise stays at 0.5 px: a much smaller R makes the
+// EKF overconfident early (linearisation) and it then converges far more slowly.
+DecoupledEstimatorOptions NoiseFreeOptions(bool ego_motion) {
+  DecoupledEstimatorOptions options;
+  options.target_plane_height = 0.0;
+  options.pose_ekf.pixel_std = 0.5;
+  options.pose_ekf.ego_motion = ego_motion;
+  if (ego_motion) {
+    options.pose_ekf.process_noise.linear_acceleration_psd = 1e-8;
+    options.pose_ekf.process_noise.angular_acceleration_psd = 1e-8;
+  }
+  return options;
+}
+
+double ModelError(const TargetEstimator& estimator, const SyntheticScene& scene) {
+  return (estimator.points_O() - scene.points_O()).cwiseAbs().maxCoeff();
+}
+
+// Mean distance of the non-origin points from the origin, estimate over truth.
+double ModelScale(const TargetEstimator& estimator, const SyntheticScene& scene) {
+  return estimator.points_O().colwise().norm().sum() / scene.points_O().colwise().norm().sum();
+}
+
+TEST(AugmentedStateEkfTest, NoiseFreeWithEgoMotionConvergesToTheTrueModelAndPose) {
+  const SyntheticScene scene;
+  AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions(true));
+  EXPECT_EQ(estimator.name(), "augmented");
+  const View first = OrbitFrameAt(scene, 0);
+  estimator.StartFrom(test::PerturbedStart(scene, PaperLayout(), first), first);
+  ASSERT_GT(ModelError(estimator, scene), 1e-3);
+  const int frames = 30 * 30;
+  for (int k = 1; k <= frames; ++k) {
+    const EstimatorFrameReport report = estimator.ProcessFrame(OrbitFrameAt(scene, k));
+    ASSERT_TRUE(report.pose_updated) << "frame " << k;
+    EXPECT_EQ(report.num_features_used, 5);
+    EXPECT_FALSE(report.reset_non_finite);
+  }
+  // From 2 mm and 3-4 mm / 2 deg to ~10 um and ~1e-5 rad in 30 s (the EKF converges
+  // slowly along the weakly observable scale direction).
+  EXPECT_LT(ModelError(estimator, scene), 3e-5);
+  EXPECT_TRUE(estimator.model_converged());
+  const View last = OrbitFrameAt(scene, frames);
+  EXPECT_LT(test::TranslationError(estimator.X_EO(), scene.X_EO(last)), 1e-4);
+  EXPECT_LT(test::RotationError(estimator.X_EO(), scene.X_EO(last)), 5e-5);
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
+  EXPECT_EQ(estimator.last_utime(), last.utime);
+}
+
+TEST(AugmentedStateEkfTest, ImagesAloneDoNotFixTheScaleTheEncodersDo) {
+  // A start that is the truth scaled by 1.05, model and translation together: every image
+  // agrees with it.
+  const SyntheticScene scene;
+  const View first = OrbitFrameAt(scene, 0);
+  const double s = 1.05;
+  const Pose X_EO = scene.X_EO(first);
+  const StartEstimate scaled{s * scene.points_O(), MakePose(X_EO.linear(), s * X_EO.translation()),
+                             0.003, InitializationMethod::kMidpoint};
+  for (const bool ego_motion : {false, true}) {
+    AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(),
+                                NoiseFreeOptions(ego_motion));
+    estimator.StartFrom(scaled, first);
+    for (int k = 1; k <= 30 * 30; ++k) estimator.ProcessFrame(OrbitFrameAt(scene, k));
+    if (ego_motion) {
+      EXPECT_NEAR(ModelScale(estimator, scene), 1.0, 0.002);
+    } else {
+      // Only the prior's lack of scale symmetry moves it (to ~1.04 here).
+      EXPECT_GT(ModelScale(estimator, scene), 1.03);
+      EXPECT_LT(ModelScale(estimator, scene), s + 1e-3);
+    }
+  }
+}
+
+TEST(AugmentedStateEkfTest, BadFramesThrowAndChangeNothing) {
+  const SyntheticScene scene;
+  AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions(false));
+  test::ExpectBadFramesThrowAndChangeNothing(&estimator, scene);
+}
+
+TEST(AugmentedStateEkfTest, StartFromAndReset) {
+  const SyntheticScene scene;
+  AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions(true));
+  test::ExpectStartFromAndReset(&estimator, scene);
+}
+
+TEST(AugmentedStateEkfTest, LostAfterTheTimeoutWithoutUpdatesAndBackToTracking) {
+  const SyntheticScene scene;
+  AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions(false));
+  test::ExpectLostAfterTheTimeout(&estimator, scene);
+}
+
+TEST(AugmentedStateEkfTest, ANumericFailureResetsAndIsReported) {
+  // A start at theta = 90 deg and no end-effector motion: the ego-motion transition meets
+  // gimbal lock, and the estimator starts again rather than carry on.
+  const SyntheticScene scene;
+  AugmentedStateEkf estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions(true));
+  const View first = OrbitFrameAt(scene, 0);
+  StartEstimate start = test::PerturbedStart(scene, PaperLayout(), first);
+  start.X_EO = MakePose(RotationFromRpy(Vector3(0.3, M_PI / 2.0, 0.2)), Vector3(0.0, 0.0, 0.25));
+  estimator.StartFrom(start, first);
+  View same_place = first;
+  same_place.utime += test::kOrbitFramePeriodUs;
+  const EstimatorFrameReport report = estimator.ProcessFrame(same_place);
+  EXPECT_TRUE(report.reset_non_finite);
+  EXPECT_FALSE(estimator.initialized());
+  EXPECT_EQ(estimator.status(), EstimatorStatus::kInitialising);
+  EXPECT_TRUE(estimator.pose().allFinite());
+  EXPECT_TRUE(estimator.ProcessFrame(OrbitFrameAt(scene, 2)).initialized_now);
+}
+
+TEST(AugmentedStateEkfTest, InvalidOptionsThrow) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions(false);
+  options.lost_timeout = 0.0;
+  EXPECT_THROW(AugmentedStateEkf(scene.camera(), PaperLayout(), scene.X_EC(), options),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pbvs
