@@ -126,7 +126,7 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
   std::vector<MethodTrials> methods;
   for (const ScenarioEstimator& e : scenario.estimators) {
     methods.emplace_back(e.name);
-    methods.back().has_model = std::string(ToString(e.method)) != "ideal_model";
+    methods.back().has_model = e.method != EstimatorMethod::kIdealModel;
   }
   MethodTrials ba_consumed(kBundleAdjustmentConsumedViews), ba_all(kBundleAdjustmentAllImages);
   ba_consumed.offline = ba_all.offline = true;

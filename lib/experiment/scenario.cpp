@@ -79,7 +79,7 @@ ScenarioEstimator LoadScenarioEstimator(const YamlReader& entry,
 void LoadEstimators(const YamlReader& reader, Scenario* s) {
   if (!reader.Has("estimators")) {
     s->estimators = {{"dekf", EstimatorMethod::kDecoupled, s->estimator},
-                     {"ideal_model", ParseEstimatorMethod("ideal_model"), s->estimator}};
+                     {"ideal_model", EstimatorMethod::kIdealModel, s->estimator}};
     return;
   }
   for (const YamlReader& entry : reader.Sequence("estimators")) {
