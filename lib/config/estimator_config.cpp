@@ -19,7 +19,8 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
                             "model_ekf", "model_update_interval", "min_parallax_deg",
                             "init_min_parallax_deg", "rough_initial_model_std",
                             "midpoint_initial_model_std", "model_converged_std", "lost_timeout",
-                            "midpoint_after_rough"});
+                            "midpoint_after_rough", "model_update_pairs",
+                            "overlapping_pairs_noise_scale"});
   DecoupledEstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
@@ -31,6 +32,19 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   }
   o.target_plane_height = reader.GetDouble("target_plane_height", o.target_plane_height);
   o.model_update_interval = reader.GetInt("model_update_interval", o.model_update_interval);
+  const std::string pairs =
+      reader.GetString("model_update_pairs", ModelUpdatePairsName(o.model_update_pairs));
+  if (pairs == "paper") {
+    o.model_update_pairs = ModelUpdatePairs::kPaper;
+  } else if (pairs == "every_frame") {
+    o.model_update_pairs = ModelUpdatePairs::kEveryFrame;
+  } else if (pairs == "disjoint") {
+    o.model_update_pairs = ModelUpdatePairs::kDisjoint;
+  } else {
+    reader.Fail("model_update_pairs", "'paper', 'every_frame' or 'disjoint'", "'" + pairs + "'");
+  }
+  o.overlapping_pairs_noise_scale =
+      reader.GetDouble("overlapping_pairs_noise_scale", o.overlapping_pairs_noise_scale);
   o.min_parallax_deg = reader.GetDouble("min_parallax_deg", o.min_parallax_deg);
   o.init_min_parallax_deg = reader.GetDouble("init_min_parallax_deg", o.init_min_parallax_deg);
   o.rough_initial_model_std =
@@ -71,10 +85,17 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   }
   if (reader.Has("model_ekf")) {
     const YamlReader model = reader.Child("model_ekf");
-    model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise"});
-    o.model_ekf.frame_noise = model.GetBool("frame_noise", o.model_ekf.frame_noise);
-    o.model_ekf.measurement_noise_scale =
-        model.GetDouble("measurement_noise_scale", o.model_ekf.measurement_noise_scale);
+    model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise", "estimate_target_pose",
+                             "initial_target_position_std", "initial_target_angle_std"});
+    ModelEkfOptions& m = o.model_ekf;
+    m.frame_noise = model.GetBool("frame_noise", m.frame_noise);
+    m.measurement_noise_scale =
+        model.GetDouble("measurement_noise_scale", m.measurement_noise_scale);
+    m.estimate_target_pose = model.GetBool("estimate_target_pose", m.estimate_target_pose);
+    m.initial_target_position_std =
+        model.GetDouble("initial_target_position_std", m.initial_target_position_std);
+    m.initial_target_angle_std =
+        model.GetDouble("initial_target_angle_std", m.initial_target_angle_std);
     model.Check("", "valid model EKF options", [&] { o.model_ekf.Validate(); });
   }
   reader.Check("", "valid estimator options", [&] { o.Validate(); });
@@ -87,6 +108,9 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << (o.initialization == InitializationMethod::kRough ? "rough" : "midpoint") << "\n"
       << "target_plane_height: " << FormatYamlNumber(o.target_plane_height) << "\n"
       << "model_update_interval: " << o.model_update_interval << "\n"
+      << "model_update_pairs: " << ModelUpdatePairsName(o.model_update_pairs) << "\n"
+      << "overlapping_pairs_noise_scale: " << FormatYamlNumber(o.overlapping_pairs_noise_scale)
+      << "\n"
       << "min_parallax_deg: " << FormatYamlNumber(o.min_parallax_deg) << "\n"
       << "init_min_parallax_deg: " << FormatYamlNumber(o.init_min_parallax_deg) << "\n"
       << "rough_initial_model_std: " << FormatYamlNumber(o.rough_initial_model_std) << "\n"
@@ -110,7 +134,12 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << ", ego_motion: " << (o.pose_ekf.ego_motion ? "true" : "false") << "}\n"
       << "model_ekf: {measurement_noise_scale: "
       << FormatYamlNumber(o.model_ekf.measurement_noise_scale)
-      << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false") << "}\n";
+      << ", frame_noise: " << (o.model_ekf.frame_noise ? "true" : "false")
+      << ", estimate_target_pose: " << (o.model_ekf.estimate_target_pose ? "true" : "false")
+      << ", initial_target_position_std: "
+      << FormatYamlNumber(o.model_ekf.initial_target_position_std)
+      << ", initial_target_angle_std: " << FormatYamlNumber(o.model_ekf.initial_target_angle_std)
+      << "}\n";
   return out.str();
 }
 

@@ -36,6 +36,13 @@ void DecoupledEstimatorOptions::Validate() const {
         << model_update_interval;
     throw std::invalid_argument(msg.str());
   }
+  if (!std::isfinite(overlapping_pairs_noise_scale) || overlapping_pairs_noise_scale < 1.0) {
+    std::ostringstream msg;
+    msg << "decoupled estimator: overlapping_pairs_noise_scale: expected a finite number >= 1, "
+           "received "
+        << overlapping_pairs_noise_scale;
+    throw std::invalid_argument(msg.str());
+  }
   RequirePositive(min_parallax_deg, "min_parallax_deg");
   RequirePositive(init_min_parallax_deg, "init_min_parallax_deg");
   RequirePositive(rough_initial_model_std, "rough_initial_model_std");
@@ -140,7 +147,10 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
     report.switched_to_midpoint = true;
     return report;
   }
-  if (frames_since_init_ % options_.model_update_interval == 0) MaybeUpdateModel(&report);
+  if (IsModelUpdateFrame(options_.model_update_pairs, options_.model_update_interval,
+                         frames_since_init_)) {
+    MaybeUpdateModel(&report);
+  }
   return report;
 }
 
@@ -194,8 +204,10 @@ void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const 
                                         double model_std, const View& view,
                                         const PoseVector& W_EO_dot) {
   const int n = layout_.num_free();
+  // The target pose in B from the start (used only by model_ekf.estimate_target_pose): the
+  // encoders' X_BE and the start's own X_EO, never the pose EKF's later estimates.
   model_ekf_.Initialize(layout_.ModelVectorFromPoints(points_O),
-                        model_std * model_std * Eigen::MatrixXd::Identity(n, n));
+                        model_std * model_std * Eigen::MatrixXd::Identity(n, n), view.X_BE * X_EO);
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
   pose_ekf_.Initialize(PoseVectorFromPose(X_EO), W_EO_dot);
@@ -215,7 +227,11 @@ void DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
                              &measurement, &report->model_skip_reason)) {
     return;
   }
-  report->model_update = model_ekf_.Update(measurement);
+  // Overlapping pairs use each view twice; the filter treats them as independent.
+  const double noise_scale = options_.model_update_pairs == ModelUpdatePairs::kEveryFrame
+                                 ? options_.overlapping_pairs_noise_scale
+                                 : 1.0;
+  report->model_update = model_ekf_.Update(measurement, noise_scale);
   report->model_updated = true;
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;

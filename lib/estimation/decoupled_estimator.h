@@ -1,7 +1,8 @@
 #pragma once
 // The decoupled EKF of the paper (section IV): a pose EKF at the camera rate and a target
-// model EKF every N frames on the view pair (k-N, k), initialised from the rough single-view
-// estimate (section III) or the midpoint estimate (section II). Only the model flows from the
+// model EKF on view pairs (k-N, k) (every N frames as in the paper, or on a denser schedule,
+// model_update_schedule.h), initialised from the rough single-view estimate (section III) or
+// the midpoint estimate (section II). Only the model flows from the
 // model EKF into the pose EKF; the model EKF never sees the pose EKF's estimate.
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 #include "estimation/estimator_start.h"
 #include "estimation/model_ekf.h"
 #include "estimation/model_measurement.h"
+#include "estimation/model_update_schedule.h"
 #include "estimation/pose_ekf.h"
 #include "estimation/rough_estimator.h"
 #include "estimation/target_estimator.h"
@@ -27,6 +29,12 @@ struct DecoupledEstimatorOptions {
   PoseEkfOptions pose_ekf;
   ModelEkfOptions model_ekf;
   int model_update_interval = 60;             // N: the paper's 60 samples at 30 Hz
+  // Which view pairs the model EKF updates on (model_update_schedule.h): the paper's one
+  // every N frames, or one every frame, or every view in exactly one pair.
+  ModelUpdatePairs model_update_pairs = ModelUpdatePairs::kPaper;
+  // kEveryFrame: each view enters two pairs, so R_k is multiplied by this (>= 1) to allow
+  // for the correlation the filter does not model (docs/decoupled_ekf.md).
+  double overlapping_pairs_noise_scale = 2.0;
   double min_parallax_deg = 2.0;              // skip model updates on pairs below this
   double init_min_parallax_deg = 5.0;         // midpoint initialisation waits for this
   double rough_initial_model_std = 0.02;      // m, prior std of each coordinate after rough
@@ -89,7 +97,7 @@ class DecoupledEstimator final : public TargetEstimator {
   PoseEkf pose_ekf_;
   ModelEkf model_ekf_;
   Eigen::Matrix3Xd model_points_O_;  // the model the pose EKF uses
-  std::deque<View> history_;         // the last N + 1 views
+  std::deque<View> history_;         // the last N + 1 views since the start
   EstimatorStart start_;
   std::optional<View> midpoint_anchor_;  // midpoint_after_rough: the rough start's view
   bool midpoint_pending_ = false;        // midpoint_after_rough: the switch is still to come

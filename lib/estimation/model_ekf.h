@@ -2,12 +2,20 @@
 // The target model EKF (paper section IV, eq. 14-15): state beta_O, the 3p-6 free model
 // coordinates; A1 = I (the points are fixed in O) and no process noise; measurement the
 // triangulated points of a view pair with the decoupled output equation (model_measurement.h).
+//
+// Option estimate_target_pose (not in the paper, docs/decoupled_ekf.md "Target pose in the
+// state"): the state is [beta_O; delta], delta the 6-dof perturbation of the target pose
+// X_BO (constant, no process noise), and the measurement the triangulated points in the base
+// B (base_point_measurement.h), so that every pair refines one target pose instead of
+// re-estimating its own eq. (8) frame. The filter still never sees the pose EKF's estimate.
 
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "estimation/base_point_measurement.h"
 #include "estimation/model_measurement.h"
+#include "geometry/pose.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
@@ -16,8 +24,13 @@ struct ModelEkfOptions {
   // Measurement covariance inflation (1 = the propagated pixel noise as it is).
   double measurement_noise_scale = 1.0;
   // R_k with the frame's own uncertainty (ModelResidualCovariance) rather than only the
-  // triangulated points' covariance.
+  // triangulated points' covariance. Not used with estimate_target_pose (no eq. 8 frame).
   bool frame_noise = true;
+  // State [beta_O; X_BO perturbation], measurement the triangulated points in B.
+  bool estimate_target_pose = false;
+  // Prior std of X_BO's perturbation around the start estimate X_BE * X_EO (in O).
+  double initial_target_position_std = 0.05;  // m
+  double initial_target_angle_std = 0.5;      // rad
   void Validate() const;
 };
 
@@ -31,15 +44,28 @@ class ModelEkf {
  public:
   ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options);
 
+  // The model prior. Throws std::logic_error with estimate_target_pose, which needs X_BO.
   void Initialize(const Eigen::VectorXd& beta_O, const Eigen::MatrixXd& P);
+  // The model prior and the start estimate of the target pose in B (used only with
+  // estimate_target_pose, with the options' initial_target_*_std, independent of beta_O).
+  void Initialize(const Eigen::VectorXd& beta_O, const Eigen::MatrixXd& P, const Pose& X_BO);
   bool initialized() const { return initialized_; }
 
-  // Prediction with A1 = I leaves beta and P unchanged; the update is the paper's K, beta,
-  // P equations with R_k from the measurement.
-  ModelUpdateResult Update(const ModelMeasurement& z);
+  // Prediction with A1 = I leaves the state and P unchanged; the update is the paper's K,
+  // beta, P equations with R_k from the measurement times noise_scale (an extra inflation for
+  // this update, e.g. for pairs that share views) times measurement_noise_scale. With
+  // estimate_target_pose the update iterates (Gauss-Newton, the iterated EKF) because the
+  // first pair may have to turn a start pose that is tens of degrees off.
+  ModelUpdateResult Update(const ModelMeasurement& z, double noise_scale = 1.0);
 
   const Eigen::VectorXd& beta_O() const { return beta_; }
-  const Eigen::MatrixXd& covariance() const { return P_; }
+  // Covariance of beta_O ((3p-6) x (3p-6)).
+  Eigen::MatrixXd covariance() const;
+  // The whole state's covariance: that of beta_O, or of [beta_O; delta] (estimate_target_pose).
+  const Eigen::MatrixXd& state_covariance() const { return P_; }
+  // estimate_target_pose: the target pose estimate and the covariance of its perturbation.
+  const Pose& X_BO() const { return X_BO_; }
+  Eigen::Matrix<double, 6, 6> target_pose_covariance() const;
   Eigen::Matrix3Xd points_O() const { return layout_.PointsFromModelVector(beta_); }
   // Std of each point coordinate (3 x p, zero for the coordinates the frame fixes).
   Eigen::Matrix3Xd points_std() const;
@@ -48,11 +74,16 @@ class ModelEkf {
   std::vector<Matrix3> point_covariances() const;
   int num_updates() const { return num_updates_; }
   const TargetLayout& layout() const { return layout_; }
+  const ModelEkfOptions& options() const { return options_; }
 
  private:
+  ModelUpdateResult UpdateInTargetFrame(const ModelMeasurement& z, double noise_scale);
+  ModelUpdateResult UpdateInBase(const ModelMeasurement& z, double noise_scale);
+
   TargetLayout layout_;
   ModelEkfOptions options_;
   Eigen::VectorXd beta_;
+  Pose X_BO_ = Pose::Identity();
   Eigen::MatrixXd P_;
   bool initialized_ = false;
   int num_updates_ = 0;

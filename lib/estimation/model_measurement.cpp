@@ -74,6 +74,7 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
   for (int j = 0; j < p; ++j) {
     if (triangulated[j] && j != layout.origin_index()) result.point_indices.push_back(j);
   }
+  result.X_BE = current.X_BE;
   result.points_E = points_E;
   result.triangulated = triangulated;
   result.point_covariances = covariances;

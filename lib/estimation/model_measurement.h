@@ -33,6 +33,7 @@ struct ModelMeasurement {
   std::vector<bool> triangulated;   // which columns of points_E hold a point
   std::vector<Matrix3> point_covariances;  // each triangulated point's covariance (m^2)
   Pose X_EO;                        // eq. (8) from the triangulated points
+  Pose X_BE = Pose::Identity();     // E_k in the base: the current view's encoder pose
   double min_parallax = 0.0;        // rad, smallest ray angle over the measured points
   double max_gap = 0.0;             // m, largest ray miss distance
 };

@@ -56,6 +56,11 @@ void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstima
   EXPECT_EQ(a.pose_ekf.gate_chi2, b.pose_ekf.gate_chi2);
   EXPECT_EQ(a.model_ekf.measurement_noise_scale, b.model_ekf.measurement_noise_scale);
   EXPECT_EQ(a.model_ekf.frame_noise, b.model_ekf.frame_noise);
+  EXPECT_EQ(a.model_update_pairs, b.model_update_pairs);
+  EXPECT_EQ(a.overlapping_pairs_noise_scale, b.overlapping_pairs_noise_scale);
+  EXPECT_EQ(a.model_ekf.estimate_target_pose, b.model_ekf.estimate_target_pose);
+  EXPECT_EQ(a.model_ekf.initial_target_position_std, b.model_ekf.initial_target_position_std);
+  EXPECT_EQ(a.model_ekf.initial_target_angle_std, b.model_ekf.initial_target_angle_std);
 }
 
 TEST(EstimatorConfigTest, ShippedConfigLoads) {
@@ -76,6 +81,8 @@ TEST(EstimatorConfigTest, ShippedConfigLoads) {
   EXPECT_FALSE(o.midpoint_after_rough);
   EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
   EXPECT_TRUE(o.model_ekf.frame_noise);
+  EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kPaper);
+  EXPECT_FALSE(o.model_ekf.estimate_target_pose);
 }
 
 TEST(EstimatorConfigTest, EmptyFileGivesTheDefaults) {
@@ -104,6 +111,47 @@ TEST(EstimatorConfigTest, ValuesAreRead) {
   EXPECT_EQ(o.lost_timeout, DecoupledEstimatorOptions().lost_timeout);
   EXPECT_FALSE(o.midpoint_after_rough);
   EXPECT_TRUE(Load("midpoint_after_rough: true\n").midpoint_after_rough);
+}
+
+TEST(EstimatorConfigTest, ModelUpdatePairsAndTargetPoseAreRead) {
+  const DecoupledEstimatorOptions o = Load(
+      "model_update_pairs: every_frame\n"
+      "overlapping_pairs_noise_scale: 3.5\n"
+      "model_ekf: {estimate_target_pose: true, initial_target_position_std: 0.1,\n"
+      "            initial_target_angle_std: 0.25}\n");
+  EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kEveryFrame);
+  EXPECT_EQ(o.overlapping_pairs_noise_scale, 3.5);
+  EXPECT_TRUE(o.model_ekf.estimate_target_pose);
+  EXPECT_EQ(o.model_ekf.initial_target_position_std, 0.1);
+  EXPECT_EQ(o.model_ekf.initial_target_angle_std, 0.25);
+  EXPECT_EQ(Load("model_update_pairs: disjoint\n").model_update_pairs, ModelUpdatePairs::kDisjoint);
+  EXPECT_EQ(Load("model_update_pairs: paper\n").model_update_pairs, ModelUpdatePairs::kPaper);
+}
+
+TEST(EstimatorConfigTest, BadModelUpdatePairsAndTargetPoseValues) {
+  ExpectMessage(ErrorOf("model_update_pairs: sometimes\n"), "key 'model_update_pairs'",
+                "'paper', 'every_frame' or 'disjoint'", "'sometimes'");
+  ExpectMessage(ErrorOf("overlapping_pairs_noise_scale: 0.5\n"), "top level",
+                "valid estimator options",
+                "decoupled estimator: overlapping_pairs_noise_scale: expected a finite number "
+                ">= 1, received 0.5");
+  ExpectMessage(ErrorOf("model_ekf: {initial_target_angle_std: -0.1}\n"), "key 'model_ekf'",
+                "valid model EKF options",
+                "model EKF: initial_target_angle_std: expected a finite number > 0, received -0.1");
+  ExpectMessage(ErrorOf("model_ekf: {estimate_target_pose: yes please}\n"),
+                "key 'model_ekf.estimate_target_pose'", "true or false", "yes please");
+}
+
+TEST(EstimatorConfigTest, ShippedVariantsLoad) {
+  const DecoupledEstimatorOptions every =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_every_frame.yaml");
+  EXPECT_EQ(every.model_update_pairs, ModelUpdatePairs::kEveryFrame);
+  const DecoupledEstimatorOptions disjoint =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_disjoint.yaml");
+  EXPECT_EQ(disjoint.model_update_pairs, ModelUpdatePairs::kDisjoint);
+  const DecoupledEstimatorOptions pose =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_target_pose.yaml");
+  EXPECT_TRUE(pose.model_ekf.estimate_target_pose);
 }
 
 TEST(EstimatorConfigTest, UnknownInitialization) {
@@ -173,6 +221,11 @@ TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
   o.pose_ekf.gate_chi2 = 9.21034037;
   o.model_ekf.measurement_noise_scale = 4.0 / 3.0;
   o.model_ekf.frame_noise = false;
+  o.model_update_pairs = ModelUpdatePairs::kDisjoint;
+  o.overlapping_pairs_noise_scale = 1.0 + 1.0 / 3.0;
+  o.model_ekf.estimate_target_pose = true;
+  o.model_ekf.initial_target_position_std = 0.1 / 3.0;
+  o.model_ekf.initial_target_angle_std = M_PI / 7.0;
   const std::string yaml = EstimatorOptionsToYaml(o);
   ExpectSameOptions(LoadEstimatorOptions(YamlReader::FromString(yaml, "echo")), o);
   // The echo is for people too: short values stay short.

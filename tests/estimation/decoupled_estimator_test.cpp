@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -268,6 +269,62 @@ TEST(DecoupledEstimatorTest, TheGateWaitsForTheFirstModelUpdate) {
   }
 }
 
+// Runs `frames` exact frames of the orbit; returns the frames that attempted a model update
+// and checks that each attempt updated.
+std::vector<int> RunNoiseFree(DecoupledEstimator* estimator, const SyntheticScene& scene,
+                              int frames) {
+  std::vector<int> attempted;
+  for (int k = 0; k < frames; ++k) {
+    const EstimatorFrameReport report = estimator->ProcessFrame(FrameAt(scene, k));
+    if (!report.model_update_attempted) continue;
+    attempted.push_back(k);
+    EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip_reason;
+  }
+  return attempted;
+}
+
+TEST(DecoupledEstimatorTest, EveryFramePairsUpdateOnEveryFrameFromN) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.model_update_pairs = ModelUpdatePairs::kEveryFrame;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  const std::vector<int> attempted = RunNoiseFree(&estimator, scene, 4 * 30 + 1);
+  ASSERT_EQ(attempted.size(), 3u * 30 + 1);
+  EXPECT_EQ(attempted.front(), 30);
+  EXPECT_EQ(attempted.back(), 120);
+  EXPECT_LT(ModelError(estimator, scene), 1e-6);
+}
+
+TEST(DecoupledEstimatorTest, DisjointPairsUpdateInTheOddBlocksOfN) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.model_update_pairs = ModelUpdatePairs::kDisjoint;
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  const std::vector<int> attempted = RunNoiseFree(&estimator, scene, 4 * 30);
+  std::vector<int> expected;
+  for (int k = 30; k < 60; ++k) expected.push_back(k);
+  for (int k = 90; k < 120; ++k) expected.push_back(k);
+  EXPECT_EQ(attempted, expected);
+  EXPECT_LT(ModelError(estimator, scene), 1e-6);
+}
+
+TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesWithTheTargetPoseInTheModelEkf) {
+  const SyntheticScene scene;
+  for (const ModelUpdatePairs pairs :
+       {ModelUpdatePairs::kPaper, ModelUpdatePairs::kEveryFrame, ModelUpdatePairs::kDisjoint}) {
+    DecoupledEstimatorOptions options = NoiseFreeOptions();
+    options.model_update_pairs = pairs;
+    options.model_ekf.estimate_target_pose = true;
+    DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+    RunNoiseFree(&estimator, scene, 8 * 30 + 1);
+    const std::string name = ModelUpdatePairsName(pairs);
+    EXPECT_LT(ModelError(estimator, scene), 1e-6) << name;
+    EXPECT_LT(test::TranslationError(estimator.model_ekf().X_BO(), scene.X_BO()), 1e-6) << name;
+    EXPECT_LT(test::RotationError(estimator.model_ekf().X_BO(), scene.X_BO()), 1e-5) << name;
+    EXPECT_TRUE(estimator.model_converged()) << name;
+  }
+}
+
 TEST(DecoupledEstimatorTest, InvalidOptionsThrow) {
   const SyntheticScene scene;
   DecoupledEstimatorOptions options = NoiseFreeOptions();
@@ -275,6 +332,11 @@ TEST(DecoupledEstimatorTest, InvalidOptionsThrow) {
   ExpectThrowWithMessage<std::invalid_argument>(
       [&] { DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options); },
       {"model_update_interval"});
+  options = NoiseFreeOptions();
+  options.overlapping_pairs_noise_scale = 0.5;
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options); },
+      {"overlapping_pairs_noise_scale: expected a finite number >= 1", "received 0.5"});
   options = NoiseFreeOptions();
   options.lost_timeout = -1.0;
   EXPECT_THROW(DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options),

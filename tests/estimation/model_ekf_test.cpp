@@ -135,6 +135,92 @@ TEST(ModelEkfTest, PointCovariancesAreTheBlocksOfP) {
   EXPECT_EQ(blocks[4], Matrix3::Zero());
 }
 
+TEST(ModelEkfTest, NoiseScaleInflatesThisUpdatesMeasurementNoise) {
+  const SyntheticScene scene;
+  ModelEkf plain(PaperLayout(), ModelEkfOptions{});
+  ModelEkf inflated(PaperLayout(), ModelEkfOptions{});
+  plain.Initialize(WrongStart(), PriorCovariance(0.02));
+  inflated.Initialize(WrongStart(), PriorCovariance(0.02));
+  const ModelMeasurement z = ExactMeasurement(scene, 0, 0.5);
+  const ModelUpdateResult a = plain.Update(z);
+  const ModelUpdateResult b = inflated.Update(z, 2.0);
+  for (int i = 0; i < 9; ++i) EXPECT_GT(inflated.covariance()(i, i), plain.covariance()(i, i));
+  EXPECT_LT(b.nis, a.nis);
+  // The same as measurement_noise_scale = 2.
+  ModelEkfOptions options;
+  options.measurement_noise_scale = 2.0;
+  ModelEkf scaled(PaperLayout(), options);
+  scaled.Initialize(WrongStart(), PriorCovariance(0.02));
+  scaled.Update(z);
+  EXPECT_LT((scaled.covariance() - inflated.covariance()).cwiseAbs().maxCoeff(), 1e-18);
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { plain.Update(z, 0.0); }, {"noise_scale: expected a finite number > 0", "received 0"});
+}
+
+// estimate_target_pose: the start's X_BO 20 deg and 3 cm off.
+Pose WrongTargetPose(const SyntheticScene& scene) {
+  TargetPoseDelta delta;
+  delta << 0.2, -0.25, 0.15, 0.03, -0.02, 0.01;
+  return PerturbTargetPose(scene.X_BO(), delta);
+}
+
+ModelEkfOptions TargetPoseOptions() {
+  ModelEkfOptions options;
+  options.estimate_target_pose = true;
+  return options;
+}
+
+TEST(ModelEkfTest, WithTheTargetPoseExactMeasurementsGiveTheTrueModelAndPose) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), TargetPoseOptions());
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02), WrongTargetPose(scene));
+  for (int pair = 0; pair < 3; ++pair) {
+    const ModelUpdateResult result = ekf.Update(ExactMeasurement(scene, pair, 1e-3));
+    EXPECT_EQ(result.dof, 15);  // all five points in B, the origin included
+  }
+  EXPECT_LT((ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(test::TranslationError(ekf.X_BO(), scene.X_BO()), 1e-9);
+  EXPECT_LT(test::RotationError(ekf.X_BO(), scene.X_BO()), 1e-8);
+}
+
+TEST(ModelEkfTest, WithTheTargetPoseTheErrorAndCovarianceShrink) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), TargetPoseOptions());
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02), WrongTargetPose(scene));
+  EXPECT_EQ(ekf.covariance().rows(), 9);
+  EXPECT_EQ(ekf.state_covariance().rows(), 15);
+  const Eigen::Matrix<double, 6, 6> P_pose0 = ekf.target_pose_covariance();
+  EXPECT_NEAR(P_pose0(0, 0), 0.5 * 0.5, 1e-15);
+  EXPECT_NEAR(P_pose0(5, 5), 0.05 * 0.05, 1e-15);
+  double last_error = (ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+  for (int pair = 0; pair < 6; ++pair) {
+    ekf.Update(ExactMeasurement(scene, pair, 0.5));
+    const double error = (ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+    EXPECT_LT(error, last_error) << "update " << pair;
+    last_error = error;
+  }
+  EXPECT_LT(last_error, 2e-5);
+  const Eigen::MatrixXd& P = ekf.state_covariance();
+  EXPECT_EQ(P, P.transpose());
+  EXPECT_EQ(P.llt().info(), Eigen::Success);
+  for (int i = 0; i < 6; ++i) EXPECT_LT(ekf.target_pose_covariance()(i, i), 1e-3 * P_pose0(i, i));
+}
+
+TEST(ModelEkfTest, TheTargetPoseNeedsAStartPose) {
+  ModelEkf ekf(PaperLayout(), TargetPoseOptions());
+  test::ExpectThrowWithMessage<std::logic_error>(
+      [&] { ekf.Initialize(PaperModelVector(), PriorCovariance(0.02)); },
+      {"estimate_target_pose needs the start's target pose X_BO"});
+  ModelEkfOptions options = TargetPoseOptions();
+  options.initial_target_angle_std = 0.0;
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options); },
+      {"initial_target_angle_std: expected a finite number > 0", "received 0"});
+  options = TargetPoseOptions();
+  options.initial_target_position_std = -1.0;
+  EXPECT_THROW(ModelEkf(PaperLayout(), options), std::invalid_argument);
+}
+
 TEST(ModelEkfTest, MisuseThrows) {
   ModelEkf ekf(PaperLayout(), ModelEkfOptions{});
   EXPECT_FALSE(ekf.initialized());
