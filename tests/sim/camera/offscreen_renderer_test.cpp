@@ -1,6 +1,5 @@
 #include "camera/offscreen_renderer.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -8,8 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include "camera/camera_sim.h"
-#include "camera/camera_sim_config.h"
 #include "image_test_support.h"
 
 namespace pbvs {
@@ -178,47 +175,6 @@ TEST(BoxDownsampleTest, AveragesBlocks) {
   EXPECT_FLOAT_EQ(out.pixels[1], 6.0f);
   EXPECT_FLOAT_EQ(out.pixels[2], 0.0f);
   EXPECT_THROW(BoxDownsample(input.data(), 6, 2, 4), std::invalid_argument);
-}
-
-// Timing notes, not a check: run with --gtest_also_run_disabled_tests. Prints the fastest
-// of many frames (the uncontended cost) and the mean.
-TEST(OffscreenRendererTest, DISABLED_RenderBenchmark) {
-  CameraSimConfig config = LoadCameraSimConfig(test::ShippedCameraSimConfig());
-  using Clock = std::chrono::steady_clock;
-  const auto ms = [](Clock::duration d) {
-    return std::chrono::duration<double, std::milli>(d).count();
-  };
-  for (double contrast : {0.0, 0.03}) {
-    for (int supersampling : {1, 2, 3}) {
-      config.renderer.supersampling = supersampling;
-      config.scene.appearance.table_texture_contrast = contrast;
-      CameraSim sim(config);
-      const Pose X_BC =
-          sim.arm().ForwardKinematics(config.robot.home_position) * config.camera.X_EC;
-      OffscreenRenderer renderer(config.camera.intrinsics, config.renderer);
-      renderer.SetScene(BuildTargetScene(config.scene));
-      SensorModel sensor(config.sensor);
-      const int n = 60;
-      double render_min = 1e9, render_sum = 0.0, sensor_min = 1e9, capture_min = 1e9;
-      for (int i = 0; i < n; ++i) {
-        const Clock::time_point t0 = Clock::now();
-        const FloatImage image = renderer.Render(X_BC);
-        const Clock::time_point t1 = Clock::now();
-        sensor.Apply(image);
-        const Clock::time_point t2 = Clock::now();
-        sim.Capture(config.robot.home_position, i, i);
-        const Clock::time_point t3 = Clock::now();
-        render_min = std::min(render_min, ms(t1 - t0));
-        render_sum += ms(t1 - t0);
-        sensor_min = std::min(sensor_min, ms(t2 - t1));
-        capture_min = std::min(capture_min, ms(t3 - t2));
-      }
-      std::printf("640x480, supersampling %d, table texture %.2f: render %.2f ms (mean %.2f), "
-                  "sensor noise %.2f ms, whole Capture %.2f ms\n",
-                  supersampling, contrast, render_min, render_sum / n, sensor_min,
-                  capture_min);
-    }
-  }
 }
 
 }  // namespace

@@ -1,0 +1,99 @@
+// The estimator's stages on one paper_dekf trial: the pose-EKF step (every frame), the
+// midpoint triangulation and the model-EKF update (every N frames), the rough estimation
+// (at start and re-initialisation), and a whole decoupled-estimator frame.
+
+#include <benchmark/benchmark.h>
+
+#include "bench/bench_fixtures.h"
+#include "estimation/decoupled_estimator.h"
+#include "estimation/model_ekf.h"
+#include "estimation/model_measurement.h"
+#include "estimation/pose_ekf.h"
+#include "estimation/rough_estimator.h"
+
+namespace pbvs::bench {
+namespace {
+
+void BM_PoseEkfStep(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  PoseEkf ekf(f.simulator->camera(), f.scenario.camera.X_EC, f.scenario.estimator.pose_ekf);
+  ekf.Initialize(PoseVectorFromPose(f.frames[0].X_EO_true));
+  size_t i = 1;
+  for (auto _ : state) {
+    const SimulatedFrame& frame = f.frames[i];
+    ekf.Predict(1.0 / f.scenario.camera_rate);
+    benchmark::DoNotOptimize(
+        ekf.Update(frame.view.uv_px, frame.view.found, f.simulator->true_points_O()));
+    if (++i == f.frames.size()) i = 1;
+  }
+}
+BENCHMARK(BM_PoseEkfStep);
+
+void BM_MidpointOfPoints(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  const int n = f.scenario.estimator.model_update_interval;
+  ModelMeasurement measurement;
+  std::string why;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(BuildModelMeasurement(f.simulator->camera(), f.simulator->layout(),
+                                                   f.scenario.camera.X_EC, f.frames[0].view,
+                                                   f.frames[n].view, 0.5, 0.0, &measurement, &why));
+  }
+  state.counters["points"] = f.simulator->layout().num_points();
+}
+BENCHMARK(BM_MidpointOfPoints);
+
+void BM_ModelEkfUpdate(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  const TargetLayout& layout = f.simulator->layout();
+  const int n = f.scenario.estimator.model_update_interval;
+  ModelMeasurement measurement;
+  std::string why;
+  BuildModelMeasurement(f.simulator->camera(), layout, f.scenario.camera.X_EC, f.frames[0].view,
+                        f.frames[n].view, 0.5, 0.0, &measurement, &why);
+  ModelEkf ekf(layout, f.scenario.estimator.model_ekf);
+  const Eigen::VectorXd beta = layout.ModelVectorFromPoints(f.simulator->true_points_O());
+  const Eigen::MatrixXd P = 1e-4 * Eigen::MatrixXd::Identity(layout.num_free(), layout.num_free());
+  for (auto _ : state) {
+    ekf.Initialize(beta, P);
+    benchmark::DoNotOptimize(ekf.Update(measurement));
+  }
+}
+BENCHMARK(BM_ModelEkfUpdate);
+
+void BM_RoughEstimation(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  const SimulatedFrame& frame = f.frames[0];
+  const double depth = TablePlaneDepth(frame.view.X_BE * f.scenario.camera.X_EC,
+                                       f.scenario.estimator.target_plane_height);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EstimateRough(f.simulator->camera(), f.simulator->layout(),
+                                           frame.view.uv_px, f.scenario.camera.X_EC, depth,
+                                           f.scenario.estimator.rough));
+  }
+}
+BENCHMARK(BM_RoughEstimation);
+
+// A whole estimator frame, averaged over a run: pose EKF every frame, model EKF every N.
+void BM_EstimatorFrame(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  auto make = [&f] {
+    return DecoupledEstimator(f.simulator->camera(), f.simulator->layout(), f.scenario.camera.X_EC,
+                              f.scenario.estimator);
+  };
+  DecoupledEstimator estimator = make();
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator.ProcessFrame(f.frames[i].view));
+    if (++i == f.frames.size()) {
+      state.PauseTiming();
+      estimator = make();
+      i = 0;
+      state.ResumeTiming();
+    }
+  }
+}
+BENCHMARK(BM_EstimatorFrame);
+
+}  // namespace
+}  // namespace pbvs::bench
