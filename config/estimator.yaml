@@ -43,7 +43,9 @@ model_ekf:
   measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
-  # the base B (not in the paper; every pair then refines one frame instead of its own).
-  estimate_target_pose: false
+  # the base B (not in the paper, whose eq. (15) rebuilds the eq. (8) frame from every pair:
+  # config/estimator_paper.yaml). With one frame refined by every pair, the model EKF
+  # matches the batch bundle adjustment on the same views (docs/RESULTS.md).
+  estimate_target_pose: true
   initial_target_position_std: 0.05  # m, prior std of X_BO around the start's X_BE * X_EO
   initial_target_angle_std: 0.5      # rad

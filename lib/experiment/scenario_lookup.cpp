@@ -9,10 +9,11 @@ namespace {
 
 bool IsReadable(const std::string& path) { return std::ifstream(path).good(); }
 
-// `what` is "scenario" or "study", looked up in config/<what>s/.
-std::string FindConfigFile(const std::string& what, const std::string& name_or_path) {
+// A `what` ("scenario", "study") is looked up in config/<folder>/.
+std::string FindConfigFile(const std::string& what, const std::string& folder_name,
+                           const std::string& name_or_path) {
   if (IsReadable(name_or_path)) return name_or_path;
-  const std::string folder = "config/" + what + "s/";
+  const std::string folder = "config/" + folder_name + "/";
   std::vector<std::string> candidates = {folder + name_or_path + ".yaml"};
 #ifdef PBVS_SOURCE_DIR
   candidates.push_back(std::string(PBVS_SOURCE_DIR) + "/" + folder + name_or_path + ".yaml");
@@ -30,11 +31,11 @@ std::string FindConfigFile(const std::string& what, const std::string& name_or_p
 }  // namespace
 
 std::string FindScenarioFile(const std::string& name_or_path) {
-  return FindConfigFile("scenario", name_or_path);
+  return FindConfigFile("scenario", "scenarios", name_or_path);
 }
 
 std::string FindStudyFile(const std::string& name_or_path) {
-  return FindConfigFile("study", name_or_path);
+  return FindConfigFile("study", "studies", name_or_path);
 }
 
 }  // namespace pbvs

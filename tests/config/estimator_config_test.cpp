@@ -82,7 +82,7 @@ TEST(EstimatorConfigTest, ShippedConfigLoads) {
   EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
   EXPECT_TRUE(o.model_ekf.frame_noise);
   EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kPaper);
-  EXPECT_FALSE(o.model_ekf.estimate_target_pose);
+  EXPECT_TRUE(o.model_ekf.estimate_target_pose);  // ours; estimator_paper.yaml is the paper's
 }
 
 TEST(EstimatorConfigTest, EmptyFileGivesTheDefaults) {
@@ -149,9 +149,14 @@ TEST(EstimatorConfigTest, ShippedVariantsLoad) {
   const DecoupledEstimatorOptions disjoint =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_disjoint.yaml");
   EXPECT_EQ(disjoint.model_update_pairs, ModelUpdatePairs::kDisjoint);
-  const DecoupledEstimatorOptions pose =
-      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_target_pose.yaml");
-  EXPECT_TRUE(pose.model_ekf.estimate_target_pose);
+  const DecoupledEstimatorOptions all =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_all_images.yaml");
+  EXPECT_EQ(all.model_update_pairs, ModelUpdatePairs::kDisjoint);
+  EXPECT_TRUE(all.model_ekf.estimate_target_pose);
+  const DecoupledEstimatorOptions paper =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_paper.yaml");
+  EXPECT_EQ(paper.model_update_pairs, ModelUpdatePairs::kPaper);
+  EXPECT_FALSE(paper.model_ekf.estimate_target_pose);
 }
 
 TEST(EstimatorConfigTest, UnknownInitialization) {

@@ -1,5 +1,6 @@
-# config/estimator.yaml with the target pose X_BO in the model EKF's state and the
-# triangulated points measured in the base (docs/decoupled_ekf.md, "Target pose in the state").
+# The paper's decoupled EKF exactly (section IV): the model EKF measures each pair's points in
+# the frame of eq. (8), one pair every N frames. config/estimator.yaml differs only in
+# model_ekf.estimate_target_pose (docs/decoupled_ekf.md, docs/RESULTS.md).
 # The decoupled EKF (paper section IV) and its initialisation (sections II, III).
 # Every key is optional; units are SI (m, rad, s) unless the key says _deg or _px.
 
@@ -46,6 +47,6 @@ model_ekf:
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
   # the base B (not in the paper; every pair then refines one frame instead of its own).
-  estimate_target_pose: true
+  estimate_target_pose: false  # the paper's eq. (15)
   initial_target_position_std: 0.05  # m, prior std of X_BO around the start's X_BE * X_EO
   initial_target_angle_std: 0.5      # rad

@@ -1,6 +1,6 @@
-# config/estimator.yaml with the target pose X_BO in the model EKF's state (points measured in
-# the base) and every view in exactly one model-update pair: the recommended combination
-# (docs/decoupled_ekf.md, "Measured").
+# config/estimator.yaml (with the target pose X_BO in the model EKF's state) and every view in
+# exactly one model-update pair: the "more images" variant, which reaches the all-images
+# Cramér-Rao bound (docs/decoupled_ekf.md, docs/RESULTS.md).
 # The decoupled EKF (paper section IV) and its initialisation (sections II, III).
 # Every key is optional; units are SI (m, rad, s) unless the key says _deg or _px.
 
