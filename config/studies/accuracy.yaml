@@ -20,9 +20,11 @@ overrides:
       # More images with the paper's measurement: every frame's pair (k-N, k), R_k doubled.
       - {name: dekf_every_frame, method: dekf, estimator: ../estimator_every_frame.yaml}
       - {name: augmented, method: augmented, estimator: ../estimator.yaml}
-      - {name: augmented_ego, method: augmented, estimator: ../estimator_ego_motion.yaml}
+      # The baselines with the encoders' motion in their prediction (not in the paper) and
+      # the near-zero process noise that lets it pin the model's scale.
+      - {name: augmented_ego, method: augmented, estimator: ../estimator_ego_motion_tight.yaml}
       - {name: dual, method: dual, estimator: ../estimator.yaml}
-      - {name: dual_ego, method: dual, estimator: ../estimator_ego_motion.yaml}
+      - {name: dual_ego, method: dual, estimator: ../estimator_ego_motion_tight.yaml}
       - {name: ideal_model, method: ideal_model, estimator: ../estimator.yaml}
 variants:
   - name: baseline

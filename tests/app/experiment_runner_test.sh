@@ -71,7 +71,9 @@ for name in methods:
     for value in list(model.values()) + list(pose.values()):
         if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value)):
             problems.append(f"{where}: bad number {value!r}")
-    has_convergence = name == "dekf"
+    # Every online estimator of a decoupled-EKF run has convergence figures; its start and the
+    # batch solutions have not.
+    has_convergence = dekf and name != "rough" and not name.startswith("ba_")
     for key in ("time_to_1mm_s", "converged_fraction"):
         if (key in m) != has_convergence:
             problems.append(f"{where}: '{key}' {'missing' if has_convergence else 'unexpected'}")
@@ -125,10 +127,50 @@ head -n 1 "$tmp/dekf.csv" | grep -q "^t_s,mean_rms_mm,p95_rms_mm,X1_mm" ||
 run dekf_again paper_dekf --trials 2 --seed 4 --json "$tmp/dekf_again.json"
 python3 - "$tmp/dekf.json" "$tmp/dekf_again.json" <<'PY' || fail "two runs with one seed differ"
 import json, sys
-a, b = (json.load(open(p)) for p in sys.argv[1:3])
-a.pop("wall_seconds"); b.pop("wall_seconds")
+def without_timing(d):
+    # Wall-clock figures differ from run to run; everything else must not.
+    if isinstance(d, dict):
+        return {k: without_timing(v) for k, v in d.items()
+                if k not in ("wall_seconds", "us_per_frame")}
+    return d
+a, b = (without_timing(json.load(open(p))) for p in sys.argv[1:3])
 sys.exit(0 if a == b else 1)
 PY
+
+# A study: two variants of a short paper_dekf with two estimators and the batch solutions.
+cat >"$tmp/study.yaml" <<STUDY
+name: tiny
+description: two variants
+base: $config/scenarios/paper_dekf.yaml
+trials: 2
+overrides:
+  dekf:
+    duration: 24.0
+    bundle_adjustment: {consumed_views: true, all_images: true}
+    estimators: [{method: dekf}, {method: augmented}]
+variants:
+  - {name: half_px, overrides: {noise: {pixel_std: 0.25}}}
+  - {name: one_px, overrides: {noise: {pixel_std: 1.0}}}
+STUDY
+run study --study "$tmp/study.yaml" --out "$tmp/study_out" --quiet
+[[ $status -eq 0 ]] || fail "study exited $status: $(cat "$tmp/study.err")"
+for variant in half_px one_px; do
+  for suffix in .md .json _model_rmse.png; do
+    [[ -s "$tmp/study_out/$variant$suffix" ]] || fail "study wrote no $variant$suffix"
+  done
+  check_json "$tmp/study_out/$variant.json" rough dekf augmented ba_consumed_views \
+    ba_all_images --dekf
+done
+expect_contains "$tmp/study_out/summary.md" "# Study tiny"
+expect_contains "$tmp/study_out/summary.md" "| half_px | 2 |"
+expect_contains "$tmp/study_out/summary.md" "### Estimators side by side"
+expect_contains "$tmp/study.out" "| one_px | 2 |"
+run study_no_out --study "$tmp/study.yaml"
+[[ $status -eq 1 ]] || fail "--study without --out exited $status"
+expect_contains "$tmp/study_no_out.err" "--study: expected --out DIR, received none"
+run study_unknown --study no_such_study --out "$tmp/x"
+[[ $status -eq 1 ]] || fail "an unknown study exited $status"
+expect_contains "$tmp/study_unknown.err" "expected a study file or a name in config/studies/"
 
 # A scenario file given by path, outside the source tree, naming the shipped configs.
 sed -e "s|^camera: .*|camera: $config/camera.yaml|" -e "s|^robot: .*|robot: $config/robot.yaml|" \
