@@ -12,6 +12,7 @@ model_update_interval: 60      # N: model EKF every N pose-EKF samples (paper: 6
 # floor(k/N) is odd (each view in exactly one pair). See docs/decoupled_ekf.md.
 model_update_pairs: disjoint
 overlapping_pairs_noise_scale: 2.0  # every_frame: R_k times this (each view is used twice)
+retry_skipped_updates: true     # paper pairs: retry a skipped update on the next frames
 min_parallax_deg: 2.0          # view pairs whose smallest ray angle is below this are skipped
 init_min_parallax_deg: 5.0     # midpoint initialisation waits for two views this far apart
 rough_initial_model_std: 0.02  # m, model EKF prior std per coordinate after a rough start

@@ -20,7 +20,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
                             "init_min_parallax_deg", "rough_initial_model_std",
                             "midpoint_initial_model_std", "model_converged_std", "lost_timeout",
                             "midpoint_after_rough", "model_update_pairs",
-                            "overlapping_pairs_noise_scale"});
+                            "overlapping_pairs_noise_scale", "retry_skipped_updates"});
   DecoupledEstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
@@ -45,6 +45,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   }
   o.overlapping_pairs_noise_scale =
       reader.GetDouble("overlapping_pairs_noise_scale", o.overlapping_pairs_noise_scale);
+  o.retry_skipped_updates = reader.GetBool("retry_skipped_updates", o.retry_skipped_updates);
   o.min_parallax_deg = reader.GetDouble("min_parallax_deg", o.min_parallax_deg);
   o.init_min_parallax_deg = reader.GetDouble("init_min_parallax_deg", o.init_min_parallax_deg);
   o.rough_initial_model_std =
@@ -111,6 +112,7 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << "model_update_pairs: " << ModelUpdatePairsName(o.model_update_pairs) << "\n"
       << "overlapping_pairs_noise_scale: " << FormatYamlNumber(o.overlapping_pairs_noise_scale)
       << "\n"
+      << "retry_skipped_updates: " << (o.retry_skipped_updates ? "true" : "false") << "\n"
       << "min_parallax_deg: " << FormatYamlNumber(o.min_parallax_deg) << "\n"
       << "init_min_parallax_deg: " << FormatYamlNumber(o.init_min_parallax_deg) << "\n"
       << "rough_initial_model_std: " << FormatYamlNumber(o.rough_initial_model_std) << "\n"

@@ -147,9 +147,13 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
     report.switched_to_midpoint = true;
     return report;
   }
-  if (IsModelUpdateFrame(options_.model_update_pairs, options_.model_update_interval,
-                         frames_since_init_)) {
-    MaybeUpdateModel(&report);
+  const bool scheduled = IsModelUpdateFrame(options_.model_update_pairs,
+                                            options_.model_update_interval, frames_since_init_);
+  if (scheduled || update_retry_pending_) {
+    const bool updated = MaybeUpdateModel(&report);
+    update_retry_pending_ = !updated && report.model_update_attempted &&
+                            options_.retry_skipped_updates &&
+                            options_.model_update_pairs == ModelUpdatePairs::kPaper;
   }
   return report;
 }
@@ -216,16 +220,17 @@ void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const 
   history_.clear();
   history_.push_back(view);
   frames_since_init_ = 0;
+  update_retry_pending_ = false;
 }
 
-void DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
-  if (static_cast<int>(history_.size()) < options_.model_update_interval + 1) return;
+bool DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
+  if (static_cast<int>(history_.size()) < options_.model_update_interval + 1) return false;
   report->model_update_attempted = true;
   ModelMeasurement measurement;
   if (!BuildModelMeasurement(camera_, layout_, X_EC_, history_.front(), history_.back(),
                              options_.pose_ekf.pixel_std, options_.min_parallax_deg * kDegToRad,
                              &measurement, &report->model_skip_reason)) {
-    return;
+    return false;
   }
   // Overlapping pairs use each view twice; the filter treats them as independent.
   const double noise_scale = options_.model_update_pairs == ModelUpdatePairs::kEveryFrame
@@ -235,6 +240,7 @@ void DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
   report->model_updated = true;
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
+  return true;
 }
 
 }  // namespace pbvs

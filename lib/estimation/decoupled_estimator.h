@@ -35,6 +35,11 @@ struct DecoupledEstimatorOptions {
   // kEveryFrame: each view enters two pairs, so R_k is multiplied by this (>= 1) to allow
   // for the correlation the filter does not model (docs/decoupled_ekf.md).
   double overlapping_pairs_noise_scale = 2.0;
+  // kPaper: a scheduled update whose pair is skipped (a feature out of view, too little
+  // parallax) is tried again on the next frames' pairs (k'-N, k') until one succeeds or the
+  // next scheduled frame comes. Off: the paper, which then waits N frames; with a periodic
+  // motion of period 2N that can be the same unusable pair forever (docs/RESULTS.md).
+  bool retry_skipped_updates = true;
   double min_parallax_deg = 2.0;              // skip model updates on pairs below this
   double init_min_parallax_deg = 5.0;         // midpoint initialisation waits for this
   double rough_initial_model_std = 0.02;      // m, prior std of each coordinate after rough
@@ -88,7 +93,8 @@ class DecoupledEstimator final : public TargetEstimator {
   void InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO, double model_std,
                       const View& view, const PoseVector& W_EO_dot = PoseVector::Zero());
   bool TrySwitchToMidpoint(const View& view);
-  void MaybeUpdateModel(EstimatorFrameReport* report);
+  // True if the model was updated.
+  bool MaybeUpdateModel(EstimatorFrameReport* report);
 
   PinholeCamera camera_;
   TargetLayout layout_;
@@ -106,6 +112,7 @@ class DecoupledEstimator final : public TargetEstimator {
   int64_t last_utime_ = 0;
   int64_t last_pose_update_utime_ = 0;
   int64_t frames_since_init_ = 0;
+  bool update_retry_pending_ = false;  // retry_skipped_updates: the last scheduled one failed
   int model_version_ = 0;
 };
 

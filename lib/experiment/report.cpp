@@ -131,8 +131,14 @@ std::string NeesCell(const MethodTrials& m, int dof) {
   }
   if (finite.empty()) return "n/a";
   const NeesBand band = MeanNeesBand95(dof, static_cast<int>(finite.size()));
-  return Fixed(Summarize(finite).mean, 1) + " [" + Fixed(band.lower, 1) + ", " +
-         Fixed(band.upper, 1) + "]";
+  const double mean = Summarize(finite).mean;
+  std::ostringstream value;  // a diverged filter's NEES runs to 1e15: no 16-digit cells
+  if (mean < 1e4) {
+    value << std::fixed << std::setprecision(1) << mean;
+  } else {
+    value << std::scientific << std::setprecision(1) << mean;
+  }
+  return value.str() + " [" + Fixed(band.lower, 1) + ", " + Fixed(band.upper, 1) + "]";
 }
 
 // Every estimator on one line: final accuracy against the bounds and the batch solution,

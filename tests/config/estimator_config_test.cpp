@@ -58,6 +58,7 @@ void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstima
   EXPECT_EQ(a.model_ekf.frame_noise, b.model_ekf.frame_noise);
   EXPECT_EQ(a.model_update_pairs, b.model_update_pairs);
   EXPECT_EQ(a.overlapping_pairs_noise_scale, b.overlapping_pairs_noise_scale);
+  EXPECT_EQ(a.retry_skipped_updates, b.retry_skipped_updates);
   EXPECT_EQ(a.model_ekf.estimate_target_pose, b.model_ekf.estimate_target_pose);
   EXPECT_EQ(a.model_ekf.initial_target_position_std, b.model_ekf.initial_target_position_std);
   EXPECT_EQ(a.model_ekf.initial_target_angle_std, b.model_ekf.initial_target_angle_std);
@@ -228,6 +229,7 @@ TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
   o.model_ekf.frame_noise = false;
   o.model_update_pairs = ModelUpdatePairs::kDisjoint;
   o.overlapping_pairs_noise_scale = 1.0 + 1.0 / 3.0;
+  o.retry_skipped_updates = false;
   o.model_ekf.estimate_target_pose = true;
   o.model_ekf.initial_target_position_std = 0.1 / 3.0;
   o.model_ekf.initial_target_angle_std = M_PI / 7.0;

@@ -191,6 +191,43 @@ TEST(DecoupledEstimatorTest, SmallMotionSkipsModelUpdatesWithAReason) {
   EXPECT_EQ(estimator.model_version(), 1);
 }
 
+// Frames 0..last with the frame origin missing at frame `missing`; the frames whose model
+// update was attempted and those where it succeeded.
+void RunWithAMissingFeature(DecoupledEstimator* estimator, const SyntheticScene& scene,
+                            int missing, int last, std::vector<int>* attempted,
+                            std::vector<int>* updated) {
+  for (int k = 0; k <= last; ++k) {
+    View view = FrameAt(scene, k);
+    if (k == missing) view.found[PaperLayout().origin_index()] = false;
+    const EstimatorFrameReport report = estimator->ProcessFrame(view);
+    if (report.model_update_attempted) attempted->push_back(k);
+    if (report.model_updated) updated->push_back(k);
+  }
+}
+
+TEST(DecoupledEstimatorTest, ASkippedUpdateIsRetriedOnTheNextFrame) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();  // N = 30
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  std::vector<int> attempted, updated;
+  RunWithAMissingFeature(&estimator, scene, 30, 90, &attempted, &updated);
+  // Frame 30's pair lacks the origin, and so does frame 60's (30, 60): the next frames'
+  // pairs (1, 31) and (31, 61) are used instead, and the schedule goes on at 90.
+  EXPECT_EQ(attempted, (std::vector<int>{30, 31, 60, 61, 90}));
+  EXPECT_EQ(updated, (std::vector<int>{31, 61, 90}));
+}
+
+TEST(DecoupledEstimatorTest, WithoutRetryASkippedUpdateWaitsForTheNextScheduledFrame) {
+  const SyntheticScene scene;
+  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  options.retry_skipped_updates = false;  // the paper
+  DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+  std::vector<int> attempted, updated;
+  RunWithAMissingFeature(&estimator, scene, 30, 90, &attempted, &updated);
+  EXPECT_EQ(attempted, (std::vector<int>{30, 60, 90}));
+  EXPECT_EQ(updated, (std::vector<int>{90}));
+}
+
 TEST(DecoupledEstimatorTest, ResetForgetsEverythingButTimeOrderAndTheModelVersion) {
   const SyntheticScene scene;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), NoiseFreeOptions());
