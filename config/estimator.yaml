@@ -41,7 +41,10 @@ pose_ekf:
   ego_motion: false
 
 model_ekf:
-  measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise
+  # Multiplies R_k propagated from the pixel noise. 2: the paper's pairs (k-N, k), (k, k+N)
+  # share view k, so each view's information enters two updates (docs/decoupled_ekf.md);
+  # with 1 the filter's covariance is half what its errors are (NEES 2x its dof).
+  measurement_noise_scale: 2.0
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
   # the base B (not in the paper, whose eq. (15) rebuilds the eq. (8) frame from every pair:

@@ -44,7 +44,11 @@ pose_ekf:
   ego_motion: false
 
 model_ekf:
-  measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise
+  # Multiplies R_k propagated from the pixel noise. Disjoint pairs are independent, but the
+  # encoders' 1e-4 rad quantisation, which R_k does not model, repeats with the periodic
+  # motion and does not average out over 900 pairs: 1.1 covers it (docs/RESULTS.md; with
+  # exact encoders the NEES is in its band at 1.0).
+  measurement_noise_scale: 1.1
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
   # the base B (not in the paper; every pair then refines one frame instead of its own).
