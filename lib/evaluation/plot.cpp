@@ -13,7 +13,7 @@ namespace pbvs {
 namespace {
 
 constexpr int kWidth = 1000, kHeight = 600;
-constexpr int kLeft = 90, kRight = 200, kTop = 50, kBottom = 70;
+constexpr int kLeft = 90, kRight = 230, kTop = 60, kBottom = 70;
 const cv::Scalar kBlack(0, 0, 0), kGrid(225, 225, 225);
 // Tableau-like colours (BGR).
 const cv::Scalar kColours[] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
@@ -57,9 +57,9 @@ void Frame(cv::Mat* image, const Axes& axes, const std::string& title, const std
     Text(image, Label(y), {8, static_cast<int>(py.y) + 5});
   }
   cv::rectangle(*image, {kLeft, kTop}, {kWidth - kRight, kHeight - kBottom}, kBlack, 1);
-  Text(image, title, {kLeft, kTop - 18}, 0.65);
+  Text(image, title, {kLeft, kTop - 36}, 0.65);  // the title above the y label
   Text(image, x_label, {(kWidth - kRight + kLeft) / 2 - 40, kHeight - 20});
-  Text(image, y_label + (axes.log_y ? " (log)" : ""), {8, kTop - 18 + 0});
+  Text(image, y_label + (axes.log_y ? " (log)" : ""), {8, kTop - 10});
 }
 
 void Save(const cv::Mat& image, const std::string& path) {

@@ -52,7 +52,7 @@ void WriteModelRmsePlot(const ExperimentResults& r, const std::string& path) {
   }
   if (r.crlb_std_all_images.size() > 0 && end_time > 0.0) {
     const double bound = kMm * RootMeanSquare(r.crlb_std_all_images);
-    plot.series.push_back({"sqrt(CRLB), all images", {0.0, end_time}, {bound, bound}});
+    plot.series.push_back({"CRLB, all images", {0.0, end_time}, {bound, bound}});
   }
   WriteLinePlot(plot, path);
 }

@@ -12,7 +12,7 @@
 namespace pbvs {
 
 // Every online estimator's RMSE over trials of the model RMS against time (mm, log axis),
-// with the RMS of sqrt(CRLB) over all images as a line. Throws std::runtime_error if it
+// with the RMS of sqrt(CRLB) over all the run's images (the end's bound) as a line. Throws std::runtime_error if it
 // cannot write `path`.
 void WriteModelRmsePlot(const ExperimentResults& results, const std::string& path);
 
