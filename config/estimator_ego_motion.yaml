@@ -7,6 +7,12 @@
 initialization: rough          # rough (single view, section III) | midpoint (two views)
 target_plane_height: 0.0       # m, z_B of the plane the rough method assumes the dots lie in
 model_update_interval: 60      # N: model EKF every N pose-EKF samples (paper: 60 at 30 Hz)
+# Which view pairs update the model: paper = (k-N, k) for k = N, 2N, ... (the paper);
+# every_frame = (k-N, k) for every k >= N (each view in two pairs); disjoint = (k-N, k) when
+# floor(k/N) is odd (each view in exactly one pair). See docs/decoupled_ekf.md.
+model_update_pairs: paper
+overlapping_pairs_noise_scale: 2.0  # every_frame: R_k times this (each view is used twice)
+retry_skipped_updates: true     # paper pairs: retry a skipped update on the next frames
 min_parallax_deg: 2.0          # view pairs whose smallest ray angle is below this are skipped
 init_min_parallax_deg: 5.0     # midpoint initialisation waits for two views this far apart
 rough_initial_model_std: 0.02  # m, model EKF prior std per coordinate after a rough start
@@ -38,5 +44,15 @@ pose_ekf:
   ego_motion: true
 
 model_ekf:
-  measurement_noise_scale: 1.0 # multiplies R_k propagated from the pixel noise
+  # Multiplies R_k propagated from the pixel noise. 2: the paper's pairs (k-N, k), (k, k+N)
+  # share view k, so each view's information enters two updates (docs/decoupled_ekf.md);
+  # with 1 the filter's covariance is half what its errors are (NEES 2x its dof).
+  measurement_noise_scale: 2.0
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
+  # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
+  # the base B (not in the paper, whose eq. (15) rebuilds the eq. (8) frame from every pair:
+  # config/estimator_paper.yaml). With one frame refined by every pair, the model EKF
+  # matches the batch bundle adjustment on the same views (docs/RESULTS.md).
+  estimate_target_pose: true
+  initial_target_position_std: 0.05  # m, prior std of X_BO around the start's X_BE * X_EO
+  initial_target_angle_std: 0.5      # rad
