@@ -80,7 +80,7 @@ TEST(EstimatorConfigTest, ShippedConfigLoads) {
   EXPECT_EQ(o.pose_ekf.min_features, 3);
   EXPECT_EQ(o.pose_ekf.gate_chi2, 13.8);
   EXPECT_FALSE(o.midpoint_after_rough);
-  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
+  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 2.0);  // the paper schedule's shared views
   EXPECT_TRUE(o.model_ekf.frame_noise);
   EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kPaper);
   EXPECT_TRUE(o.model_ekf.estimate_target_pose);  // ours; estimator_paper.yaml is the paper's
