@@ -31,8 +31,8 @@ Scenario ShortNoiseFreeDekf(int trials, double duration) {
 
 TEST(DekfExperimentTest, NoiseFreeModelConverges) {
   // The whole 60 s: with exact measurements the model EKF averages them against its rough
-  // prior, so the error falls like 1/(number of updates): ~4e-6 m after 10 s, < 1e-6 m at the
-  // end.
+  // prior, so the error falls like 1/(number of updates) and is ~1.7e-6 m at the end (R_k is
+  // doubled for the paper schedule's shared views, which doubles the prior's weight).
   const Scenario scenario = test::NoiseFreeScenario("paper_dekf", 2);
   int calls = 0;
   const ExperimentResults results =
@@ -55,7 +55,7 @@ TEST(DekfExperimentTest, NoiseFreeModelConverges) {
   ASSERT_EQ(dekf.model_errors.size(), 2u);
   ASSERT_EQ(dekf.converged.size(), 2u);
   for (int t = 0; t < 2; ++t) {
-    EXPECT_LT(dekf.model_errors[t].maxCoeff(), 1e-6) << "trial " << t;
+    EXPECT_LT(dekf.model_errors[t].maxCoeff(), 3e-6) << "trial " << t;
     EXPECT_TRUE(dekf.converged[t]) << "trial " << t;
     EXPECT_TRUE(std::isfinite(dekf.time_to_converge[t]));
     EXPECT_LE(dekf.time_to_converge[t], scenario.evaluation.converge_within);
