@@ -23,6 +23,10 @@ reinit_after_lost_s: 2.0
 nominal_frame_rate_hz: 30.0      # Hz, prediction horizon until the frame interval is measured
 model_republish_interval_s: 1.0  # s, TARGET_MODEL also repeated this often (0: changes only)
 publish_predictions: true        # FEATURE_PREDICTION for the tracker
+# With pose_ekf.ego_motion the prediction moves the pose by the arm's own motion over the
+# horizon: the joint velocity from a quadratic fit to this much ROBOT_STATUS (>= 3 samples,
+# else constant velocity).
+joint_velocity_window_s: 0.05    # s
 
 # FEATURE_PREDICTION windows: half size = sigma_multiplier * std of the predicted innovation
 # + the dot's projected radius + margin_px, clamped to [min_half_size_px, max_half_size_px].

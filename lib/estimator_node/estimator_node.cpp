@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimator_node/end_effector_motion.h"
 #include "lcm_bridge/bus_names.h"
 
 namespace pbvs {
@@ -51,6 +52,12 @@ void EstimatorNodeOptions::Validate() const {
   RequireNonNegative(max_extrapolation_s, "max_extrapolation_s");
   RequireNonNegative(reinit_after_lost_s, "reinit_after_lost_s");
   RequireNonNegative(model_republish_interval_s, "model_republish_interval_s");
+  if (!std::isfinite(joint_velocity_window_s) || joint_velocity_window_s <= 0.0) {
+    std::ostringstream msg;
+    msg << "estimator node: joint_velocity_window_s: expected a finite number of seconds > 0, "
+        << "received " << joint_velocity_window_s;
+    throw std::invalid_argument(msg.str());
+  }
   if (max_buffered_frames < 1) {
     throw std::invalid_argument("estimator node: max_buffered_frames: expected >= 1, received " +
                                 std::to_string(max_buffered_frames));
@@ -355,7 +362,7 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
   }
   Emit(MakePose(frame, report.num_features_used, now_utime), now_utime, out);
   if (options_.publish_predictions && status_now == PoseEstimateStatus::kTracking) {
-    std::optional<FeatureFrame> prediction = MakePrediction(frame, now_utime);
+    std::optional<FeatureFrame> prediction = MakePrediction(frame, q, now_utime);
     if (prediction) Emit(std::move(*prediction), now_utime, out);
   }
 }
@@ -410,15 +417,27 @@ ModelEstimate EstimatorNode::MakeModel(int64_t utime, int64_t now_utime) const {
 }
 
 std::optional<FeatureFrame> EstimatorNode::MakePrediction(const FeatureFrame& frame,
-                                                          int64_t now_utime) {
+                                                          const JointVector& q, int64_t now_utime) {
   const double dt = frame_period_s();
   FeaturePrediction prediction;
   try {
     const std::vector<Matrix3> covariances = options_.prediction.include_model_covariance
                                                  ? estimator_.model_ekf().point_covariances()
                                                  : std::vector<Matrix3>();
-    prediction = PredictFeatures(estimator_.pose_ekf(), dt, estimator_.points_O(), covariances,
-                                 layout_.labels(), feature_radii_, options_.prediction);
+    // With ego_motion the filter's rates hold only the residual motion: the arm's own motion
+    // over the horizon must come from the encoders, as it does in the filter's prediction.
+    std::optional<Pose> X_EpredEnow;
+    if (estimator_.options().pose_ekf.ego_motion) {
+      X_EpredEnow = PredictEndEffectorMotion(arm_, joints_, q, frame.utime, dt,
+                                             options_.joint_velocity_window_s);
+      if (!X_EpredEnow) ++counters_.ego_prediction_fallbacks;
+    }
+    prediction =
+        X_EpredEnow ? PredictFeaturesWithEgoMotion(
+                          estimator_.pose_ekf(), dt, *X_EpredEnow, estimator_.points_O(),
+                          covariances, layout_.labels(), feature_radii_, options_.prediction)
+                    : PredictFeatures(estimator_.pose_ekf(), dt, estimator_.points_O(), covariances,
+                                      layout_.labels(), feature_radii_, options_.prediction);
   } catch (const std::exception& e) {
     ++counters_.estimator_errors;
     Event("estimator_error",

@@ -21,8 +21,10 @@
 //  5. Publishes TARGET_MODEL when the model changed (and every model_republish_interval_s),
 //     TARGET_POSE for every processed frame (while INITIALISING its pose is the identity with
 //     zero rates and std: no estimate yet), and FEATURE_PREDICTION for the next frame while
-//     TRACKING (feature_prediction.h). Nothing with a NaN or infinity is ever returned: such a
-//     message is counted and skipped, and a filter whose state is no longer finite is reset.
+//     TRACKING (feature_prediction.h): with pose_ekf.ego_motion, moved by the end-effector
+//     motion extrapolated from the encoders (end_effector_motion.h), else constant velocity.
+//     Nothing with a NaN or infinity is ever returned: such a message is counted and
+//     skipped, and a filter whose state is no longer finite is reset.
 //
 // Time: every call takes `now_utime`, the caller's clock (the wall clock live, the log's event
 // timestamps in replay). It only stamps publish_utime and runs the frame wait; everything
@@ -57,6 +59,9 @@ struct EstimatorNodeOptions {
   double nominal_frame_rate_hz = 30.0;      // Hz, the prediction horizon until frames are seen
   double model_republish_interval_s = 1.0;  // s of image time; 0: only when the model changes
   bool publish_predictions = true;
+  // s of ROBOT_STATUS the joint velocity of the ego-motion prediction is fitted over
+  // (pose_ekf.ego_motion only; end_effector_motion.h).
+  double joint_velocity_window_s = 0.05;
   FeaturePredictionOptions prediction;
   void Validate() const;
 };
@@ -89,6 +94,9 @@ struct EstimatorNodeCounters {
   int64_t poses_published = 0;
   int64_t models_published = 0;
   int64_t predictions_published = 0;
+  // With pose_ekf.ego_motion: predictions that fell back to constant velocity for want of
+  // a joint velocity (too few ROBOT_STATUS samples in joint_velocity_window_s).
+  int64_t ego_prediction_fallbacks = 0;
 };
 
 // One message to publish: TARGET_MODEL, TARGET_POSE or FEATURE_PREDICTION.
@@ -146,7 +154,8 @@ class EstimatorNode {
             std::vector<EstimatorNodeMessage>* out);
   PoseEstimate MakePose(const FeatureFrame& frame, int num_features_used, int64_t now_utime) const;
   ModelEstimate MakeModel(int64_t utime, int64_t now_utime) const;
-  std::optional<FeatureFrame> MakePrediction(const FeatureFrame& frame, int64_t now_utime);
+  std::optional<FeatureFrame> MakePrediction(const FeatureFrame& frame, const JointVector& q,
+                                             int64_t now_utime);
   void Event(const std::string& kind, const std::string& what, int64_t now_utime) const;
 
   EstimatorNodeOptions options_;

@@ -43,7 +43,8 @@ EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
   reader.RejectUnknownKeys({"camera", "robot", "target", "estimator", "joint_history_s",
                             "max_wait_s", "max_extrapolation_s", "max_buffered_frames",
                             "reinit_after_lost_s", "nominal_frame_rate_hz",
-                            "model_republish_interval_s", "publish_predictions", "prediction"});
+                            "model_republish_interval_s", "publish_predictions",
+                            "joint_velocity_window_s", "prediction"});
   EstimatorNodeConfig config;
   config.camera_file = PathOr(reader, "camera", "camera.yaml");
   config.robot_file = PathOr(reader, "robot", "robot.yaml");
@@ -64,6 +65,8 @@ EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
   o.model_republish_interval_s =
       reader.GetDouble("model_republish_interval_s", o.model_republish_interval_s);
   o.publish_predictions = reader.GetBool("publish_predictions", o.publish_predictions);
+  o.joint_velocity_window_s =
+      reader.GetDouble("joint_velocity_window_s", o.joint_velocity_window_s);
   if (reader.Has("prediction")) o.prediction = LoadPredictionOptions(reader.Child("prediction"));
   reader.Check("", "valid estimator node options", [&] { o.Validate(); });
   // A target the camera or the arm cannot serve is a config error too.
@@ -82,6 +85,7 @@ std::string EstimatorNodeOptionsToYaml(const EstimatorNodeOptions& o) {
       << "nominal_frame_rate_hz: " << FormatYamlNumber(o.nominal_frame_rate_hz) << "\n"
       << "model_republish_interval_s: " << FormatYamlNumber(o.model_republish_interval_s) << "\n"
       << "publish_predictions: " << Bool(o.publish_predictions) << "\n"
+      << "joint_velocity_window_s: " << FormatYamlNumber(o.joint_velocity_window_s) << "\n"
       << "prediction: {sigma_multiplier: " << FormatYamlNumber(o.prediction.sigma_multiplier)
       << ", margin_px: " << FormatYamlNumber(o.prediction.margin_px)
       << ", min_half_size_px: " << FormatYamlNumber(o.prediction.min_half_size_px)

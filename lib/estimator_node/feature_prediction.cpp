@@ -31,12 +31,11 @@ void FeaturePredictionOptions::Validate() const {
   }
 }
 
-FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
-                                  const Eigen::Matrix3Xd& points_O,
-                                  const std::vector<Matrix3>& point_covariances,
-                                  const std::vector<int>& labels,
-                                  const std::vector<double>& feature_radii,
-                                  const FeaturePredictionOptions& options) {
+namespace {
+
+void RequireOnePerPoint(const Eigen::Matrix3Xd& points_O,
+                        const std::vector<Matrix3>& point_covariances,
+                        const std::vector<int>& labels, const std::vector<double>& feature_radii) {
   const size_t p = static_cast<size_t>(points_O.cols());
   if (labels.size() != p || feature_radii.size() != p ||
       (!point_covariances.empty() && point_covariances.size() != p)) {
@@ -46,8 +45,15 @@ FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
         << point_covariances.size();
     throw std::invalid_argument(msg.str());
   }
-  PoseEkf ahead = pose_ekf;  // x = A2 x, P = A2 P A2^T + Q (section IV)
-  ahead.Predict(dt);
+}
+
+// Projects the model points through the pose EKF already propagated to the next frame.
+FeaturePrediction ProjectAhead(const PoseEkf& ahead, const Eigen::Matrix3Xd& points_O,
+                               const std::vector<Matrix3>& point_covariances,
+                               const std::vector<int>& labels,
+                               const std::vector<double>& feature_radii,
+                               const FeaturePredictionOptions& options) {
+  const size_t p = static_cast<size_t>(points_O.cols());
   const PoseMeasurementModel& model = ahead.measurement_model();
   const PinholeCamera& camera = model.camera();
   const Pose X_CO = model.X_CE() * ahead.X_EO();
@@ -94,6 +100,30 @@ FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
     if (feature.found) ++prediction.num_in_view;
   }
   return prediction;
+}
+
+}  // namespace
+
+FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
+                                  const Eigen::Matrix3Xd& points_O,
+                                  const std::vector<Matrix3>& point_covariances,
+                                  const std::vector<int>& labels,
+                                  const std::vector<double>& feature_radii,
+                                  const FeaturePredictionOptions& options) {
+  RequireOnePerPoint(points_O, point_covariances, labels, feature_radii);
+  PoseEkf ahead = pose_ekf;  // x = A2 x, P = A2 P A2^T + Q (section IV)
+  ahead.Predict(dt);
+  return ProjectAhead(ahead, points_O, point_covariances, labels, feature_radii, options);
+}
+
+FeaturePrediction PredictFeaturesWithEgoMotion(
+    const PoseEkf& pose_ekf, double dt, const Pose& X_EpredEnow, const Eigen::Matrix3Xd& points_O,
+    const std::vector<Matrix3>& point_covariances, const std::vector<int>& labels,
+    const std::vector<double>& feature_radii, const FeaturePredictionOptions& options) {
+  RequireOnePerPoint(points_O, point_covariances, labels, feature_radii);
+  PoseEkf ahead = pose_ekf;  // x = f(x, X_{E_pred E_now}) + dt Wdot, P = F P F^T + Q
+  ahead.PredictWithEgoMotion(dt, X_EpredEnow);
+  return ProjectAhead(ahead, points_O, point_covariances, labels, feature_radii, options);
 }
 
 }  // namespace pbvs

@@ -9,6 +9,12 @@
 // EKF's covariance of point j (ModelEkf::point_covariances, optional), R = pixel_std^2 I.
 // The search window's half size on each axis is k sqrt(S_j(axis, axis)) plus the feature's
 // projected radius plus a margin, clamped to [min, max].
+//
+// With the pose EKF's ego_motion option its rates hold only the residual motion (the
+// encoders explain the rest, pose_process_model.h), so propagating them alone predicts
+// almost no motion. PredictFeaturesWithEgoMotion propagates instead with the ego-motion
+// transition and the end-effector motion over the horizon (end_effector_motion.h):
+// x = f(x, X_{E_pred E_now}) + dt Wdot, P = F P F^T + Q.
 
 #include <vector>
 
@@ -47,5 +53,13 @@ FeaturePrediction PredictFeatures(const PoseEkf& pose_ekf, double dt,
                                   const std::vector<int>& labels,
                                   const std::vector<double>& feature_radii,
                                   const FeaturePredictionOptions& options);
+
+// As PredictFeatures, propagated by the ego-motion transition with X_EpredEnow, the
+// end-effector's motion over dt (X_{E_pred E_now}). Also throws std::domain_error at the
+// transition's gimbal lock (theta = +-pi/2).
+FeaturePrediction PredictFeaturesWithEgoMotion(
+    const PoseEkf& pose_ekf, double dt, const Pose& X_EpredEnow, const Eigen::Matrix3Xd& points_O,
+    const std::vector<Matrix3>& point_covariances, const std::vector<int>& labels,
+    const std::vector<double>& feature_radii, const FeaturePredictionOptions& options);
 
 }  // namespace pbvs

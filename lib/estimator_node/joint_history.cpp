@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 namespace pbvs {
 
 const char* ToString(JointLookup lookup) {
@@ -92,6 +94,42 @@ JointQuery JointHistory::At(int64_t utime, int64_t max_extrapolation_us) const {
       static_cast<double>(utime - before.utime) / static_cast<double>(after->utime - before.utime);
   query.position = before.position + s * (after->position - before.position);
   return query;
+}
+
+std::optional<JointVector> JointHistory::MeanVelocity(int64_t from_utime, int64_t to_utime,
+                                                      int64_t window_us) const {
+  constexpr int kMinSamples = 3;  // a quadratic's three coefficients
+  if (samples_.empty() || to_utime <= from_utime || window_us <= 0) return std::nullopt;
+  const int64_t end_utime = std::min(samples_.back().utime, to_utime);
+  const auto first =
+      std::lower_bound(samples_.begin(), samples_.end(), end_utime - window_us,
+                       [](const Sample& sample, int64_t t) { return sample.utime < t; });
+  const auto last =
+      std::upper_bound(first, samples_.end(), end_utime,
+                       [](int64_t t, const Sample& sample) { return t < sample.utime; });
+  const Eigen::Index n = last - first;
+  if (n < kMinSamples) return std::nullopt;
+  // q(u) = a + b u + c u^2 with u = (t - t_end) / window in [-1, 0], a scale at which the
+  // normal equations stay well conditioned whatever the window.
+  const double window_s = 1e-6 * static_cast<double>(window_us);
+  auto scaled = [&](int64_t utime) {
+    return 1e-6 * static_cast<double>(utime - end_utime) / window_s;
+  };
+  Eigen::MatrixXd A(n, 3);
+  Eigen::MatrixXd Y(n, num_joints_);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Sample& sample = *(first + i);
+    const double u = scaled(sample.utime);
+    A.row(i) << 1.0, u, u * u;
+    Y.row(i) = sample.position.transpose();
+  }
+  const Eigen::MatrixXd coefficients = A.colPivHouseholderQr().solve(Y);
+  // (q(u1) - q(u0)) / (u1 - u0) = b + c (u0 + u1), per unit of u; / window for rad/s.
+  const double u_sum = scaled(from_utime) + scaled(to_utime);
+  const JointVector velocity =
+      (coefficients.row(1) + u_sum * coefficients.row(2)).transpose() / window_s;
+  if (!velocity.allFinite()) return std::nullopt;
+  return velocity;
 }
 
 int64_t JointHistory::oldest_utime() const {

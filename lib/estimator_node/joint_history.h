@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 
 #include <Eigen/Core>
 
@@ -48,6 +49,17 @@ class JointHistory {
   // newest sample, extrapolated linearly along the last two samples (held, with a single
   // sample) if at most max_extrapolation_us (>= 0) beyond it.
   JointQuery At(int64_t utime, int64_t max_extrapolation_us = 0) const;
+
+  // The mean joint velocity (rad/s) over [from_utime, to_utime] (to > from), from a least-
+  // squares quadratic in time through the samples of the window_us (> 0) that ends at the
+  // newest sample or at to_utime, whichever is earlier (the samples nearest the horizon):
+  // q(to) ~ q(from) + MeanVelocity * (to - from). A quadratic, because the rate that
+  // carries q across the horizon is the one at its middle, and a straight line through the
+  // window would give the rate at the window's middle, a horizon or more earlier, which
+  // under the arm's acceleration misses by a * (that lag) * horizon. Returns nullopt with
+  // fewer than 3 samples in the window, an empty horizon or a result that is not finite.
+  std::optional<JointVector> MeanVelocity(int64_t from_utime, int64_t to_utime,
+                                          int64_t window_us) const;
 
   bool empty() const { return samples_.empty(); }
   int size() const { return static_cast<int>(samples_.size()); }

@@ -31,6 +31,7 @@ std::string DescribeEstimatorBus(const EstimatorBus& bus) {
        << c.midpoint_switches << "; model updates " << c.model_updates << " ("
        << c.model_update_skips << " skipped); published pose " << c.poses_published << ", model "
        << c.models_published << ", prediction " << c.predictions_published
+       << " (ego-motion fallbacks " << c.ego_prediction_fallbacks << ")"
        << "; skipped non-finite " << c.non_finite_skipped << ", encode failures "
        << b.encode_failures << ", estimator errors " << c.estimator_errors;
   return line.str();

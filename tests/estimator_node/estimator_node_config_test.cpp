@@ -33,6 +33,7 @@ void ExpectSameOptions(const EstimatorNodeOptions& a, const EstimatorNodeOptions
   EXPECT_EQ(a.nominal_frame_rate_hz, b.nominal_frame_rate_hz);
   EXPECT_EQ(a.model_republish_interval_s, b.model_republish_interval_s);
   EXPECT_EQ(a.publish_predictions, b.publish_predictions);
+  EXPECT_EQ(a.joint_velocity_window_s, b.joint_velocity_window_s);
   EXPECT_EQ(a.prediction.sigma_multiplier, b.prediction.sigma_multiplier);
   EXPECT_EQ(a.prediction.margin_px, b.prediction.margin_px);
   EXPECT_EQ(a.prediction.min_half_size_px, b.prediction.min_half_size_px);
@@ -91,6 +92,8 @@ TEST(EstimatorNodeConfigTest, InvalidValuesAndUnknownKeysAreRejected) {
   EXPECT_TRUE(Contains(error, "key 'prediction.sigma'"));
   error = ErrorOf("max_buffered_frames: 0\n");
   EXPECT_TRUE(Contains(error, "max_buffered_frames: expected >= 1, received 0"));
+  error = ErrorOf("joint_velocity_window_s: 0\n");
+  EXPECT_TRUE(Contains(error, "joint_velocity_window_s: expected a finite number of seconds > 0"));
 }
 
 TEST(EstimatorNodeConfigTest, YamlEchoReloadsToTheSameOptions) {
@@ -106,6 +109,7 @@ TEST(EstimatorNodeConfigTest, YamlEchoReloadsToTheSameOptions) {
   o.nominal_frame_rate_hz = 29.97;
   o.model_republish_interval_s = 0.0;
   o.publish_predictions = false;
+  o.joint_velocity_window_s = 0.08;
   o.prediction.sigma_multiplier = 2.5;
   o.prediction.margin_px = 0.1 + 0.2;
   o.prediction.min_half_size_px = 4.0;

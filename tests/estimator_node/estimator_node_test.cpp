@@ -36,6 +36,20 @@ const SyntheticStream& Stream() {
   return stream;
 }
 
+// The same motion with exact pixels and encoders: what is left of a prediction error is the
+// prediction's own.
+const SyntheticStream& NoiseFreeStream() {
+  static const SyntheticStream stream = [] {
+    Scenario scenario = test::PaperDekfScenario();
+    scenario.pixel_noise_std = 0.0;
+    scenario.encoder_resolution = 0.0;
+    test::StreamOptions options;
+    options.duration_s = 8.0;
+    return test::MakeSyntheticStream(scenario, options);
+  }();
+  return stream;
+}
+
 DecoupledEstimatorOptions EstimatorOptions() {
   DecoupledEstimatorOptions options = Stream().scenario.estimator;
   options.pose_ekf.gate_chi2 = 13.8;  // chi2(2 dof, 0.999)
@@ -51,12 +65,13 @@ EstimatorNode MakeNode(const DecoupledEstimatorOptions& estimator = EstimatorOpt
 // Feeds the stream (in receive order, ticking the node at each receive time) and collects
 // what the node publishes. `edit` may change an event or return false to leave it out.
 std::vector<Published> RunStream(EstimatorNode* node,
-                                 const std::function<bool(StreamEvent*)>& edit = {}) {
+                                 const std::function<bool(StreamEvent*)>& edit = {},
+                                 const SyntheticStream& stream = Stream()) {
   std::vector<Published> published;
   auto collect = [&](std::vector<EstimatorNodeMessage> messages, int64_t now) {
     for (EstimatorNodeMessage& m : messages) published.push_back({now, std::move(m)});
   };
-  for (StreamEvent event : Stream().events) {
+  for (StreamEvent event : stream.events) {
     if (edit && !edit(&event)) continue;
     const int64_t now = event.receive_utime;
     collect(node->OnTick(now), now);
@@ -66,7 +81,7 @@ std::vector<Published> RunStream(EstimatorNode* node,
       collect(node->OnFeatures(event.features, now), now);
     }
   }
-  collect(node->Flush(Stream().events.back().receive_utime), Stream().events.back().receive_utime);
+  collect(node->Flush(stream.events.back().receive_utime), stream.events.back().receive_utime);
   return published;
 }
 
@@ -167,34 +182,43 @@ TEST(EstimatorNodeTest, ConvergesOnTheBusStreamAndPublishesValidMessages) {
   EXPECT_EQ(last.model_version, final_model.model_version);
 }
 
-TEST(EstimatorNodeTest, PredictionsLandOnTheNextFramesTruePixels) {
-  EstimatorNode node = MakeNode();
-  const std::vector<Published> published = RunStream(&node);
-  const std::vector<FeatureFrame> predictions = All<FeatureFrame>(published);
-  ASSERT_GT(predictions.size(), 200u);
-  const Scenario& s = Stream().scenario;
-  int compared = 0, inside_window = 0;
-  double sum_squared = 0.0;
+struct PredictionErrors {
+  int compared = 0;
+  int inside_window = 0;
+  double rms_px = 0.0;
+  double mean_motion_px = 0.0;  // how far the true pixels moved from the frame before
+};
+
+// Each prediction against the true pixels of the frame it is for, after convergence (4 s).
+PredictionErrors CompareWithTheNextFrames(const std::vector<FeatureFrame>& predictions,
+                                          const SyntheticStream& stream = Stream()) {
+  const Scenario& s = stream.scenario;
+  PredictionErrors errors;
+  double sum_squared = 0.0, sum_motion = 0.0;
   for (const FeatureFrame& prediction : predictions) {
     EXPECT_NO_THROW(FromLcm(ToLcm(prediction)));
     // For the next frame: its exposure time (to within a clock tick) and its seq.
-    const test::FrameTruth* next = nullptr;
-    for (const test::FrameTruth& frame : Stream().frames) {
-      if (std::llabs(frame.utime - prediction.utime) <= 1) next = &frame;
+    size_t next = 0;
+    for (size_t k = 1; k < stream.frames.size(); ++k) {
+      if (std::llabs(stream.frames[k].utime - prediction.utime) <= 1) next = k;
     }
-    if (next == nullptr) continue;                                        // after the last frame
-    if (next->utime < Stream().frames.front().utime + 4000000) continue;  // converged at 4 s
-    ASSERT_EQ(prediction.features.size(), 5u);
+    if (next == 0) continue;  // after the last frame
+    const test::FrameTruth& frame = stream.frames[next];
+    if (frame.utime < stream.frames.front().utime + 4000000) continue;  // converged at 4 s
+    EXPECT_EQ(prediction.features.size(), 5u);
+    if (prediction.features.size() != 5u) continue;
     for (size_t j = 0; j < 5; ++j) {
       const ImageFeature& f = prediction.features[j];
+      const auto col = static_cast<Eigen::Index>(j);
       EXPECT_EQ(f.label, s.target.labels[j]);
-      ASSERT_TRUE(f.found);
-      const Vector2 error = f.uv - next->uv_true.col(static_cast<Eigen::Index>(j));
+      EXPECT_TRUE(f.found);
+      const Vector2 error = f.uv - frame.uv_true.col(col);
       sum_squared += error.squaredNorm();
-      ++compared;
+      sum_motion += (frame.uv_true.col(col) - stream.frames[next - 1].uv_true.col(col)).norm();
+      ++errors.compared;
       if (std::abs(error.x()) <= f.window_half_size.x() &&
           std::abs(error.y()) <= f.window_half_size.y()) {
-        ++inside_window;
+        ++errors.inside_window;
       }
       EXPECT_GE(f.window_half_size.x(), 6.0);
       EXPECT_LE(f.window_half_size.x(), 60.0);
@@ -202,10 +226,91 @@ TEST(EstimatorNodeTest, PredictionsLandOnTheNextFramesTruePixels) {
       EXPECT_LT(f.std_px.x(), 5.0);
     }
   }
-  ASSERT_GT(compared, 500);
-  const double rms_px = std::sqrt(sum_squared / compared);
-  EXPECT_LT(rms_px, 1.5);
-  EXPECT_EQ(inside_window, compared);
+  if (errors.compared > 0) {
+    errors.rms_px = std::sqrt(sum_squared / errors.compared);
+    errors.mean_motion_px = sum_motion / errors.compared;
+  }
+  return errors;
+}
+
+DecoupledEstimatorOptions EgoMotionOptions() {
+  DecoupledEstimatorOptions options = EstimatorOptions();
+  options.pose_ekf.ego_motion = true;
+  return options;
+}
+
+TEST(EstimatorNodeTest, PredictionsLandOnTheNextFramesTruePixels) {
+  EstimatorNode node = MakeNode();
+  const std::vector<FeatureFrame> predictions = All<FeatureFrame>(RunStream(&node));
+  ASSERT_GT(predictions.size(), 200u);
+  const PredictionErrors errors = CompareWithTheNextFrames(predictions);
+  ASSERT_GT(errors.compared, 500);
+  EXPECT_LT(errors.rms_px, 1.5);
+  EXPECT_EQ(errors.inside_window, errors.compared);
+  EXPECT_EQ(node.counters().ego_prediction_fallbacks, 0);  // not asked for
+}
+
+// With ego_motion the filter's rates hold only the residual: the prediction must carry the
+// arm's own motion, from the encoders, to land as well as the constant-velocity one.
+TEST(EstimatorNodeTest, EgoMotionPredictionsLandOnTheNextFramesTruePixels) {
+  EstimatorNode node = MakeNode(EgoMotionOptions());
+  const std::vector<FeatureFrame> predictions = All<FeatureFrame>(RunStream(&node));
+  ASSERT_GT(predictions.size(), 200u);
+  const PredictionErrors errors = CompareWithTheNextFrames(predictions);
+  ASSERT_GT(errors.compared, 500);
+  EXPECT_LT(errors.rms_px, 1.5);
+  EXPECT_LT(errors.rms_px, 0.5 * errors.mean_motion_px);  // it did predict the motion
+  EXPECT_EQ(errors.inside_window, errors.compared);
+  // At most the first frame's: the stream's first ROBOT_STATUS samples are 10 ms apart.
+  EXPECT_LE(node.counters().ego_prediction_fallbacks, 1);
+  EXPECT_EQ(node.counters().non_finite_skipped, 0);
+}
+
+// Noise-free, for both settings: the constant-velocity prediction misses by the pose's
+// acceleration over a frame, the ego-motion one by the joints' third derivative.
+TEST(EstimatorNodeTest, NoiseFreePredictionsLandOnTheNextFramesTruePixels) {
+  PredictionErrors errors[2];
+  for (const bool ego_motion : {false, true}) {
+    DecoupledEstimatorOptions estimator = EstimatorOptions();
+    estimator.pose_ekf.ego_motion = ego_motion;
+    EstimatorNode node = MakeNode(estimator);
+    const std::vector<FeatureFrame> predictions =
+        All<FeatureFrame>(RunStream(&node, {}, NoiseFreeStream()));
+    ASSERT_GT(predictions.size(), 200u);
+    PredictionErrors& e = errors[ego_motion ? 1 : 0];
+    e = CompareWithTheNextFrames(predictions, NoiseFreeStream());
+    ASSERT_GT(e.compared, 500);
+    EXPECT_EQ(e.inside_window, e.compared);
+    EXPECT_LE(node.counters().ego_prediction_fallbacks, ego_motion ? 1 : 0);
+  }
+  EXPECT_LT(errors[0].rms_px, 0.5);   // measured 0.29 px
+  EXPECT_LT(errors[1].rms_px, 0.05);  // measured 0.009 px
+  EXPECT_LT(errors[1].rms_px, 0.1 * errors[0].rms_px);
+}
+
+// A joint-velocity window holding fewer than 3 ROBOT_STATUS samples (15 ms at 100 Hz): every
+// prediction falls back to constant velocity, counted, finite and in the image.
+TEST(EstimatorNodeTest, EgoMotionPredictionWithTooFewJointSamplesFallsBackToConstantVelocity) {
+  EstimatorNodeOptions options;
+  options.joint_velocity_window_s = 0.015;
+  EstimatorNode node = MakeNode(EgoMotionOptions(), options);
+  const std::vector<FeatureFrame> predictions = All<FeatureFrame>(RunStream(&node));
+  ASSERT_GT(predictions.size(), 200u);
+  EXPECT_EQ(node.counters().ego_prediction_fallbacks, node.counters().predictions_published);
+  EXPECT_EQ(node.counters().non_finite_skipped, 0);
+  EXPECT_EQ(node.counters().estimator_errors, 0);
+  for (const FeatureFrame& prediction : predictions) {
+    EXPECT_TRUE(IsFinite(prediction));
+    for (const ImageFeature& f : prediction.features) EXPECT_TRUE(f.found);
+  }
+  // The constant-velocity prediction of the last frame's filter, which with ego_motion holds
+  // only the residual rates (so it misses by about a frame's motion, 7 px here).
+  const FeaturePrediction cv = PredictFeatures(
+      node.estimator().pose_ekf(), node.frame_period_s(), node.estimator().points_O(), {},
+      node.layout().labels(), std::vector<double>(5, 0.0), node.options().prediction);
+  for (size_t j = 0; j < 5; ++j) {
+    EXPECT_LT((predictions.back().features[j].uv - cv.features[j].uv).norm(), 1e-9);
+  }
 }
 
 TEST(EstimatorNodeTest, GatingRejectsAnInjectedOutlier) {

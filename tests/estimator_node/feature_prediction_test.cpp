@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "estimation/model_ekf.h"
+#include "geometry/roll_pitch_yaw.h"
 #include "test_support/paper_target.h"
 #include "test_support/test_checks.h"
 
@@ -60,6 +61,39 @@ TEST(FeaturePredictionTest, PredictsTheConstantVelocityPoseAhead) {
   }
   // The filter itself is untouched.
   EXPECT_EQ(filter.pose(), MovingFilter(W_dot).pose());
+}
+
+// With ego_motion the rates are the residual, here zero: the prediction is the pose moved
+// by the end-effector's own motion alone, X_{E_pred}O = X_{E_pred E_now} X_EO.
+TEST(FeaturePredictionTest, PredictsThePoseMovedByTheEndEffectorMotion) {
+  const PoseEkf filter = MovingFilter(PoseVector::Zero());
+  const Pose X_EpredEnow =
+      MakePose(RotationFromRpy(Vector3(0.01, -0.02, 0.015)), Vector3(0.004, -0.003, 0.002));
+  const double dt = 1.0 / 30.0;
+  const FeaturePrediction prediction = PredictFeaturesWithEgoMotion(
+      filter, dt, X_EpredEnow, PaperPointsO(), {}, kLabels, kNoRadii, {});
+  ASSERT_TRUE(prediction.finite);
+  EXPECT_EQ(prediction.num_in_view, 5);
+  const Eigen::Matrix2Xd expected = Project(PoseVectorFromPose(X_EpredEnow * filter.X_EO()));
+  const Eigen::Matrix2Xd now = Project(filter.pose());  // where zero rates alone predict
+  for (int j = 0; j < 5; ++j) {
+    const ImageFeature& f = prediction.features[j];
+    EXPECT_TRUE(f.found);
+    EXPECT_LT((f.uv - expected.col(j)).norm(), 1e-9);
+    EXPECT_GT((f.uv - now.col(j)).norm(), 1.0);
+    EXPECT_GT(f.std_px.x(), filter.options().pixel_std);
+    EXPECT_TRUE(f.window_half_size.allFinite());
+  }
+  // The identity motion with zero rates is the constant-velocity prediction.
+  const FeaturePrediction still = PredictFeaturesWithEgoMotion(
+      filter, dt, Pose::Identity(), PaperPointsO(), {}, kLabels, kNoRadii, {});
+  const FeaturePrediction cv =
+      PredictFeatures(filter, dt, PaperPointsO(), {}, kLabels, kNoRadii, {});
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_LT((still.features[j].uv - cv.features[j].uv).norm(), 1e-9);
+    EXPECT_LT((still.features[j].std_px - cv.features[j].std_px).norm(), 1e-9);
+  }
+  EXPECT_EQ(filter.pose(), MovingFilter(PoseVector::Zero()).pose());
 }
 
 TEST(FeaturePredictionTest, WindowsFollowTheInnovationStdRadiusAndClamp) {
