@@ -1,11 +1,15 @@
 // The estimator's stages on one paper_dekf trial: the pose-EKF step (every frame), the
 // midpoint triangulation and the model-EKF update (every N frames), the rough estimation
-// (at start and re-initialisation), and a whole decoupled-estimator frame.
+// (at start and re-initialisation), and a whole frame of the decoupled estimator and of the
+// baselines it is compared with (estimator_factory.h), at the same per-frame budget.
+
+#include <memory>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_fixtures.h"
 #include "estimation/decoupled_estimator.h"
+#include "estimation/estimator_factory.h"
 #include "estimation/model_ekf.h"
 #include "estimation/model_measurement.h"
 #include "estimation/pose_ekf.h"
@@ -94,6 +98,39 @@ void BM_EstimatorFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimatorFrame);
+
+// One frame of a baseline, averaged over a run as BM_EstimatorFrame (the ideal-model filter
+// is given the true model, the others start as the decoupled EKF does).
+void BaselineFrame(benchmark::State& state, EstimatorMethod method) {
+  const PaperDekfRun& f = PaperDekf();
+  auto make = [&f, method] {
+    return MakeEstimator(method, f.simulator->camera(), f.simulator->layout(),
+                         f.scenario.camera.X_EC, f.scenario.estimator,
+                         f.simulator->true_points_O());
+  };
+  std::unique_ptr<TargetEstimator> estimator = make();
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator->ProcessFrame(f.frames[i].view));
+    if (++i == f.frames.size()) {
+      state.PauseTiming();
+      estimator = make();
+      i = 0;
+      state.ResumeTiming();
+    }
+  }
+  state.SetLabel(ToString(method));
+}
+void BM_AugmentedFrame(benchmark::State& state) {
+  BaselineFrame(state, EstimatorMethod::kAugmented);
+}
+BENCHMARK(BM_AugmentedFrame);
+void BM_DualEkfFrame(benchmark::State& state) { BaselineFrame(state, EstimatorMethod::kDual); }
+BENCHMARK(BM_DualEkfFrame);
+void BM_IdealModelFrame(benchmark::State& state) {
+  BaselineFrame(state, EstimatorMethod::kIdealModel);
+}
+BENCHMARK(BM_IdealModelFrame);
 
 }  // namespace
 }  // namespace pbvs::bench

@@ -13,6 +13,9 @@ const std::vector<StageTarget>& StageTargets() {
       {"BM_DotTrackingWithPrediction", "track: dots, prediction windows", 1e-3, ""},
       {"BM_AprilTagDetection", "track: AprilTag, 5 tags, whole frame", 15e-3, ""},
       {"BM_EstimatorFrame", "estimator frame (model update averaged in)", 50e-6, ""},
+      {"BM_AugmentedFrame", "augmented-state EKF frame (baseline)", 50e-6, ""},
+      {"BM_DualEkfFrame", "dual EKF frame (baseline)", 50e-6, ""},
+      {"BM_IdealModelFrame", "ideal-model pose EKF frame (baseline)", 50e-6, ""},
       {"BM_PoseEkfStep", "pose-EKF step (predict + update)", 20e-6, ""},
       // The controller acts on every pose, between the estimator and the robot: 100 us is
       // under 10 % of the measured image-to-command latency (about 1.2 ms at the median)
@@ -24,6 +27,8 @@ const std::vector<StageTarget>& StageTargets() {
        "every 60th frame, inside the estimator frame"},
       {"BM_RoughEstimation", "rough estimation (roll search + refinement)", std::nullopt,
        "once, at start and re-initialisation"},
+      {"BM_BundleAdjustment", "bundle adjustment, whole 60 s run (every view)", std::nullopt,
+       "offline"},
   };
   return targets;
 }
