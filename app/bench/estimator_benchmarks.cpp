@@ -59,7 +59,8 @@ void BM_ModelEkfUpdate(benchmark::State& state) {
   const Eigen::VectorXd beta = layout.ModelVectorFromPoints(f.simulator->true_points_O());
   const Eigen::MatrixXd P = 1e-4 * Eigen::MatrixXd::Identity(layout.num_free(), layout.num_free());
   for (auto _ : state) {
-    ekf.Initialize(beta, P);
+    // The shipped config estimates the target pose, which starts from X_BO.
+    ekf.Initialize(beta, P, f.scenario.X_BO);
     benchmark::DoNotOptimize(ekf.Update(measurement));
   }
 }
