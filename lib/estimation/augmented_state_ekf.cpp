@@ -60,16 +60,8 @@ EstimatorFrameReport AugmentedStateEkf::ProcessFrame(const View& view) {
     report.reset_non_finite = true;
     return report;
   }
-  report.pose_updated = update.updated;
-  report.num_features_used = update.num_used;
-  report.num_features_gated = update.num_gated;
-  report.gate_overridden = update.gate_overridden;
-  if (update.updated) {
-    status_ = EstimatorStatus::kTracking;
-    last_update_utime_ = view.utime;
-  } else if (1e-6 * static_cast<double>(view.utime - last_update_utime_) > options_.lost_timeout) {
-    status_ = EstimatorStatus::kLost;
-  }
+  ReportPoseUpdate(update, &report);
+  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
   return report;
 }
 
@@ -86,16 +78,14 @@ void AugmentedStateEkf::Reset() {
   filter_ = AugmentedStateFilter(camera_, layout_, X_EC_, options_.pose_ekf);
   start_.Reset();
   initialized_ = false;
-  status_ = EstimatorStatus::kInitialising;
-  last_update_utime_ = 0;
+  tracking_.Reset();
 }
 
 void AugmentedStateEkf::InitializeFrom(const StartEstimate& start, const View& view) {
   filter_.Initialize(PoseVectorFromPose(start.X_EO), layout_.ModelVectorFromPoints(start.points_O),
                      start.model_std);
   initialized_ = true;
-  status_ = EstimatorStatus::kTracking;
-  last_update_utime_ = view.utime;
+  tracking_.Start(view.utime);
   previous_X_BE_ = view.X_BE;
 }
 

@@ -15,6 +15,7 @@
 #include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_start.h"
 #include "estimation/target_estimator.h"
+#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
@@ -34,7 +35,7 @@ class AugmentedStateEkf final : public TargetEstimator {
   void Reset() override;
 
   bool initialized() const override { return initialized_; }
-  EstimatorStatus status() const override { return status_; }
+  EstimatorStatus status() const override { return tracking_.status(); }
   PoseVector pose() const override { return filter_.pose(); }
   PoseVector pose_std() const override { return filter_.pose_std(); }
   Eigen::Matrix3Xd points_O() const override { return filter_.points_O(); }
@@ -54,10 +55,9 @@ class AugmentedStateEkf final : public TargetEstimator {
   AugmentedStateFilter filter_;
   EstimatorStart start_;
   bool initialized_ = false;
-  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  TrackingStatus tracking_;
   bool has_frame_ = false;
   int64_t last_utime_ = 0;
-  int64_t last_update_utime_ = 0;
   Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
 };
 

@@ -127,17 +127,8 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   const PoseUpdateResult update =
       pose_ekf_.Update(view.uv_px, view.found, model_points_O_,
                        gate ? model_ekf_.point_covariances() : std::vector<Matrix3>(), gate);
-  report.pose_updated = update.updated;
-  report.num_features_used = update.num_used;
-  report.num_features_gated = update.num_gated;
-  report.gate_overridden = update.gate_overridden;
-  if (update.updated) {
-    status_ = EstimatorStatus::kTracking;
-    last_pose_update_utime_ = view.utime;
-  } else if (1e-6 * static_cast<double>(view.utime - last_pose_update_utime_) >
-             options_.lost_timeout) {
-    status_ = EstimatorStatus::kLost;
-  }
+  ReportPoseUpdate(update, &report);
+  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
   history_.push_back(view);
   while (static_cast<int>(history_.size()) > options_.model_update_interval + 1) {
     history_.pop_front();
@@ -180,8 +171,7 @@ void DecoupledEstimator::Reset() {
   start_.Reset();
   midpoint_anchor_.reset();
   midpoint_pending_ = false;
-  status_ = EstimatorStatus::kInitialising;
-  last_pose_update_utime_ = 0;
+  tracking_.Reset();
   frames_since_init_ = 0;
 }
 
@@ -215,8 +205,7 @@ void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const 
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
   pose_ekf_.Initialize(PoseVectorFromPose(X_EO), W_EO_dot);
-  status_ = EstimatorStatus::kTracking;
-  last_pose_update_utime_ = view.utime;
+  tracking_.Start(view.utime);
   history_.clear();
   history_.push_back(view);
   frames_since_init_ = 0;

@@ -18,6 +18,7 @@
 #include "estimation/pose_ekf.h"
 #include "estimation/rough_estimator.h"
 #include "estimation/target_estimator.h"
+#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
@@ -73,7 +74,7 @@ class DecoupledEstimator final : public TargetEstimator {
   void Reset() override;
 
   std::string name() const override { return "dekf"; }
-  EstimatorStatus status() const override { return status_; }
+  EstimatorStatus status() const override { return tracking_.status(); }
   bool initialized() const override { return pose_ekf_.initialized(); }
   const PoseEkf& pose_ekf() const { return pose_ekf_; }
   const ModelEkf& model_ekf() const { return model_ekf_; }
@@ -107,10 +108,9 @@ class DecoupledEstimator final : public TargetEstimator {
   EstimatorStart start_;
   std::optional<View> midpoint_anchor_;  // midpoint_after_rough: the rough start's view
   bool midpoint_pending_ = false;        // midpoint_after_rough: the switch is still to come
-  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  TrackingStatus tracking_;
   bool has_frame_ = false;
   int64_t last_utime_ = 0;
-  int64_t last_pose_update_utime_ = 0;
   int64_t frames_since_init_ = 0;
   bool update_retry_pending_ = false;  // retry_skipped_updates: the last scheduled one failed
   int model_version_ = 0;

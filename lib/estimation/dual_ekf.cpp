@@ -84,16 +84,8 @@ EstimatorFrameReport DualEkf::ProcessFrame(const View& view) {
     report.reset_non_finite = true;
     return report;
   }
-  report.pose_updated = update.updated;
-  report.num_features_used = update.num_used;
-  report.num_features_gated = update.num_gated;
-  report.gate_overridden = update.gate_overridden;
-  if (update.updated) {
-    status_ = EstimatorStatus::kTracking;
-    last_update_utime_ = view.utime;
-  } else if (1e-6 * static_cast<double>(view.utime - last_update_utime_) > options_.lost_timeout) {
-    status_ = EstimatorStatus::kLost;
-  }
+  ReportPoseUpdate(update, &report);
+  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
   return report;
 }
 
@@ -139,8 +131,7 @@ void DualEkf::Reset() {
   beta_.setZero();
   P_beta_.setZero();
   start_.Reset();
-  status_ = EstimatorStatus::kInitialising;
-  last_update_utime_ = 0;
+  tracking_.Reset();
 }
 
 void DualEkf::InitializeFrom(const StartEstimate& start, const View& view) {
@@ -148,8 +139,7 @@ void DualEkf::InitializeFrom(const StartEstimate& start, const View& view) {
   beta_ = layout_.ModelVectorFromPoints(start.points_O);
   P_beta_ = start.model_std * start.model_std * Eigen::MatrixXd::Identity(n, n);
   pose_ekf_.Initialize(PoseVectorFromPose(start.X_EO));
-  status_ = EstimatorStatus::kTracking;
-  last_update_utime_ = view.utime;
+  tracking_.Start(view.utime);
   previous_X_BE_ = view.X_BE;
 }
 

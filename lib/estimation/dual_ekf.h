@@ -31,6 +31,7 @@
 #include "estimation/estimator_start.h"
 #include "estimation/pose_ekf.h"
 #include "estimation/target_estimator.h"
+#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
@@ -51,7 +52,7 @@ class DualEkf final : public TargetEstimator {
   void Reset() override;
 
   bool initialized() const override { return pose_ekf_.initialized(); }
-  EstimatorStatus status() const override { return status_; }
+  EstimatorStatus status() const override { return tracking_.status(); }
   PoseVector pose() const override { return pose_ekf_.pose(); }
   PoseVector pose_std() const override { return pose_ekf_.pose_std(); }
   Eigen::Matrix3Xd points_O() const override { return layout_.PointsFromModelVector(beta_); }
@@ -75,10 +76,9 @@ class DualEkf final : public TargetEstimator {
   Eigen::VectorXd beta_;
   Eigen::MatrixXd P_beta_;
   EstimatorStart start_;
-  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  TrackingStatus tracking_;
   bool has_frame_ = false;
   int64_t last_utime_ = 0;
-  int64_t last_update_utime_ = 0;
   Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
 };
 

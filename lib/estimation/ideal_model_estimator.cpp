@@ -88,16 +88,8 @@ EstimatorFrameReport IdealModelEstimator::ProcessFrame(const View& view) {
     report.reset_non_finite = true;
     return report;
   }
-  report.pose_updated = update.updated;
-  report.num_features_used = update.num_used;
-  report.num_features_gated = update.num_gated;
-  report.gate_overridden = update.gate_overridden;
-  if (update.updated) {
-    status_ = EstimatorStatus::kTracking;
-    last_update_utime_ = view.utime;
-  } else if (1e-6 * static_cast<double>(view.utime - last_update_utime_) > options_.lost_timeout) {
-    status_ = EstimatorStatus::kLost;
-  }
+  ReportPoseUpdate(update, &report);
+  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
   return report;
 }
 
@@ -113,14 +105,12 @@ void IdealModelEstimator::StartFrom(const StartEstimate& start, const View& view
 void IdealModelEstimator::Reset() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
   start_.Reset();
-  status_ = EstimatorStatus::kInitialising;
-  last_update_utime_ = 0;
+  tracking_.Reset();
 }
 
 void IdealModelEstimator::InitializeFrom(const StartEstimate& start, const View& view) {
   pose_ekf_.Initialize(PoseVectorFromPose(start.X_EO));
-  status_ = EstimatorStatus::kTracking;
-  last_update_utime_ = view.utime;
+  tracking_.Start(view.utime);
   previous_X_BE_ = view.X_BE;
 }
 
