@@ -118,5 +118,28 @@ TEST(DekfExperimentTest, SameSeedSameResultsOtherSeedOtherResults) {
   EXPECT_EQ(a.history.mean_rms, b.history.mean_rms);
 }
 
+TEST(DekfExperimentTest, BundleAdjustmentRowsUseThePrimarysViewsAndAllImages) {
+  Scenario scenario = ShortNoiseFreeDekf(1, 6.0);
+  scenario.pixel_noise_std = 0.5;  // the batch covariance needs a pixel noise
+  scenario.bundle_adjustment_consumed = true;
+  scenario.bundle_adjustment_all = true;
+  const ExperimentResults results = RunDecoupledEkfExperiment(scenario);
+  const MethodTrials& consumed = Method(results, kBundleAdjustmentConsumedViews);
+  const MethodTrials& all = Method(results, kBundleAdjustmentAllImages);
+  EXPECT_TRUE(consumed.offline);
+  EXPECT_EQ(consumed.consumed_frames, (std::vector<int>{0, 60, 120, 180}));
+  EXPECT_EQ(all.consumed_frames.size(), 181u);
+  ASSERT_EQ(consumed.model_errors.size(), 1u);
+  ASSERT_EQ(all.model_errors.size(), 1u);
+  EXPECT_EQ(consumed.failures, 0);
+  // Four views against 181: the batch over all images is the better one, and both are
+  // within a few sigma of their bounds.
+  EXPECT_LT(RootMeanSquare(all.model_errors[0]), RootMeanSquare(consumed.model_errors[0]));
+  EXPECT_LT(RootMeanSquare(all.model_errors[0]), 4.0 * RootMeanSquare(results.crlb_std_all_images));
+  EXPECT_EQ(consumed.crlb_std_consumed, results.crlb_std_consumed_views);
+  ASSERT_EQ(all.nees.size(), 1u);
+  EXPECT_TRUE(std::isfinite(all.nees[0]));
+}
+
 }  // namespace
 }  // namespace pbvs
