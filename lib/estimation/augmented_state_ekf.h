@@ -14,13 +14,13 @@
 #include "estimation/augmented_state_filter.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_start.h"
+#include "estimation/filter_estimator.h"
 #include "estimation/target_estimator.h"
-#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
 
-class AugmentedStateEkf final : public TargetEstimator {
+class AugmentedStateEkf final : public FilterEstimator {
  public:
   // Reads options.pose_ekf (noise, initial stds, min_features, ego_motion, gate_chi2), the
   // start options (StartOptionsOf), lost_timeout and model_converged_std; the model EKF's and
@@ -29,13 +29,8 @@ class AugmentedStateEkf final : public TargetEstimator {
                     const DecoupledEstimatorOptions& options);
 
   std::string name() const override { return "augmented"; }
-  EstimatorFrameReport ProcessFrame(const View& view) override;
-  void StartFrom(const StartEstimate& start, const View& view) override;
-  // Forgets the estimate; frames must still come after last_utime().
-  void Reset() override;
 
   bool initialized() const override { return initialized_; }
-  EstimatorStatus status() const override { return tracking_.status(); }
   PoseVector pose() const override { return filter_.pose(); }
   PoseVector pose_std() const override { return filter_.pose_std(); }
   Eigen::Matrix3Xd points_O() const override { return filter_.points_O(); }
@@ -43,22 +38,19 @@ class AugmentedStateEkf final : public TargetEstimator {
   Eigen::MatrixXd model_covariance() const override { return filter_.model_covariance(); }
   bool model_converged() const override;
   const AugmentedStateFilter& filter() const { return filter_; }
-  int64_t last_utime() const { return last_utime_; }
 
  private:
-  void InitializeFrom(const StartEstimate& start, const View& view);
+  void InitializeFilter(const StartEstimate& start) override;
+  PoseUpdateResult StepFilter(double dt, const Pose& X_EkEkm1, const View& view) override;
+  bool FilterFinite() const override;
+  void ResetFilter() override;
 
   PinholeCamera camera_;
   TargetLayout layout_;
   Pose X_EC_;
   DecoupledEstimatorOptions options_;
   AugmentedStateFilter filter_;
-  EstimatorStart start_;
   bool initialized_ = false;
-  TrackingStatus tracking_;
-  bool has_frame_ = false;
-  int64_t last_utime_ = 0;
-  Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
 };
 
 }  // namespace pbvs

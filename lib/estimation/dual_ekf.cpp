@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "estimation/model_projection.h"
-#include "estimation/view_checks.h"
 
 namespace pbvs {
 namespace {
@@ -16,16 +15,14 @@ const char kWho[] = "dual EKF";
 
 DualEkf::DualEkf(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
                  const DecoupledEstimatorOptions& options)
-    : camera_(camera),
+    : FilterEstimator(kWho, camera, layout, X_EC, options),
+      camera_(camera),
       layout_(layout),
       X_EC_(X_EC),
       options_(options),
       pose_ekf_(camera, X_EC, options.pose_ekf),
       beta_(Eigen::VectorXd::Zero(layout.num_free())),
-      P_beta_(Eigen::MatrixXd::Zero(layout.num_free(), layout.num_free())),
-      start_(camera, layout, X_EC, StartOptionsOf(options)) {
-  options_.Validate();
-}
+      P_beta_(Eigen::MatrixXd::Zero(layout.num_free(), layout.num_free())) {}
 
 bool DualEkf::model_converged() const {
   if (!initialized()) return false;
@@ -33,60 +30,37 @@ bool DualEkf::model_converged() const {
          options_.model_converged_std * options_.model_converged_std;
 }
 
-EstimatorFrameReport DualEkf::ProcessFrame(const View& view) {
-  CheckView(kWho, layout_, view, has_frame_, last_utime_);
-  EstimatorFrameReport report;
-  has_frame_ = true;
-  if (!initialized()) {
-    last_utime_ = view.utime;
-    if (const std::optional<StartEstimate> start = start_.Offer(view)) {
-      InitializeFrom(*start, view);
-      report.initialized_now = true;
-    }
-    return report;
+PoseUpdateResult DualEkf::StepFilter(double dt, const Pose& X_EkEkm1, const View& view) {
+  if (options_.pose_ekf.ego_motion) {
+    pose_ekf_.PredictWithEgoMotion(dt, X_EkEkm1);
+  } else {
+    pose_ekf_.Predict(dt);
   }
-  const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
-  last_utime_ = view.utime;
-  PoseUpdateResult update;
-  bool numeric_failure = false;
-  try {
-    if (options_.pose_ekf.ego_motion) {
-      pose_ekf_.PredictWithEgoMotion(dt, view.X_BE.inverse() * previous_X_BE_);
-    } else {
-      pose_ekf_.Predict(dt);
-    }
-    const PoseState x_prior = pose_ekf_.state();
-    const Eigen::Matrix3Xd points_O = this->points_O();
-    const bool gate = options_.pose_ekf.gate_chi2 > 0.0;
-    update = pose_ekf_.Update(view.uv_px, view.found, points_O,
-                              gate ? PointCovariancesOf(layout_, P_beta_) : std::vector<Matrix3>(),
-                              gate);
-    if (update.updated) {
-      // The features the pose filter used: PoseEkf::Update's selection at the same a
-      // priori pose, less those its gate rejected.
-      const Pose X_CO =
-          pose_ekf_.measurement_model().X_CE() * PoseFromVector(PoseVectorOf(x_prior));
-      std::vector<int> used;
-      for (const int j : UsableFeatures(view.uv_px, view.found, X_CO, points_O)) {
-        if (std::find(update.gated.begin(), update.gated.end(), j) == update.gated.end()) {
-          used.push_back(j);
-        }
+  const PoseState x_prior = pose_ekf_.state();
+  const Eigen::Matrix3Xd points_O = this->points_O();
+  const bool gate = options_.pose_ekf.gate_chi2 > 0.0;
+  const PoseUpdateResult update = pose_ekf_.Update(
+      view.uv_px, view.found, points_O,
+      gate ? PointCovariancesOf(layout_, P_beta_) : std::vector<Matrix3>(), gate);
+  if (update.updated) {
+    // The features the pose filter used: PoseEkf::Update's selection at the same a
+    // priori pose, less those its gate rejected.
+    const Pose X_CO =
+        pose_ekf_.measurement_model().X_CE() * PoseFromVector(PoseVectorOf(x_prior));
+    std::vector<int> used;
+    for (const int j : UsableFeatures(view.uv_px, view.found, X_CO, points_O)) {
+      if (std::find(update.gated.begin(), update.gated.end(), j) == update.gated.end()) {
+        used.push_back(j);
       }
-      UpdateModel(view, x_prior, used);
     }
-  } catch (const std::domain_error&) {
-    numeric_failure = true;  // gimbal lock in the ego-motion transition
+    UpdateModel(view, x_prior, used);
   }
-  previous_X_BE_ = view.X_BE;
-  if (numeric_failure || !pose_ekf_.state().allFinite() || !pose_ekf_.covariance().allFinite() ||
-      !beta_.allFinite() || !P_beta_.allFinite()) {
-    Reset();
-    report.reset_non_finite = true;
-    return report;
-  }
-  ReportPoseUpdate(update, &report);
-  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
-  return report;
+  return update;
+}
+
+bool DualEkf::FilterFinite() const {
+  return pose_ekf_.state().allFinite() && pose_ekf_.covariance().allFinite() &&
+         beta_.allFinite() && P_beta_.allFinite();
 }
 
 void DualEkf::UpdateModel(const View& view, const PoseState& x_prior,
@@ -117,30 +91,17 @@ void DualEkf::UpdateModel(const View& view, const PoseState& x_prior,
   P_beta_ = (0.5 * (P_beta_ + P_beta_.transpose())).eval();
 }
 
-void DualEkf::StartFrom(const StartEstimate& start, const View& view) {
-  ValidateStart(layout_, start);
-  CheckStartView(kWho, view, has_frame_, last_utime_);
-  Reset();
-  has_frame_ = true;
-  last_utime_ = view.utime;
-  InitializeFrom(start, view);
-}
-
-void DualEkf::Reset() {
+void DualEkf::ResetFilter() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
   beta_.setZero();
   P_beta_.setZero();
-  start_.Reset();
-  tracking_.Reset();
 }
 
-void DualEkf::InitializeFrom(const StartEstimate& start, const View& view) {
+void DualEkf::InitializeFilter(const StartEstimate& start) {
   const int n = layout_.num_free();
   beta_ = layout_.ModelVectorFromPoints(start.points_O);
   P_beta_ = start.model_std * start.model_std * Eigen::MatrixXd::Identity(n, n);
   pose_ekf_.Initialize(PoseVectorFromPose(start.X_EO));
-  tracking_.Start(view.utime);
-  previous_X_BE_ = view.X_BE;
 }
 
 }  // namespace pbvs

@@ -29,14 +29,14 @@
 #include "camera/pinhole_camera.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_start.h"
+#include "estimation/filter_estimator.h"
 #include "estimation/pose_ekf.h"
 #include "estimation/target_estimator.h"
-#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
 
-class DualEkf final : public TargetEstimator {
+class DualEkf final : public FilterEstimator {
  public:
   // Reads options.pose_ekf, the start options (StartOptionsOf), lost_timeout and
   // model_converged_std. With pose_ekf.gate_chi2 > 0 the pose filter gates as in the
@@ -46,13 +46,8 @@ class DualEkf final : public TargetEstimator {
           const DecoupledEstimatorOptions& options);
 
   std::string name() const override { return "dual"; }
-  EstimatorFrameReport ProcessFrame(const View& view) override;
-  void StartFrom(const StartEstimate& start, const View& view) override;
-  // Forgets the estimate; frames must still come after last_utime().
-  void Reset() override;
 
   bool initialized() const override { return pose_ekf_.initialized(); }
-  EstimatorStatus status() const override { return tracking_.status(); }
   PoseVector pose() const override { return pose_ekf_.pose(); }
   PoseVector pose_std() const override { return pose_ekf_.pose_std(); }
   Eigen::Matrix3Xd points_O() const override { return layout_.PointsFromModelVector(beta_); }
@@ -60,10 +55,12 @@ class DualEkf final : public TargetEstimator {
   Eigen::MatrixXd model_covariance() const override { return P_beta_; }
   bool model_converged() const override;
   const PoseEkf& pose_ekf() const { return pose_ekf_; }
-  int64_t last_utime() const { return last_utime_; }
 
  private:
-  void InitializeFrom(const StartEstimate& start, const View& view);
+  void InitializeFilter(const StartEstimate& start) override;
+  PoseUpdateResult StepFilter(double dt, const Pose& X_EkEkm1, const View& view) override;
+  bool FilterFinite() const override;
+  void ResetFilter() override;
   // The model filter's update on the features `used` with the a priori pose x_prior and the
   // a priori model (the one the pose filter used).
   void UpdateModel(const View& view, const PoseState& x_prior, const std::vector<int>& used);
@@ -75,11 +72,6 @@ class DualEkf final : public TargetEstimator {
   PoseEkf pose_ekf_;
   Eigen::VectorXd beta_;
   Eigen::MatrixXd P_beta_;
-  EstimatorStart start_;
-  TrackingStatus tracking_;
-  bool has_frame_ = false;
-  int64_t last_utime_ = 0;
-  Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
 };
 
 }  // namespace pbvs

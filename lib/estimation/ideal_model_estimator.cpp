@@ -4,7 +4,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "estimation/view_checks.h"
 
 namespace pbvs {
 namespace {
@@ -40,14 +39,13 @@ void ValidateTrueModel(const TargetLayout& layout, const Eigen::Matrix3Xd& point
 IdealModelEstimator::IdealModelEstimator(const PinholeCamera& camera, const TargetLayout& layout,
                                          const Pose& X_EC, const DecoupledEstimatorOptions& options,
                                          const Eigen::Matrix3Xd& true_points_O)
-    : camera_(camera),
+    : FilterEstimator(kWho, camera, layout, X_EC, options),
+      camera_(camera),
       layout_(layout),
       X_EC_(X_EC),
       options_(options),
       points_O_(true_points_O),
-      pose_ekf_(camera, X_EC, options.pose_ekf),
-      start_(camera, layout, X_EC, StartOptionsOf(options)) {
-  options_.Validate();
+      pose_ekf_(camera, X_EC, options.pose_ekf) {
   ValidateTrueModel(layout_, points_O_);
 }
 
@@ -55,63 +53,25 @@ Eigen::MatrixXd IdealModelEstimator::model_covariance() const {
   return Eigen::MatrixXd::Zero(layout_.num_free(), layout_.num_free());
 }
 
-EstimatorFrameReport IdealModelEstimator::ProcessFrame(const View& view) {
-  CheckView(kWho, layout_, view, has_frame_, last_utime_);
-  EstimatorFrameReport report;
-  has_frame_ = true;
-  if (!initialized()) {
-    last_utime_ = view.utime;
-    if (const std::optional<StartEstimate> start = start_.Offer(view)) {
-      InitializeFrom(*start, view);
-      report.initialized_now = true;
-    }
-    return report;
-  }
-  const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
-  last_utime_ = view.utime;
-  PoseUpdateResult update;
-  bool numeric_failure = false;
-  try {
-    if (options_.pose_ekf.ego_motion) {
-      pose_ekf_.PredictWithEgoMotion(dt, view.X_BE.inverse() * previous_X_BE_);
-    } else {
-      pose_ekf_.Predict(dt);
-    }
-    // The model is exact: the gate (if any) needs no allowance for its uncertainty.
-    update = pose_ekf_.Update(view.uv_px, view.found, points_O_);
-  } catch (const std::domain_error&) {
-    numeric_failure = true;  // gimbal lock in the ego-motion transition
-  }
-  previous_X_BE_ = view.X_BE;
-  if (numeric_failure || !pose_ekf_.state().allFinite() || !pose_ekf_.covariance().allFinite()) {
-    Reset();
-    report.reset_non_finite = true;
-    return report;
-  }
-  ReportPoseUpdate(update, &report);
-  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
-  return report;
-}
-
-void IdealModelEstimator::StartFrom(const StartEstimate& start, const View& view) {
-  ValidateStart(layout_, start);
-  CheckStartView(kWho, view, has_frame_, last_utime_);
-  Reset();
-  has_frame_ = true;
-  last_utime_ = view.utime;
-  InitializeFrom(start, view);
-}
-
-void IdealModelEstimator::Reset() {
-  pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
-  start_.Reset();
-  tracking_.Reset();
-}
-
-void IdealModelEstimator::InitializeFrom(const StartEstimate& start, const View& view) {
+void IdealModelEstimator::InitializeFilter(const StartEstimate& start) {
   pose_ekf_.Initialize(PoseVectorFromPose(start.X_EO));
-  tracking_.Start(view.utime);
-  previous_X_BE_ = view.X_BE;
 }
+
+PoseUpdateResult IdealModelEstimator::StepFilter(double dt, const Pose& X_EkEkm1,
+                                                 const View& view) {
+  if (options_.pose_ekf.ego_motion) {
+    pose_ekf_.PredictWithEgoMotion(dt, X_EkEkm1);
+  } else {
+    pose_ekf_.Predict(dt);
+  }
+  // The model is exact: the gate (if any) needs no allowance for its uncertainty.
+  return pose_ekf_.Update(view.uv_px, view.found, points_O_);
+}
+
+bool IdealModelEstimator::FilterFinite() const {
+  return pose_ekf_.state().allFinite() && pose_ekf_.covariance().allFinite();
+}
+
+void IdealModelEstimator::ResetFilter() { pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf); }
 
 }  // namespace pbvs

@@ -13,14 +13,14 @@
 #include "camera/pinhole_camera.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_start.h"
+#include "estimation/filter_estimator.h"
 #include "estimation/pose_ekf.h"
 #include "estimation/target_estimator.h"
-#include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
 
-class IdealModelEstimator final : public TargetEstimator {
+class IdealModelEstimator final : public FilterEstimator {
  public:
   // true_points_O: 3 x p, finite, in the layout's target frame (Fig. 2: the coordinates
   // the frame fixes are zero); throws std::invalid_argument otherwise. Reads
@@ -29,15 +29,11 @@ class IdealModelEstimator final : public TargetEstimator {
                       const DecoupledEstimatorOptions& options,
                       const Eigen::Matrix3Xd& true_points_O);
 
+  // It starts at the start's X_EO; the start's points_O must still be valid (ValidateStart)
+  // but are unused. Reset forgets the pose, never the true model.
   std::string name() const override { return "ideal_model"; }
-  EstimatorFrameReport ProcessFrame(const View& view) override;
-  // Starts at start.X_EO; start.points_O must still be valid (ValidateStart) but is unused.
-  void StartFrom(const StartEstimate& start, const View& view) override;
-  // Forgets the pose (never the true model); frames must still come after last_utime().
-  void Reset() override;
 
   bool initialized() const override { return pose_ekf_.initialized(); }
-  EstimatorStatus status() const override { return tracking_.status(); }
   PoseVector pose() const override { return pose_ekf_.pose(); }
   PoseVector pose_std() const override { return pose_ekf_.pose_std(); }
   Eigen::Matrix3Xd points_O() const override { return points_O_; }
@@ -45,10 +41,12 @@ class IdealModelEstimator final : public TargetEstimator {
   Eigen::MatrixXd model_covariance() const override;
   bool model_converged() const override { return true; }
   const PoseEkf& pose_ekf() const { return pose_ekf_; }
-  int64_t last_utime() const { return last_utime_; }
 
  private:
-  void InitializeFrom(const StartEstimate& start, const View& view);
+  void InitializeFilter(const StartEstimate& start) override;
+  PoseUpdateResult StepFilter(double dt, const Pose& X_EkEkm1, const View& view) override;
+  bool FilterFinite() const override;
+  void ResetFilter() override;
 
   PinholeCamera camera_;
   TargetLayout layout_;
@@ -56,11 +54,6 @@ class IdealModelEstimator final : public TargetEstimator {
   DecoupledEstimatorOptions options_;
   Eigen::Matrix3Xd points_O_;
   PoseEkf pose_ekf_;
-  EstimatorStart start_;
-  TrackingStatus tracking_;
-  bool has_frame_ = false;
-  int64_t last_utime_ = 0;
-  Pose previous_X_BE_ = Pose::Identity();  // the encoders at the last processed frame
 };
 
 // Throws std::invalid_argument unless points_O is 3 x p, finite, and zero in the
