@@ -167,8 +167,17 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
     }
   }
   const double end_time = static_cast<double>(trajectory.size() - 1) / scenario.camera_rate;
-  for (RunningEstimator& run : runs) {
+  for (size_t k = 0; k < runs.size(); ++k) {
+    RunningEstimator& run = runs[k];
     EstimatorTrialRecord& record = run.record;
+    // The augmented-state and dual EKFs update the model on every image from their start.
+    const EstimatorMethod method = scenario.estimators[k].method;
+    if (record.initialized &&
+        (method == EstimatorMethod::kAugmented || method == EstimatorMethod::kDual)) {
+      for (int i = record.start_frame; i < static_cast<int>(trajectory.size()); ++i) {
+        record.consumed_frames.push_back(i);
+      }
+    }
     record.pose_errors = run.pose_errors.Mean();
     record.seconds_per_frame =
         std::chrono::duration<double>(run.busy).count() / static_cast<double>(trajectory.size());

@@ -29,7 +29,9 @@ struct EstimatorTrialRecord {
   bool converged = false;
   bool diverged = false;
   std::string divergence_reason;     // empty unless diverged
-  std::vector<int> consumed_frames;  // the frames of the view pairs its model updates used
+  // The frames its model updates used: the view pairs' (decoupled EKF), every frame from
+  // its start (augmented-state and dual EKF), none (ideal model).
+  std::vector<int> consumed_frames;
   int model_updates = 0;
   double mean_nis_per_dof = std::nan("");  // of its model updates
   double seconds_per_frame = 0.0;          // wall time of ProcessFrame

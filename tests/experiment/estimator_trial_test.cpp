@@ -59,6 +59,16 @@ TEST(EstimatorTrialTest, EveryEstimatorSeesTheSameFramesAndTheRecordsAreFilled) 
   EXPECT_LT(ideal.pose_errors.head<3>().maxCoeff(), 1e-4);
 }
 
+TEST(EstimatorTrialTest, TheBaselinesConsumeEveryFrameFromTheirStart) {
+  const TrialRecord trial =
+      RunOnce(NoiseFreeWith({EstimatorMethod::kAugmented, EstimatorMethod::kDual}, 1.0));
+  for (const EstimatorTrialRecord& record : trial.estimators) {
+    ASSERT_TRUE(record.initialized) << record.name;
+    EXPECT_EQ(record.consumed_frames.size(), 31u) << record.name;  // frames 0..30
+    EXPECT_EQ(record.consumed_frames.front(), record.start_frame) << record.name;
+  }
+}
+
 TEST(EstimatorTrialTest, PerturbedTruthStartsEveryEstimatorFromTheSameStart) {
   Scenario scenario =
       NoiseFreeWith({EstimatorMethod::kDecoupled, EstimatorMethod::kAugmented}, 1.0);
