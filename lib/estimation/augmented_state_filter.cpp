@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimation/feature_gate.h"
+#include "estimation/kalman_update.h"
 #include "estimation/model_projection.h"
 #include "estimation/pose_process_model.h"
 #include "geometry/roll_pitch_yaw.h"
@@ -136,42 +138,18 @@ PoseUpdateResult AugmentedStateFilter::Update(const Eigen::Matrix2Xd& uv_px,
     H.rightCols(n) =
         ModelProjectionJacobian(measurement_model_.camera(), layout_, X_CO, points_O, used);
     if (pass == 1 || options_.gate_chi2 <= 0.0) break;
-    const Eigen::MatrixXd PHt = P_ * H.transpose();
-    std::vector<int> kept;
-    for (int k = 0; k < static_cast<int>(used.size()); ++k) {
-      const Eigen::Matrix2d S_k =
-          H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
-      const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
-      if (nu.dot(S_k.ldlt().solve(nu)) > options_.gate_chi2) {
-        result.gated.push_back(used[k]);
-      } else {
-        kept.push_back(used[k]);
-      }
-    }
-    if (kept.size() == used.size()) break;
-    // A gate that rejects most features says the prediction is off, not the measurements.
-    if (2 * kept.size() < used.size()) {
-      result.gate_overridden = true;
-      result.gated.clear();
-      break;
-    }
-    used = kept;
+    const FeatureGate gate = GateFeatures(uv_px, used, predicted, H, P_, r, options_.gate_chi2);
+    result.gate_overridden = gate.overridden;
+    result.gated = gate.gated;
+    if (gate.gated.empty()) break;
+    used = gate.kept;
   }
   result.num_gated = static_cast<int>(result.gated.size());
   const int m = static_cast<int>(used.size());
   Eigen::VectorXd z(2 * m);
   for (int k = 0; k < m; ++k) z.segment<2>(2 * k) = uv_px.col(used[k]);
   const Eigen::VectorXd innovation = z - predicted;
-  // K = P H^T (R + H P H^T)^-1 (section IV, for the augmented state).
-  const Eigen::MatrixXd PHt = P_ * H.transpose();
-  Eigen::MatrixXd S = H * PHt;
-  S.diagonal().array() += r;
-  const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
-  x_ += K * innovation;
-  // Joseph form keeps P symmetric positive definite despite rounding.
-  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P_.rows(), P_.cols()) - K * H;
-  P_ = I_KH * P_ * I_KH.transpose() + r * K * K.transpose();
-  P_ = (0.5 * (P_ + P_.transpose())).eval();
+  KalmanUpdate(H, innovation, r, &x_, &P_);  // section IV, for the augmented state
   for (const int i : {kPhi, kTheta, kPsi}) x_[i] = WrapAngle(x_[i]);
   result.updated = true;
   result.num_used = m;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "estimation/kalman_update.h"
 #include "estimation/model_projection.h"
 
 namespace pbvs {
@@ -80,15 +81,7 @@ void DualEkf::UpdateModel(const View& view, const PoseState& x_prior,
   // The model EKF of section IV with the image output equation: A1 = I, so the prediction
   // leaves beta and P unchanged; K = P H^T (R + H P H^T)^-1 with R = sigma^2 I.
   const double r = options_.pose_ekf.pixel_std * options_.pose_ekf.pixel_std;
-  const Eigen::MatrixXd PHt = P_beta_ * H.transpose();
-  Eigen::MatrixXd S = H * PHt;
-  S.diagonal().array() += r;
-  const Eigen::MatrixXd K = S.ldlt().solve(PHt.transpose()).transpose();
-  beta_ += K * innovation;
-  // Joseph form keeps P symmetric positive definite despite rounding.
-  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(P_beta_.rows(), P_beta_.cols()) - K * H;
-  P_beta_ = I_KH * P_beta_ * I_KH.transpose() + r * K * K.transpose();
-  P_beta_ = (0.5 * (P_beta_ + P_beta_.transpose())).eval();
+  KalmanUpdate(H, innovation, r, &beta_, &P_beta_);
 }
 
 void DualEkf::ResetFilter() {

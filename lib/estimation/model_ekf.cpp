@@ -8,6 +8,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include "estimation/model_projection.h"
+
 namespace pbvs {
 namespace {
 
@@ -232,19 +234,10 @@ Eigen::Matrix3Xd ModelEkf::points_std() const {
 }
 
 std::vector<Matrix3> ModelEkf::point_covariances() const {
-  std::vector<Matrix3> covariances(static_cast<size_t>(layout_.num_points()), Matrix3::Zero());
-  if (!initialized_) return covariances;
-  // Row r of the stacked point vector [X_1 Y_1 Z_1 X_2 ...] is coordinate r % 3 of point
-  // r / 3; beta_O entry a sits at row free_rows[a] (eq. 15).
-  const std::vector<int>& rows = layout_.free_rows();
-  for (size_t a = 0; a < rows.size(); ++a) {
-    for (size_t b = 0; b < rows.size(); ++b) {
-      if (rows[a] / 3 != rows[b] / 3) continue;
-      covariances[static_cast<size_t>(rows[a] / 3)](rows[a] % 3, rows[b] % 3) =
-          P_(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-    }
+  if (!initialized_) {
+    return std::vector<Matrix3>(static_cast<size_t>(layout_.num_points()), Matrix3::Zero());
   }
-  return covariances;
+  return PointCovariancesOf(layout_, covariance());
 }
 
 }  // namespace pbvs

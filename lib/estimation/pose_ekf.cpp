@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimation/feature_gate.h"
+#include "estimation/model_projection.h"
 #include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
@@ -101,16 +103,10 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
     throw std::invalid_argument(msg.str());
   }
   PoseUpdateResult result;
-  std::vector<int> used;
   // A feature whose model point the current pose puts behind the camera has no prediction
   // to compare with (a diverged pose): leave it out rather than fail.
   const Pose X_CO = measurement_model_.X_CE() * X_EO();
-  for (int j = 0; j < p; ++j) {
-    if (found[j] && uv_px.col(j).allFinite() &&
-        (X_CO * points_O.col(j)).z() >= PinholeCamera::kMinDepth) {
-      used.push_back(j);
-    }
-  }
+  std::vector<int> used = UsableFeatures(uv_px, found, X_CO, points_O);
   const double r = options_.pixel_std * options_.pixel_std;
   Eigen::VectorXd predicted;
   Eigen::MatrixXd H;
@@ -121,35 +117,21 @@ PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vecto
     }
     measurement_model_.PredictWithJacobian(x_, points_O, used, &predicted, &H);
     if (pass == 1 || options_.gate_chi2 <= 0.0 || !apply_gate) break;
-    // Gate each feature on its own 2x2 innovation covariance, then redo the prediction
-    // with the survivors.
-    const Eigen::MatrixXd PHt = P_ * H.transpose();
-    std::vector<int> kept;
-    for (int k = 0; k < static_cast<int>(used.size()); ++k) {
-      Eigen::Matrix2d S_k =
-          H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
-      if (!point_covariances.empty()) {
-        const Vector3 p_C = X_CO * points_O.col(used[k]);
-        const Eigen::Matrix<double, 2, 3> J =
-            measurement_model_.camera().ProjectJacobian(p_C) * X_CO.linear();
-        S_k += J * point_covariances[used[k]] * J.transpose();
-      }
-      const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
-      if (nu.dot(S_k.ldlt().solve(nu)) > options_.gate_chi2) {
-        result.gated.push_back(used[k]);
-      } else {
-        kept.push_back(used[k]);
-      }
+    // Gate each feature on its own 2x2 innovation covariance, widened by the model's own
+    // uncertainty, then redo the prediction with the survivors.
+    std::vector<Eigen::Matrix2d> allowances;
+    for (int k = 0; k < static_cast<int>(used.size()) && !point_covariances.empty(); ++k) {
+      const Vector3 p_C = X_CO * points_O.col(used[k]);
+      const Eigen::Matrix<double, 2, 3> J =
+          measurement_model_.camera().ProjectJacobian(p_C) * X_CO.linear();
+      allowances.push_back(J * point_covariances[used[k]] * J.transpose());
     }
-    if (kept.size() == used.size()) break;
-    // A gate that rejects most features says the prediction is off (a model that just
-    // changed, a pose that drifted), not the measurements: keep them all.
-    if (2 * kept.size() < used.size()) {
-      result.gate_overridden = true;
-      result.gated.clear();
-      break;
-    }
-    used = kept;
+    const FeatureGate gate =
+        GateFeatures(uv_px, used, predicted, H, P_, r, options_.gate_chi2, allowances);
+    result.gate_overridden = gate.overridden;
+    result.gated = gate.gated;
+    if (gate.gated.empty()) break;
+    used = gate.kept;
   }
   result.num_gated = static_cast<int>(result.gated.size());
   const int m = static_cast<int>(used.size());

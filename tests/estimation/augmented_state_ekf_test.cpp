@@ -13,28 +13,15 @@
 namespace pbvs {
 namespace {
 
+using test::ModelError;
 using test::OrbitFrameAt;
 using test::PaperLayout;
 using test::SyntheticScene;
 
-// Exact pixels and encoders. With ego motion the true rates are zero, and a small process
-// noise keeps them from absorbing the mismatch between the encoders' metric motion and a
-// wrongly scaled model. The assumed pixel noise stays at 0.5 px: a much smaller R makes the
-// EKF overconfident early (linearisation) and it then converges far more slowly.
+// Exact pixels and encoders. The assumed pixel noise stays at 0.5 px: a much smaller R makes
+// the EKF overconfident early (linearisation) and it then converges far more slowly.
 DecoupledEstimatorOptions NoiseFreeOptions(bool ego_motion) {
-  DecoupledEstimatorOptions options;
-  options.target_plane_height = 0.0;
-  options.pose_ekf.pixel_std = 0.5;
-  options.pose_ekf.ego_motion = ego_motion;
-  if (ego_motion) {
-    options.pose_ekf.process_noise.linear_acceleration_psd = 1e-8;
-    options.pose_ekf.process_noise.angular_acceleration_psd = 1e-8;
-  }
-  return options;
-}
-
-double ModelError(const TargetEstimator& estimator, const SyntheticScene& scene) {
-  return (estimator.points_O() - scene.points_O()).cwiseAbs().maxCoeff();
+  return test::NoiseFreeEstimatorOptions(ego_motion, 0.5);
 }
 
 // Mean distance of the non-origin points from the origin, estimate over truth.

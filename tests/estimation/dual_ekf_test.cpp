@@ -17,25 +17,13 @@
 namespace pbvs {
 namespace {
 
+using test::ModelError;
 using test::OrbitFrameAt;
 using test::PaperLayout;
 using test::SyntheticScene;
 
-// Exact pixels and encoders; with ego motion the true rates are zero.
 DecoupledEstimatorOptions NoiseFreeOptions(bool ego_motion) {
-  DecoupledEstimatorOptions options;
-  options.target_plane_height = 0.0;
-  options.pose_ekf.pixel_std = 0.05;
-  options.pose_ekf.ego_motion = ego_motion;
-  if (ego_motion) {
-    options.pose_ekf.process_noise.linear_acceleration_psd = 1e-8;
-    options.pose_ekf.process_noise.angular_acceleration_psd = 1e-8;
-  }
-  return options;
-}
-
-double ModelError(const TargetEstimator& estimator, const SyntheticScene& scene) {
-  return (estimator.points_O() - scene.points_O()).cwiseAbs().maxCoeff();
+  return test::NoiseFreeEstimatorOptions(ego_motion, 0.05);
 }
 
 // The truth is a fixed point of the noise-free dual EKF: zero innovations leave both

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_start.h"
 #include "estimation/model_measurement.h"
+#include "estimation/target_estimator.h"
 #include "geometry/pose.h"
 #include "geometry/roll_pitch_yaw.h"
 #include "target/target_layout.h"
@@ -39,6 +41,26 @@ inline StartEstimate PerturbedStart(const SyntheticScene& scene, const TargetLay
                                    X_EO.translation() + Vector3(0.003, -0.002, 0.004));
   return StartEstimate{layout.PointsFromModelVector(beta), X_EO_start, model_std,
                        InitializationMethod::kMidpoint};
+}
+
+// Options for exact pixels and encoders, assuming `pixel_std`; with ego motion the true
+// rates are zero, and a process noise of 1e-8 keeps the rate states from absorbing the
+// mismatch between the encoders' metric motion and a wrongly scaled model.
+inline DecoupledEstimatorOptions NoiseFreeEstimatorOptions(bool ego_motion, double pixel_std) {
+  DecoupledEstimatorOptions options;
+  options.target_plane_height = 0.0;
+  options.pose_ekf.pixel_std = pixel_std;
+  options.pose_ekf.ego_motion = ego_motion;
+  if (ego_motion) {
+    options.pose_ekf.process_noise.linear_acceleration_psd = 1e-8;
+    options.pose_ekf.process_noise.angular_acceleration_psd = 1e-8;
+  }
+  return options;
+}
+
+// The largest coordinate error of the estimator's model (m).
+inline double ModelError(const TargetEstimator& estimator, const SyntheticScene& scene) {
+  return (estimator.points_O() - scene.points_O()).cwiseAbs().maxCoeff();
 }
 
 }  // namespace test

@@ -1,0 +1,28 @@
+#include "estimation/feature_gate.h"
+
+#include <Eigen/Cholesky>
+
+namespace pbvs {
+
+FeatureGate GateFeatures(const Eigen::Matrix2Xd& uv_px, const std::vector<int>& used,
+                         const Eigen::VectorXd& predicted, const Eigen::MatrixXd& H,
+                         const Eigen::MatrixXd& P, double r, double gate_chi2,
+                         const std::vector<Eigen::Matrix2d>& allowances) {
+  const Eigen::MatrixXd PHt = P * H.transpose();
+  FeatureGate gate;
+  for (int k = 0; k < static_cast<int>(used.size()); ++k) {
+    Eigen::Matrix2d S_k =
+        H.middleRows<2>(2 * k) * PHt.middleCols<2>(2 * k) + r * Eigen::Matrix2d::Identity();
+    if (!allowances.empty()) S_k += allowances[static_cast<size_t>(k)];
+    const Eigen::Vector2d nu = uv_px.col(used[k]) - predicted.segment<2>(2 * k);
+    (nu.dot(S_k.ldlt().solve(nu)) > gate_chi2 ? gate.gated : gate.kept).push_back(used[k]);
+  }
+  if (2 * gate.kept.size() < used.size()) {
+    gate.overridden = true;
+    gate.gated.clear();
+    gate.kept = used;
+  }
+  return gate;
+}
+
+}  // namespace pbvs
