@@ -21,7 +21,7 @@
 namespace {
 
 constexpr const char* kUsage = R"(usage: pbvs_experiment SCENARIO [options]
-       pbvs_experiment --study STUDY --out DIR [--trials N] [--quiet]
+       pbvs_experiment --study STUDY --out DIR [--trials N] [--seed S] [--quiet]
 
 SCENARIO is a scenario file, or the name of one in config/scenarios/ (e.g. paper_dekf,
 paper_table1, paper_table2). STUDY is a study file or the name of one in config/studies/
@@ -84,6 +84,7 @@ int RunStudy(const pbvs::CommandLine& cli) {
   for (size_t v = 0; v < study.variants.size(); ++v) {
     pbvs::Scenario scenario = study.variants[v].scenario;
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
+    scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
     std::cerr << "pbvs_experiment: study '" << study.name << "' variant " << v + 1 << "/"
               << study.variants.size() << "\n";
     all.push_back(Run(scenario, quiet));
@@ -117,12 +118,26 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (cli.Has("study")) {
+      for (const char* single : {"json", "csv"}) {
+        if (cli.Has(single)) {
+          std::cerr << "pbvs_experiment: --study writes DIR/<variant>.json itself; expected no --"
+                    << single << ", received --" << single << " " << cli.Get(single, "")
+                    << "\n\n" << kUsage;
+          return 2;
+        }
+      }
       if (!cli.positional().empty()) {
         std::cerr << "pbvs_experiment: --study takes no scenario, received '"
                   << cli.positional()[0] << "'\n\n" << kUsage;
         return 2;
       }
       return RunStudy(cli);
+    }
+    if (cli.Has("out")) {
+      std::cerr << "pbvs_experiment: --out is the output directory of --study; expected --study "
+                   "with it, received --out "
+                << cli.Get("out", "") << " alone\n\n" << kUsage;
+      return 2;
     }
     if (cli.positional().size() != 1) {
       std::cerr << "pbvs_experiment: expected one scenario, received "
