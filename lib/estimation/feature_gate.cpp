@@ -6,7 +6,7 @@ namespace pbvs {
 
 FeatureGate GateFeatures(const Eigen::Matrix2Xd& uv_px, const std::vector<int>& used,
                          const Eigen::VectorXd& predicted, const Eigen::MatrixXd& H,
-                         const Eigen::MatrixXd& P, double r, double gate_chi2,
+                         const Eigen::Ref<const Eigen::MatrixXd>& P, double r, double gate_chi2,
                          const std::vector<Eigen::Matrix2d>& allowances) {
   const Eigen::MatrixXd PHt = P * H.transpose();
   FeatureGate gate;

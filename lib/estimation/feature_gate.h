@@ -22,7 +22,7 @@ struct FeatureGate {
 // r the pixel variance; `allowances` empty or one 2 x 2 term per feature added to its S_k.
 FeatureGate GateFeatures(const Eigen::Matrix2Xd& uv_px, const std::vector<int>& used,
                          const Eigen::VectorXd& predicted, const Eigen::MatrixXd& H,
-                         const Eigen::MatrixXd& P, double r, double gate_chi2,
+                         const Eigen::Ref<const Eigen::MatrixXd>& P, double r, double gate_chi2,
                          const std::vector<Eigen::Matrix2d>& allowances = {});
 
 }  // namespace pbvs
