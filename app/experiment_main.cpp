@@ -7,6 +7,7 @@
 #include <iostream>
 #include <vector>
 
+#include "closed_loop/closed_loop_experiment.h"
 #include "config/command_line.h"
 #include "config/estimator_config.h"
 #include "config/yaml_reader.h"
@@ -17,6 +18,7 @@
 #include "experiment/study.h"
 #include "experiment/study_report.h"
 #include "experiment/two_view_experiment.h"
+#include "lcm_bridge/bus_names.h"
 
 namespace {
 
@@ -24,7 +26,9 @@ constexpr const char* kUsage = R"(usage: pbvs_experiment SCENARIO [options]
        pbvs_experiment --study STUDY --out DIR [--trials N] [--seed S] [--quiet]
 
 SCENARIO is a scenario file, or the name of one in config/scenarios/ (e.g. paper_dekf,
-paper_table1, paper_table2). STUDY is a study file or the name of one in config/studies/
+paper_table1, paper_table2, closed_loop). A closed_loop scenario (the configs of
+sim/launch.sh) runs the whole loop in process: robot sim, estimator and controller with the
+camera and tracker replaced by projected, noisy features, in simulated time. STUDY is a study file or the name of one in config/studies/
 (e.g. accuracy): every variant of it is run, and DIR gets <variant>.md, <variant>.json,
 <variant>_model_rmse.png and summary.md (all variants' tables and one row per variant).
 
@@ -74,12 +78,65 @@ pbvs::ExperimentResults Run(const pbvs::Scenario& scenario, bool quiet) {
              : pbvs::RunDecoupledEkfExperiment(scenario, progress);
 }
 
+// The scenario's kind, read before choosing its loader.
+std::string KindOf(const std::string& path) {
+  return pbvs::YamlReader::FromFile(path).GetString("kind", "dekf");
+}
+
+pbvs::ClosedLoopResults RunClosedLoop(pbvs::ClosedLoopScenario scenario,
+                                      const pbvs::CommandLine& cli, bool quiet) {
+  scenario.trials = cli.GetInt("trials", scenario.trials, 1);
+  scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
+  std::cerr << "pbvs_experiment: closed-loop scenario '" << scenario.name << "' from "
+            << scenario.file << ", " << scenario.trials << " runs of " << scenario.setup.duration
+            << " s from seed " << scenario.seed << ", pixel noise "
+            << scenario.setup.feature_camera.pixel_noise_std << " px"
+            << (scenario.random_placement ? ", random placements" : "")
+            << (scenario.random_target ? ", random targets" : "") << "\n";
+  const int report_every = std::max(1, scenario.trials / 10);
+  int converged = 0;
+  return pbvs::RunClosedLoopExperiment(
+      scenario, [&](int done, int total, const pbvs::ClosedLoopTrial& trial) {
+        converged += trial.converged ? 1 : 0;
+        if (!quiet && (done % report_every == 0 || done == total)) {
+          std::cerr << "  run " << done << "/" << total << ": " << converged
+                    << " converged so far; last " << pbvs::ToString(trial.final_mode) << " ("
+                    << trial.final_reason << "), " << trial.wall_seconds << " s wall\n";
+        }
+      });
+}
+
 int RunStudy(const pbvs::CommandLine& cli) {
   if (!cli.Has("out")) throw std::runtime_error("--study: expected --out DIR, received none");
   const pbvs::Study study = pbvs::LoadStudy(pbvs::FindStudyFile(cli.Get("study", "")));
   const std::string out_dir = cli.Get("out", "");
   std::filesystem::create_directories(out_dir);
   const bool quiet = cli.Has("quiet");
+  if (study.kind == "closed_loop") {
+    std::ofstream summary = OpenOutput(out_dir + "/summary.md");
+    summary << "# Study " << study.name << "\n\n" << study.description << "\n\n";
+    for (size_t v = 0; v < study.variants.size(); ++v) {
+      pbvs::ClosedLoopScenario scenario = pbvs::LoadClosedLoopScenario(*study.variants[v].config);
+      scenario.name = study.variants[v].name;
+      if (!study.variants[v].description.empty()) {
+        scenario.description = study.variants[v].description;
+      }
+      if (study.trials > 0) scenario.trials = study.trials;
+      std::cerr << "pbvs_experiment: study '" << study.name << "' variant " << v + 1 << "/"
+                << study.variants.size() << "\n";
+      const pbvs::ClosedLoopResults results = RunClosedLoop(scenario, cli, quiet);
+      const std::string stem = out_dir + "/" + study.variants[v].name;
+      std::ofstream markdown = OpenOutput(stem + ".md");
+      pbvs::WriteClosedLoopMarkdown(results, markdown);
+      std::ofstream json = OpenOutput(stem + ".json");
+      pbvs::WriteClosedLoopJson(results, json);
+      pbvs::WriteClosedLoopMarkdown(results, summary);
+      pbvs::WriteClosedLoopMarkdown(results, std::cout);
+    }
+    std::cerr << "pbvs_experiment: wrote " << out_dir << "/summary.md and "
+              << study.variants.size() << " variants' reports\n";
+    return 0;
+  }
   std::vector<pbvs::ExperimentResults> all;
   for (size_t v = 0; v < study.variants.size(); ++v) {
     pbvs::Scenario scenario = study.variants[v].scenario;
@@ -144,7 +201,23 @@ int main(int argc, char** argv) {
                 << cli.positional().size() << " arguments\n\n" << kUsage;
       return 2;
     }
-    pbvs::Scenario scenario = pbvs::LoadScenario(pbvs::FindScenarioFile(cli.positional()[0]));
+    const std::string path = pbvs::FindScenarioFile(cli.positional()[0]);
+    if (KindOf(path) == "closed_loop") {
+      if (cli.Has("csv")) {
+        std::cerr << "pbvs_experiment: a closed_loop scenario writes no CSV; expected --json "
+                     "only, received --csv\n";
+        return 2;
+      }
+      const pbvs::ClosedLoopResults results =
+          RunClosedLoop(pbvs::LoadClosedLoopScenario(path), cli, cli.Has("quiet"));
+      pbvs::WriteClosedLoopMarkdown(results, std::cout);
+      if (cli.Has("json")) {
+        std::ofstream json = OpenOutput(cli.Get("json", ""));
+        pbvs::WriteClosedLoopJson(results, json);
+      }
+      return 0;
+    }
+    pbvs::Scenario scenario = pbvs::LoadScenario(path);
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
     scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
     const pbvs::ExperimentResults results = Run(scenario, cli.Has("quiet"));

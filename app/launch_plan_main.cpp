@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const pbvs::YamlReader scenario = pbvs::YamlReader::FromFile(file.string());
-    std::vector<std::string> known = {"name", "description", "kind", "duration"};
+    // in_process: the in-process runner's section (pbvs_experiment), not the launcher's.
+    std::vector<std::string> known = {"name", "description", "kind", "duration", "in_process"};
     for (const char* key : kProcessKeys) known.push_back(key);
     scenario.RejectUnknownKeys(known);
     const std::string kind = scenario.GetString("kind");

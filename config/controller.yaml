@@ -2,7 +2,8 @@
 # SI units (m, rad, s) except keys ending in _deg. Frames (DESIGN.md): B base, E flange,
 # C camera, O target; E* is the flange where it should end up.
 robot: robot.yaml              # the arm (DH, joint limits, max_velocity, home)
-camera: camera.yaml            # X_EC: the excitation ellipse is the camera centre's path
+camera: camera.yaml            # X_EC and the intrinsics (the features' predicted images)
+target: target.yaml            # optional: the dot sizes, so the excitation keeps dots apart
 command_rate_hz: 50            # Hz, excitation and hold commands (servo commands: every pose)
 status_rate_hz: 10             # Hz, PBVS_STATUS at least this often (also on every pose)
 
@@ -22,12 +23,32 @@ desired:
   X_EO: {translation: [-0.0154, 0.0132, 0.1838], rpy_deg: [90.0, 0.0, 180.0]}
 
 # lambda(x) = (at_zero - at_infinity) exp(-slope_at_zero x / (at_zero - at_infinity))
-#             + at_infinity, x = |(L eJe)^+ e|_inf (ViSP's vpAdaptiveGain): gentle far away,
-# firm near the goal. Write {constant: 0.5} for a constant gain.
-gain: {at_zero: 1.2, at_infinity: 0.4, slope_at_zero: 10.0}   # 1/s
+#             + at_infinity, x = |(L eJe)^+ e|_inf (ViSP's vpAdaptiveGain): firm near the goal,
+# where the steps are small. Write {constant: 0.5} for a constant gain. Bounded by the loop's
+# delay: e' = -lambda e(t - tau) keeps a phase margin of pi/2 - lambda tau, so 60 deg needs
+# lambda <= (pi / 6) / tau; with tau = 67 ms (the pose is of an image one frame period old
+# plus the ~35 ms p99 exposure-to-command latency of the processes) that is 7.8 1/s. at_zero
+# takes half of it (a margin of 75 deg, still 60 deg at twice the delay); far away the
+# velocity limits below bound the step anyway.
+gain: {at_zero: 4.0, at_infinity: 2.0, slope_at_zero: 10.0}   # 1/s
 
-# CONVERGED once the estimated |p_E*E| <= translation and |theta u| <= rotation_deg for
-# `samples` poses in a row; the controller then holds that position.
+# translation_first: the translation converges exactly and the rotation with the joints it
+# leaves free (a 5-joint arm cannot tilt its flange across its arm plane, so the least-squares
+# step of `none`, vpServo's, trades millimetres of position for an unreachable tilt of the
+# estimate). On a 6-joint arm both give the same step.
+task_priority: translation_first
+
+# The servo moves the camera so that the model's centroid moves on a straight line in the
+# image (lib/control/pbvs_law.h); while the rotation left exceeds this it turns about the
+# target at the distance it is at before closing in, so the target is not turned while it
+# fills the image near the goal.
+align_before_approach_deg: 10.0
+
+# CONVERGED once the flange motion the servo still has to make is <= translation and
+# rotation_deg for `samples` poses in a row (on a goal the arm can reach, that is the estimated
+# |p_E*E| and |theta u|; an error the joints cannot take out, a tilt a 5-joint arm lacks,
+# makes no motion and must be within the reachability tolerances below). The law keeps regulating there, so the arm ends where the estimate
+# says the goal is, not anywhere within these tolerances.
 convergence: {translation: 0.0005, rotation_deg: 0.5, samples: 3}
 
 # HOLD when the TARGET_POSE is older than `pose` (its image utime against the newer of now
@@ -47,21 +68,42 @@ pose_period: {nominal: 0.0333333, max: 0.1}     # s
 # about 0.7 mm short of the goal.
 limits: {velocity_factor: 0.5, position_margin: 0.05, command_base_tolerance: 0.001}  # -, rad
 
-# Before servoing: the paper's periodic motion (section V.B, as config/excite.yaml) until the
-# model estimator has converged (TARGET_MODEL.converged, or update_count >= min_updates).
-# It may start and run while the estimate is still INITIALISING (while_initialising; the
-# motion does not use the pose, and a two-view estimator start needs it); LOST or a stale
-# pose holds it. Servoing always needs a TRACKING estimate.
+# Before servoing: motion that gives the model estimator parallax, until TARGET_MODEL says
+# the model has converged (`converged`: every coordinate's std below the estimator's
+# model_converged_std, estimator.yaml), or update_count >= min_updates if that is > 0.
+# plan: target (the default) puts the camera on a cone around the line of sight to the
+#   estimated target centre, at the depth it starts from, the optical axis on the target
+#   (lib/control/target_excitation.h). `parallax_deg` is the angle at the target between views
+#   half a period apart along the image's u and v axes, so the amplitude follows the depth.
+#   Every feature's predicted image stays image_margin_px inside the image and
+#   min_separation_px (plus the dots' radii) from the others, every joint within its limits
+#   and velocity_factor of its speed; where that fails the parallax shrinks by shrink_factor
+#   down to min_scale, and the log and PBVS_STATUS say why. Re-planned on every new model; the
+#   cone's centre follows the estimate at no more than centre_speed. Needs a TRACKING pose.
+# plan: base_ellipse is the paper's motion (section V.B, as config/excite.yaml): the camera
+#   centre on `motion`, an ellipse fixed in B, after approach_time; it may run while the
+#   estimate is still INITIALISING (while_initialising; a two-view estimator start needs it).
+# LOST or a stale pose holds either. Servoing always needs a TRACKING estimate.
 excite:
   enabled: true
-  while_initialising: true
-  approach_time: 3.0           # s, shortest move from where the arm is to the ellipse start
-  motion:
+  plan: target
+  target:
+    parallax_deg: [24.0, 16.0]   # deg, along the image's u and v axes
+    period: 4.0                  # s: the model EKF's pairs 60 frames (2 s) apart are opposite
+    ramp_time: 1.0               # s, from rest to the full amplitude
+    image_margin_px: 20.0        # px
+    min_separation_px: 4.0       # px, between two dots' discs
+    min_scale: 0.25
+    shrink_factor: 0.8
+    centre_speed: 0.02           # m/s
+  while_initialising: true       # base_ellipse only
+  approach_time: 3.0             # s, base_ellipse: shortest move to the ellipse start
+  motion:                        # base_ellipse
     center: [0.379, -0.047, 0.27]   # m, camera centre, in the base frame B
     radii: [0.05, 0.03]             # m, along x_B and y_B
     period: 4.0                     # s
     yaw_deg: 0.0                    # camera yaw about the vertical, looking straight down
-  model_converged: {use_flag: true, min_updates: 10}
+  model_converged: {use_flag: true, min_updates: 0}
 
 # Refuse to servo (HOLD, with the reason on PBVS_STATUS) unless the goal flange pose
 # X_BE* = X_BE(q) X_EO X_EO*^-1 has an inverse-kinematics solution within these tolerances

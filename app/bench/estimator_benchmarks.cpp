@@ -37,11 +37,12 @@ void BM_MidpointOfPoints(benchmark::State& state) {
   const PaperDekfRun& f = PaperDekf();
   const int n = f.scenario.estimator.model_update_interval;
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip skip;
   for (auto _ : state) {
     benchmark::DoNotOptimize(BuildModelMeasurement(f.simulator->camera(), f.simulator->layout(),
                                                    f.scenario.camera.X_EC, f.frames[0].view,
-                                                   f.frames[n].view, 0.5, 0.0, &measurement, &why));
+                                                   f.frames[n].view, {0.5, 0.0}, &measurement,
+                                                   &skip));
   }
   state.counters["points"] = f.simulator->layout().num_points();
 }
@@ -52,9 +53,9 @@ void BM_ModelEkfUpdate(benchmark::State& state) {
   const TargetLayout& layout = f.simulator->layout();
   const int n = f.scenario.estimator.model_update_interval;
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip skip;
   BuildModelMeasurement(f.simulator->camera(), layout, f.scenario.camera.X_EC, f.frames[0].view,
-                        f.frames[n].view, 0.5, 0.0, &measurement, &why);
+                        f.frames[n].view, {0.5, 0.0}, &measurement, &skip);
   ModelEkf ekf(layout, f.scenario.estimator.model_ekf);
   const Eigen::VectorXd beta = layout.ModelVectorFromPoints(f.simulator->true_points_O());
   const Eigen::MatrixXd P = 1e-4 * Eigen::MatrixXd::Identity(layout.num_free(), layout.num_free());

@@ -120,6 +120,9 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& overrides) {
 
 }  // namespace
 
+// A config's `base` chain ends within this many files.
+constexpr int kMaxBaseDepth = 8;
+
 struct YamlReader::Impl {
   std::string file;
   std::string directory;
@@ -195,7 +198,9 @@ struct YamlReader::Impl {
 
 YamlReader::YamlReader(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
-YamlReader YamlReader::FromFile(const std::string& path) {
+YamlReader YamlReader::FromFile(const std::string& path) { return FromFile(path, 0); }
+
+YamlReader YamlReader::FromFile(const std::string& path, int depth) {
   std::error_code error;
   if (!std::filesystem::exists(path, error)) {
     throw ConfigError("cannot open config file '" + path + "' (no such file)");
@@ -211,6 +216,27 @@ YamlReader YamlReader::FromFile(const std::string& path) {
   impl->file = path;
   impl->directory = DirectoryOf(path);
   impl->node = ParseDocument(text.str(), path);
+  const YAML::Node base = impl->Lookup("extends");
+  if (!base.IsDefined()) return YamlReader(std::move(impl));
+  // This file is its base with its own keys merged over it.
+  if (!base.IsScalar()) {
+    throw ConfigError(path + ": key 'extends': expected the path of the config file this one "
+                      "changes, received a " + std::string(base.IsMap() ? "mapping" : "sequence"));
+  }
+  if (depth >= kMaxBaseDepth) {
+    throw ConfigError(path + ": key 'extends': expected a chain of at most " +
+                      std::to_string(kMaxBaseDepth) + " base files, received a longer one (a "
+                      "file that is its own base?)");
+  }
+  std::string base_path = base.as<std::string>();
+  if (!std::filesystem::path(base_path).is_absolute()) {
+    base_path = (std::filesystem::path(impl->directory) / base_path).string();
+  }
+  const YamlReader parent = FromFile(base_path, depth + 1);
+  YAML::Node own = YAML::Clone(impl->node);
+  own.remove("extends");
+  impl->node = Merge(parent.impl_->node, own);
+  impl->file = path + " (extending " + base_path + ")";
   return YamlReader(std::move(impl));
 }
 

@@ -23,7 +23,11 @@ class ConfigError : public std::runtime_error {
 
 class YamlReader {
  public:
-  // Loads a file. Throws ConfigError if it is missing or not valid YAML.
+  // Loads a file. Throws ConfigError if it is missing or not valid YAML. A file whose
+  // top-level mapping has the key `extends: OTHER.yaml` is OTHER.yaml (relative to this file)
+  // with this file's other keys merged over it (as WithOverrides), so a variant of a config
+  // names only what it changes; relative paths in the merged document resolve against this
+  // file's directory, so a variant stays beside its base.
   static YamlReader FromFile(const std::string& path);
   // Parses text; `source_name` stands in for the file name in messages.
   static YamlReader FromString(const std::string& text, const std::string& source_name);
@@ -82,6 +86,7 @@ class YamlReader {
  private:
   struct Impl;
   explicit YamlReader(std::shared_ptr<const Impl> impl);
+  static YamlReader FromFile(const std::string& path, int depth);
   std::shared_ptr<const Impl> impl_;
 };
 

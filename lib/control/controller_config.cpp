@@ -35,20 +35,29 @@ ControllerConfig LoadControllerConfig(const std::string& path) {
 }
 
 ControllerConfig LoadControllerConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "status_rate_hz", "desired",
-                            "gain", "convergence", "timeouts", "pose_period", "limits", "excite",
-                            "reachability"});
+  reader.RejectUnknownKeys({"robot", "camera", "target", "command_rate_hz", "status_rate_hz",
+                            "desired", "gain", "task_priority", "align_before_approach_deg",
+                            "convergence", "timeouts",
+                            "pose_period", "limits", "excite", "reachability"});
   ControllerConfig config;
   config.robot_path = reader.GetPath("robot");
   config.camera_path = reader.GetPath("camera");
   config.robot = LoadRobotConfig(config.robot_path);
   config.camera = LoadCameraConfig(config.camera_path);
+  PbvsControllerOptions& o = config.controller;
+  o.camera = config.camera.intrinsics;
+  if (reader.Has("target")) {
+    config.target_path = reader.GetPath("target");
+    const TargetConfig target = LoadTargetConfig(config.target_path);
+    for (size_t j = 0; j < target.labels.size(); ++j) {
+      o.dot_diameters[target.labels[j]] = target.dot_diameters[j];
+    }
+  }
   config.command_rate_hz = reader.GetDouble("command_rate_hz", config.command_rate_hz);
   CheckRate(reader, "command_rate_hz", config.command_rate_hz);
   config.status_rate_hz = reader.GetDouble("status_rate_hz", config.status_rate_hz);
   CheckRate(reader, "status_rate_hz", config.status_rate_hz);
 
-  PbvsControllerOptions& o = config.controller;
   const YamlReader desired = reader.Child("desired");
   desired.RejectUnknownKeys({"X_EO"});
   o.X_EO_desired = desired.GetPose("X_EO");
@@ -71,6 +80,17 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     }
     gain.Check("", "a valid gain", [&] { o.gain.Validate(); });
   }
+  const std::string priority = reader.GetString("task_priority", "translation_first");
+  if (priority == "translation_first") {
+    o.priority = PbvsPriority::kTranslationFirst;
+  } else if (priority == "none") {
+    o.priority = PbvsPriority::kNone;
+  } else {
+    reader.Fail("task_priority", "'translation_first' or 'none'", "'" + priority + "'");
+  }
+  o.align_before_approach =
+      kRadiansPerDegree * reader.GetDouble("align_before_approach_deg",
+                                           o.align_before_approach / kRadiansPerDegree);
   if (reader.Has("convergence")) {
     const YamlReader c = reader.Child("convergence");
     c.RejectUnknownKeys({"translation", "rotation_deg", "samples"});
@@ -100,12 +120,39 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     o.command_base_tolerance = l.GetDouble("command_base_tolerance", o.command_base_tolerance);
   }
   const YamlReader excite = reader.Child("excite");
-  excite.RejectUnknownKeys(
-      {"enabled", "while_initialising", "approach_time", "motion", "model_converged"});
+  excite.RejectUnknownKeys({"enabled", "plan", "target", "while_initialising", "approach_time",
+                            "motion", "model_converged"});
   o.excite = excite.GetBool("enabled", o.excite);
+  const std::string plan = excite.GetString("plan", ToString(o.excitation_plan));
+  if (plan == "target") {
+    o.excitation_plan = ExcitationPlanKind::kTarget;
+  } else if (plan == "base_ellipse") {
+    o.excitation_plan = ExcitationPlanKind::kBaseEllipse;
+  } else {
+    excite.Fail("plan", "'target' or 'base_ellipse'", "'" + plan + "'");
+  }
+  if (excite.Has("target")) {
+    const YamlReader t = excite.Child("target");
+    t.RejectUnknownKeys({"parallax_deg", "period", "ramp_time", "image_margin_px",
+                         "min_separation_px", "min_scale", "shrink_factor", "centre_speed",
+                         "samples"});
+    TargetExcitationOptions& te = o.target_excitation;
+    if (t.Has("parallax_deg")) te.parallax = kRadiansPerDegree * t.GetVector("parallax_deg", 2);
+    te.period = t.GetDouble("period", te.period);
+    te.ramp_time = t.GetDouble("ramp_time", te.ramp_time);
+    te.image_margin_px = t.GetDouble("image_margin_px", te.image_margin_px);
+    te.min_separation_px = t.GetDouble("min_separation_px", te.min_separation_px);
+    te.min_scale = t.GetDouble("min_scale", te.min_scale);
+    te.shrink_factor = t.GetDouble("shrink_factor", te.shrink_factor);
+    te.centre_speed = t.GetDouble("centre_speed", te.centre_speed);
+    te.samples = t.GetInt("samples", te.samples);
+    t.Check("", "valid target-excitation options", [&] { te.Validate(); });
+  }
   o.excite_while_initialising = excite.GetBool("while_initialising", o.excite_while_initialising);
   o.excitation.approach_time = excite.GetDouble("approach_time", o.excitation.approach_time);
-  o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
+  if (o.excitation_plan == ExcitationPlanKind::kBaseEllipse || excite.Has("motion")) {
+    o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
+  }
   if (excite.Has("model_converged")) {
     const YamlReader m = excite.Child("model_converged");
     m.RejectUnknownKeys({"use_flag", "min_updates"});
@@ -137,7 +184,9 @@ std::string ControllerConfigToYaml(const ControllerConfig& config) {
   const EllipseMotion& motion = o.excitation.motion;
   std::ostringstream out;
   out << "robot: " << config.robot_path << "\n"
-      << "camera: " << config.camera_path << "\n"
+      << "camera: " << config.camera_path << "\n";
+  if (!config.target_path.empty()) out << "target: " << config.target_path << "\n";
+  out
       << "command_rate_hz: " << FormatYamlNumber(config.command_rate_hz) << "\n"
       << "status_rate_hz: " << FormatYamlNumber(config.status_rate_hz) << "\n"
       << "desired:\n"
@@ -150,6 +199,9 @@ std::string ControllerConfigToYaml(const ControllerConfig& config) {
         << ", at_infinity: " << FormatYamlNumber(o.gain.at_infinity)
         << ", slope_at_zero: " << FormatYamlNumber(o.gain.slope_at_zero) << "}\n";
   }
+  out << "task_priority: "
+      << (o.priority == PbvsPriority::kTranslationFirst ? "translation_first" : "none") << "\n";
+  out << "align_before_approach_deg: " << degrees(o.align_before_approach) << "\n";
   out << "convergence: {translation: " << FormatYamlNumber(o.converged_translation)
       << ", rotation_deg: " << degrees(o.converged_rotation) << ", samples: " << o.converged_samples
       << "}\n"
@@ -163,6 +215,16 @@ std::string ControllerConfigToYaml(const ControllerConfig& config) {
       << ", command_base_tolerance: " << FormatYamlNumber(o.command_base_tolerance) << "}\n"
       << "excite:\n"
       << "  enabled: " << (o.excite ? "true" : "false") << "\n"
+      << "  plan: " << ToString(o.excitation_plan) << "\n"
+      << "  target: {parallax_deg: " << List(o.target_excitation.parallax / kRadiansPerDegree)
+      << ", period: " << FormatYamlNumber(o.target_excitation.period)
+      << ", ramp_time: " << FormatYamlNumber(o.target_excitation.ramp_time)
+      << ", image_margin_px: " << FormatYamlNumber(o.target_excitation.image_margin_px)
+      << ", min_separation_px: " << FormatYamlNumber(o.target_excitation.min_separation_px)
+      << ", min_scale: " << FormatYamlNumber(o.target_excitation.min_scale)
+      << ", shrink_factor: " << FormatYamlNumber(o.target_excitation.shrink_factor)
+      << ", centre_speed: " << FormatYamlNumber(o.target_excitation.centre_speed)
+      << ", samples: " << o.target_excitation.samples << "}\n"
       << "  while_initialising: " << (o.excite_while_initialising ? "true" : "false") << "\n"
       << "  approach_time: " << FormatYamlNumber(o.excitation.approach_time) << "\n"
       << "  motion: {center: " << List(motion.center_B) << ", radii: " << List(motion.radii)

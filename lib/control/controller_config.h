@@ -8,6 +8,7 @@
 
 #include "config/camera_config.h"
 #include "config/robot_config.h"
+#include "config/target_config.h"
 #include "config/yaml_reader.h"
 #include "control/pbvs_controller.h"
 
@@ -16,6 +17,7 @@ namespace pbvs {
 struct ControllerConfig {
   std::string robot_path;   // as resolved relative to the controller file
   std::string camera_path;
+  std::string target_path;  // "" if the config names no target (no dot sizes known)
   RobotConfig robot;
   CameraConfig camera;      // only X_EC (and the intrinsics, for the start-up echo) are used
   double command_rate_hz = 50.0;  // Hz, Tick rate: excitation and hold commands, [10, 1000]

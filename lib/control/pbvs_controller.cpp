@@ -44,6 +44,16 @@ void Require(bool ok, const char* field, const std::string& expected, double rec
 
 }  // namespace
 
+const char* ToString(ExcitationPlanKind kind) {
+  switch (kind) {
+    case ExcitationPlanKind::kTarget:
+      return "target";
+    case ExcitationPlanKind::kBaseEllipse:
+      return "base_ellipse";
+  }
+  return "unknown";
+}
+
 void PbvsControllerOptions::Validate() const {
   if (!X_EO_desired.matrix().allFinite()) {
     throw std::invalid_argument(
@@ -52,6 +62,8 @@ void PbvsControllerOptions::Validate() const {
   CheckRotation(X_EO_desired.linear(), "PBVS controller X_EO_desired rotation");
   gain.Validate();
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  Require(std::isfinite(align_before_approach) && align_before_approach >= 0.0,
+          "align_before_approach", "an angle >= 0 rad", align_before_approach);
   Require(positive(converged_translation), "converged_translation", "a number > 0 m",
           converged_translation);
   Require(positive(converged_rotation), "converged_rotation", "a number > 0 rad",
@@ -74,6 +86,12 @@ void PbvsControllerOptions::Validate() const {
   Require(std::isfinite(command_base_tolerance) && command_base_tolerance >= 0.0,
           "command_base_tolerance", "a number >= 0 rad", command_base_tolerance);
   excitation.Validate();
+  target_excitation.Validate();
+  camera.Validate();
+  for (const auto& [label, diameter] : dot_diameters) {
+    Require(std::isfinite(diameter) && diameter > 0.0,
+            ("dot_diameters[" + std::to_string(label) + "]").c_str(), "a size > 0 m", diameter);
+  }
   Require(model_convergence.min_updates >= 0, "model_convergence.min_updates",
           "an integer >= 0", model_convergence.min_updates);
   Require(model_convergence.use_converged_flag || model_convergence.min_updates > 0,
@@ -88,13 +106,14 @@ PbvsController::PbvsController(const SerialArmOptions& arm, const Pose& X_EC,
                                const JointVector& home_position,
                                const PbvsControllerOptions& options)
     : arm_(arm), X_EC_(X_EC), home_position_(home_position), options_(options),
-      law_(options.gain) {
+      law_(PbvsLawOptions{options.gain, options.priority, X_EC,
+                          PbvsTranslationFeature::kTargetPoint, options.align_before_approach}) {
   options_.Validate();
   if (!IsRigid(X_EC_)) {
     throw std::invalid_argument("PBVS controller X_EC: expected a finite rigid pose");
   }
   arm_.ForwardKinematics(home_position_);  // checks its size and finiteness
-  if (options_.excite) {
+  if (options_.excite && options_.excitation_plan == ExcitationPlanKind::kBaseEllipse) {
     CheckExcitationFeasible(arm_, X_EC_, options_.excitation, home_position_,
                             options_.velocity_limit_factor, options_.position_limit_margin);
   }
@@ -149,9 +168,9 @@ ControllerOutput PbvsController::OnPose(const PoseEstimate& pose, int64_t now_ut
     }
   }
   Update(now_utime, &out);
-  if (mode_ == ServoMode::kServo) {
+  if (mode_ == ServoMode::kServo || mode_ == ServoMode::kConverged) {
     Emit(ServoCommand(now_utime, &out), &out);
-  } else if (mode_ == ServoMode::kHold || mode_ == ServoMode::kConverged) {
+  } else if (mode_ == ServoMode::kHold) {
     Emit(HoldCommand(now_utime), &out);
   }
   FillStatus(now_utime, &out);
@@ -166,10 +185,10 @@ ControllerOutput PbvsController::Tick(int64_t now_utime) {
       Emit(ExciteCommand(now_utime, &out), &out);
       break;
     case ServoMode::kHold:
-    case ServoMode::kConverged:
       Emit(HoldCommand(now_utime), &out);
       break;
     case ServoMode::kServo:  // commanded on every pose; this only bridges pauses
+    case ServoMode::kConverged:
       Emit(KeepAliveCommand(now_utime), &out);
       break;
     case ServoMode::kWait:
@@ -200,8 +219,12 @@ bool PbvsController::RobotFresh(int64_t now_utime, std::string* reason) const {
 PbvsController::Health PbvsController::Assess(int64_t now_utime,
                                                bool allow_initialising) const {
   Health health;
-  if (!RobotFresh(now_utime, &health.reason)) return health;
+  if (!RobotFresh(now_utime, &health.reason)) {
+    health.code = ServoReason::kRobotStatus;
+    return health;
+  }
   std::ostringstream why;
+  health.code = ServoReason::kPose;
   if (!pose_invalid_.empty()) {
     why << pose_invalid_;
   } else if (!pose_) {
@@ -210,12 +233,24 @@ PbvsController::Health PbvsController::Assess(int64_t now_utime,
              !(allow_initialising && pose_->status == PoseEstimateStatus::kInitialising)) {
     why << "TARGET_POSE status " << ToString(pose_->status) << ", expected TRACKING"
         << (allow_initialising ? " or INITIALISING" : "");
+    health.code = ServoReason::kNotTracking;
+    if (pose_->status == PoseEstimateStatus::kLost) {
+      const std::string out_of_view = FeaturesOutOfView();
+      if (!out_of_view.empty()) {
+        why << " (" << out_of_view << ")";
+        health.code = ServoReason::kOutOfView;
+      }
+    } else if (options_.excite && options_.excitation_plan == ExcitationPlanKind::kTarget &&
+               !ModelConverged()) {
+      why << " (the excitation is planned around the estimated target)";
+    }
   } else {
     // The pose's utime is its image's exposure; compare it with the freshest clock we have.
     const int64_t reference = std::max(now_utime, robot_status_->joints.utime);
     const double age = Seconds(reference - pose_->utime);
     if (std::abs(age) <= options_.pose_timeout) {
       health.ok = true;
+      health.code = ServoReason::kNone;
       return health;
     }
     why << "TARGET_POSE stale: age " << Fixed(age, 3) << " s, expected at most "
@@ -236,11 +271,59 @@ std::string PbvsController::ModelSummary() const {
   std::ostringstream text;
   if (!model_) {
     text << "no TARGET_MODEL yet";
-  } else {
-    text << "model update_count " << model_->update_count << ", converged "
-         << (model_->converged ? "yes" : "no");
+    return text.str();
+  }
+  const double max_std = model_->std_O.size() > 0 ? model_->std_O.maxCoeff() : 0.0;
+  text << "model std " << Fixed(1e3 * max_std, 2) << " mm "
+       << (model_->converged ? "within " : "above ") << Fixed(1e3 * model_->converged_std, 2)
+       << " mm after " << model_->update_count << " updates";
+  if (!model_->converged && !model_->last_skip_reason.empty()) {
+    text << " (last update skipped: " << model_->last_skip_reason << ")";
   }
   return text.str();
+}
+
+std::string PbvsController::FeaturesOutOfView() const {
+  if (!model_ || !pose_ || model_->points_O.cols() == 0) return "";
+  const PinholeCamera camera(options_.camera);
+  const Pose X_CO = X_EC_.inverse(Eigen::Isometry) * pose_->X_EO;
+  std::string labels;
+  std::string first_position;
+  for (int j = 0; j < model_->points_O.cols(); ++j) {
+    const Vector3 p_C = X_CO * model_->points_O.col(j);
+    bool inside = p_C.z() > PinholeCamera::kMinDepth;
+    Vector2 uv = Vector2::Zero();
+    if (inside) {
+      uv = camera.Project(p_C);
+      inside = camera.IsInImage(uv);
+    }
+    if (inside) continue;
+    if (labels.empty() && p_C.z() > PinholeCamera::kMinDepth) {
+      first_position = " (feature " + std::to_string(model_->labels[j]) + " at u, v = " +
+                       Fixed(uv.x(), 0) + ", " + Fixed(uv.y(), 0) + " px)";
+    }
+    labels += (labels.empty() ? "" : ", ") + std::to_string(model_->labels[j]);
+  }
+  if (labels.empty()) return "";
+  return (labels.find(',') == std::string::npos ? "feature " : "features ") + labels +
+         " predicted out of view" + first_position;
+}
+
+std::optional<ExcitationTarget> PbvsController::EstimatedTarget() const {
+  if (!model_ || !pose_ || !robot_status_ || model_->points_O.cols() == 0) return std::nullopt;
+  ExcitationTarget target;
+  target.X_BO = arm_.ForwardKinematics(robot_status_->joints.position) * pose_->X_EO;
+  target.points_O = model_->points_O;
+  target.labels = model_->labels;
+  for (const int label : model_->labels) {
+    const auto it = options_.dot_diameters.find(label);
+    if (it == options_.dot_diameters.end()) {
+      target.dot_radii.clear();
+      break;
+    }
+    target.dot_radii.push_back(0.5 * it->second);
+  }
+  return target;
 }
 
 // ---- modes ----
@@ -253,7 +336,8 @@ void PbvsController::EnterMode(ServoMode mode, const std::string& why,
   mode_ = mode;
 }
 
-void PbvsController::EnterHold(const std::string& reason, ControllerOutput* out) {
+void PbvsController::EnterHold(ServoReason code, const std::string& reason,
+                               ControllerOutput* out) {
   if (mode_ != ServoMode::kHold) {
     resume_mode_ = mode_;
     // Hold where the arm was last sent (it is at most one step ahead of the measurement);
@@ -267,12 +351,55 @@ void PbvsController::EnterHold(const std::string& reason, ControllerOutput* out)
       q_hold_.reset();
     }
   }
+  hold_code_ = code;
   hold_reason_ = reason;
   EnterMode(ServoMode::kHold, reason, out);
 }
 
 void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
   const JointVector& q = robot_status_->joints.position;
+  if (options_.excitation_plan == ExcitationPlanKind::kTarget) {
+    // A refused plan is tried again from where the arm is after reach_recheck_period.
+    if (excitation_refused_utime_ != 0 &&
+        Seconds(now_utime - excitation_refused_utime_) < options_.reach_recheck_period) {
+      return;
+    }
+    const std::optional<ExcitationTarget> target = EstimatedTarget();
+    if (!target) {
+      hold_code_ = ServoReason::kModel;
+      hold_reason_ = "waiting for TARGET_MODEL to plan the excitation around the target";
+      return;
+    }
+    target_excitation_.emplace(arm_, X_EC_, options_.camera, options_.target_excitation,
+                               options_.velocity_limit_factor, options_.position_limit_margin);
+    ExcitationPlanReport report;
+    try {
+      report = target_excitation_->Start(q, *target);
+    } catch (const std::exception& e) {
+      report.feasible = false;
+      report.message = std::string("cannot plan the excitation: ") + e.what();
+    }
+    excitation_plan_message_ = report.message;
+    if (!report.feasible) {
+      target_excitation_.reset();
+      excitation_refused_utime_ = now_utime;
+      if (mode_ != ServoMode::kHold || hold_reason_ != report.message) {
+        out->events.push_back("refusing to excite: " + report.message);
+      }
+      EnterHold(ServoReason::kExcitation, report.message, out);
+      resume_mode_ = ServoMode::kExcite;
+      return;
+    }
+    excitation_refused_utime_ = 0;
+    planned_model_version_ = model_->model_version;
+    planned_scale_ = report.scale;
+    excitation_time_ = 0.0;
+    excitation_clock_utime_ = now_utime;
+    EnterMode(ServoMode::kExcite,
+              "exciting until the model converges (" + ModelSummary() + "): " + report.message,
+              out);
+    return;
+  }
   std::string error;
   // From the measured joints first; from home if the IK cannot start there (another branch).
   for (const JointVector& seed : {q, home_position_}) {
@@ -285,7 +412,7 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
     }
   }
   if (!excitation_) {
-    EnterHold("cannot start the excitation: " + error, out);
+    EnterHold(ServoReason::kExcitation, "cannot start the excitation: " + error, out);
     resume_mode_ = ServoMode::kExcite;
     return;
   }
@@ -297,10 +424,45 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
   EnterMode(ServoMode::kExcite, why.str(), out);
 }
 
+void PbvsController::MaybeReplanExcitation(int64_t now_utime, ControllerOutput* out) {
+  if (!target_excitation_ || !model_ || model_->model_version == planned_model_version_) return;
+  const std::optional<ExcitationTarget> target = EstimatedTarget();
+  if (!target) return;
+  planned_model_version_ = model_->model_version;
+  ExcitationPlanReport report;
+  try {
+    report = target_excitation_->Replan(*target);
+  } catch (const std::exception& e) {
+    report.feasible = false;
+    report.message = std::string("cannot re-plan the excitation: ") + e.what();
+  }
+  if (!report.feasible) {
+    // The new estimate says the motion would lose the target: stop, and plan afresh from
+    // where the arm stops once the hold clears.
+    target_excitation_.reset();
+    excitation_plan_message_ = report.message;
+    excitation_refused_utime_ = now_utime;
+    out->events.push_back("excitation re-plan on model v" +
+                          std::to_string(model_->model_version) + ": " + report.message);
+    EnterHold(ServoReason::kExcitation, report.message, out);
+    resume_mode_ = ServoMode::kExcite;
+    return;
+  }
+  if ((report.scale - planned_scale_).cwiseAbs().maxCoeff() > 1e-9) {
+    out->events.push_back("excitation re-planned on model v" +
+                          std::to_string(model_->model_version) + ": " + report.message);
+  }
+  planned_scale_ = report.scale;
+  excitation_plan_message_ = report.message;
+}
+
 void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   if (reach_checked_ && !servo_verified_ &&
       Seconds(now_utime - last_reach_check_utime_) < options_.reach_recheck_period) {
-    hold_reason_ = "refusing to servo: " + reach_message_;  // refused recently
+    if (mode_ != ServoMode::kExcite) {
+      hold_code_ = ServoReason::kGoalUnreachable;
+      hold_reason_ = "refusing to servo: " + reach_message_;  // refused recently
+    }
     return;
   }
   reach_checked_ = true;
@@ -313,16 +475,22 @@ void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   reach_message_ = reach.message;
   if (!reach.reachable) {
     const std::string reason = "refusing to servo: " + reach.message;
+    if (mode_ == ServoMode::kExcite) {
+      if (refusal_.empty()) out->events.push_back(reason + "; exciting on");
+      refusal_ = reason;
+      return;
+    }
     // Entering HOLD logs the reason with the mode change; already holding for another
     // reason, log it here. Repeated refusals (every recheck) are not logged again.
     if (mode_ == ServoMode::kHold && hold_reason_.rfind("refusing to servo", 0) != 0) {
       out->events.push_back(reason);
     }
-    EnterHold(reason, out);
+    EnterHold(ServoReason::kGoalUnreachable, reason, out);
     resume_mode_ = ServoMode::kServo;
     return;
   }
   servo_verified_ = true;
+  refusal_.clear();
   converged_count_ = 0;
   last_servo_pose_utime_ = 0;
   EnterMode(ServoMode::kServo, ModelSummary() + "; " + reach.message, out);
@@ -333,7 +501,10 @@ void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
   // Servoing needs a TRACKING estimate; the excitation does not use the pose, and may run on
   // an INITIALISING one if so configured (a two-view estimator start needs the motion).
   const Health tracking = Assess(now_utime, /*allow_initialising=*/false);
-  const Health exciting = Assess(now_utime, options_.excite_while_initialising);
+  // The target plan is made around the estimate, so it needs a TRACKING one.
+  const Health exciting =
+      Assess(now_utime, options_.excite_while_initialising &&
+                            options_.excitation_plan == ExcitationPlanKind::kBaseEllipse);
   const bool wants_excitation = options_.excite && !ModelConverged();
   switch (mode_) {
     case ServoMode::kWait:
@@ -346,12 +517,18 @@ void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
     case ServoMode::kHold: {
       const Health& health = resume_mode_ == ServoMode::kExcite ? exciting : tracking;
       if (!health.ok) {
+        hold_code_ = health.code;
         hold_reason_ = health.reason;
         return;
       }
-      if (resume_mode_ == ServoMode::kServo && !servo_verified_) {
+      const bool excitation_planned =
+          options_.excitation_plan == ExcitationPlanKind::kTarget ? target_excitation_.has_value()
+                                                                  : excitation_.has_value();
+      if (resume_mode_ == ServoMode::kExcite && !wants_excitation) {
+        TryStartServo(now_utime, out);  // the model converged meanwhile
+      } else if (resume_mode_ == ServoMode::kServo && !servo_verified_) {
         TryStartServo(now_utime, out);
-      } else if (resume_mode_ == ServoMode::kExcite && !excitation_) {
+      } else if (resume_mode_ == ServoMode::kExcite && !excitation_planned) {
         StartExcitation(now_utime, out);
       } else {
         if (resume_mode_ == ServoMode::kExcite) excitation_clock_utime_ = now_utime;
@@ -365,14 +542,14 @@ void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
     }
     case ServoMode::kExcite:
       if (!exciting.ok) {
-        EnterHold(exciting.reason, out);
+        EnterHold(exciting.code, exciting.reason, out);
       } else if (!wants_excitation && tracking.ok) {
         TryStartServo(now_utime, out);
       }
       return;
     case ServoMode::kServo:
     case ServoMode::kConverged:
-      if (!tracking.ok) EnterHold(tracking.reason, out);
+      if (!tracking.ok) EnterHold(tracking.code, tracking.reason, out);
       return;
   }
 }
@@ -385,15 +562,20 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   const JointVector& q = robot_status_->joints.position;
   PbvsStep step;
   try {
-    step = law_.Compute(pose_->X_EO, options_.X_EO_desired, FlangeJacobian(arm_, q));
+    // The model's centroid moves on a straight line in the camera (pbvs_law.h): the target
+    // stays in view. Before a model, the target frame's origin.
+    const Vector3 p_OP = model_ && model_->points_O.cols() > 0
+                             ? Vector3(model_->points_O.rowwise().mean())
+                             : Vector3::Zero();
+    step = law_.Compute(pose_->X_EO, options_.X_EO_desired, FlangeJacobian(arm_, q), p_OP);
   } catch (const std::exception& e) {
     // Inputs are checked before; this is the last line, so the arm holds rather than
     // the process dying mid-motion.
-    EnterHold(std::string("PBVS law failed: ") + e.what(), out);
+    EnterHold(ServoReason::kCommand, std::string("PBVS law failed: ") + e.what(), out);
     return HoldCommand(now_utime);
   }
   if (!step.q_dot.allFinite()) {
-    EnterHold("PBVS law produced a non-finite joint velocity", out);
+    EnterHold(ServoReason::kCommand, "PBVS law produced a non-finite joint velocity", out);
     return HoldCommand(now_utime);
   }
   last_gain_ = step.gain;
@@ -418,19 +600,33 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   // The feed-forward matches the step actually taken (zero where a limit clamped it).
   command.velocity = (q_command - q_base) / dt;
 
-  const double t_norm = step.error.head<3>().norm();
-  const double r_norm = step.error.tail<3>().norm();
+  // Within tolerance: the motion the law still has to make, the flange's displacement for
+  // the whole remaining step q_dot / lambda (eJe maps it into E), is within the tolerances;
+  // what the joints cannot take out (an orientation the arm lacks) makes no motion and must
+  // be within the tolerances the goal was accepted with. Frame-free: the tolerances are the
+  // flange's, whatever frame and feature the law servoes.
+  const Vector6 remaining = FlangeJacobian(arm_, q) * (step.q_dot / step.gain);
+  const double t_norm = remaining.head<3>().norm();
+  const double r_norm = remaining.tail<3>().norm();
+  const Vector6 unreachable = step.error - step.reducible_error;
+  last_unreachable_rotation_ = unreachable.tail<3>().norm();
   const bool within = t_norm <= options_.converged_translation &&
-                      r_norm <= options_.converged_rotation;
+                      r_norm <= options_.converged_rotation &&
+                      unreachable.head<3>().norm() <= options_.reachability.position_tolerance &&
+                      last_unreachable_rotation_ <= options_.reachability.rotation_tolerance;
   converged_count_ = within ? converged_count_ + 1 : 0;
-  if (converged_count_ >= options_.converged_samples) {
-    q_last_command_ = q_command;
-    q_hold_ = q_command;
+  if (mode_ == ServoMode::kServo && converged_count_ >= options_.converged_samples) {
     std::ostringstream why;
-    why << "error " << Fixed(1e3 * t_norm, 3) << " mm, " << Fixed(kDegreesPerRadian * r_norm, 3)
-        << " deg within " << 1e3 * options_.converged_translation << " mm, "
+    why << "remaining motion " << Fixed(1e3 * t_norm, 3) << " mm, "
+        << Fixed(kDegreesPerRadian * r_norm, 3) << " deg within "
+        << 1e3 * options_.converged_translation << " mm, "
         << kDegreesPerRadian * options_.converged_rotation << " deg for "
-        << options_.converged_samples << " poses; holding";
+        << options_.converged_samples << " poses";
+    if (last_unreachable_rotation_ > 1e-6) {
+      why << " (plus " << Fixed(kDegreesPerRadian * last_unreachable_rotation_, 3)
+          << " deg the arm cannot turn)";
+    }
+    why << "; regulating on";
     EnterMode(ServoMode::kConverged, why.str(), out);
   }
   return command;
@@ -442,12 +638,19 @@ std::optional<RobotCommand> PbvsController::ExciteCommand(int64_t now_utime,
                                  kMaxExcitationStep);
   excitation_clock_utime_ = now_utime;
   excitation_time_ += step;
+  if (options_.excitation_plan == ExcitationPlanKind::kTarget) {
+    MaybeReplanExcitation(now_utime, out);
+    if (mode_ != ServoMode::kExcite) return HoldCommand(now_utime);
+  }
   JointVector q_target;
   try {
-    q_target = excitation_->PositionAt(excitation_time_);
+    q_target = options_.excitation_plan == ExcitationPlanKind::kTarget
+                   ? target_excitation_->Step(step)
+                   : excitation_->PositionAt(excitation_time_);
   } catch (const std::runtime_error& e) {
     excitation_.reset();  // re-planned from the measured joints on resume
-    EnterHold(std::string("excitation failed: ") + e.what(), out);
+    target_excitation_.reset();
+    EnterHold(ServoReason::kExcitation, std::string("excitation failed: ") + e.what(), out);
     resume_mode_ = ServoMode::kExcite;
     return HoldCommand(now_utime);
   }
@@ -490,7 +693,7 @@ void PbvsController::Emit(std::optional<RobotCommand> command, ControllerOutput*
     // Never publish NaN: hold instead (q_hold_ is only ever set from finite commands).
     if (q_hold_ && !q_hold_->allFinite()) q_hold_.reset();
     if (q_last_command_ && !q_last_command_->allFinite()) q_last_command_.reset();
-    EnterHold("computed a non-finite joint command; not sent", out);
+    EnterHold(ServoReason::kCommand, "computed a non-finite joint command; not sent", out);
     command = HoldCommand(command->utime);
     if (!command || !command->position.allFinite()) return;
   }
@@ -516,26 +719,55 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
     status.error_rotation_norm = error.rotation_norm();
   }
   std::ostringstream msg;
+  status.reason = ServoReason::kNone;
   switch (mode_) {
     case ServoMode::kWait: {
       if (!startup_check_.reachable) {
+        status.reason = ServoReason::kGoalUnreachable;
         msg << "refusing to servo: " << startup_check_.message;
       } else {
         const bool excite = options_.excite && !ModelConverged();
         const Health health =
-            Assess(now_utime, excite && options_.excite_while_initialising);
+            Assess(now_utime, excite && options_.excite_while_initialising &&
+                                  options_.excitation_plan == ExcitationPlanKind::kBaseEllipse);
+        status.reason = health.ok ? ServoReason::kNone : health.code;
         msg << "waiting: " << (health.ok ? "starting" : health.reason);
+        if (health.ok && excite && options_.excitation_plan == ExcitationPlanKind::kTarget &&
+            !target_excitation_) {
+          status.reason = ServoReason::kModel;
+          msg << " (" << (hold_reason_.empty() ? "planning the excitation" : hold_reason_) << ")";
+        }
       }
       break;
     }
     case ServoMode::kExcite:
-      msg << "exciting ("
-          << (excitation_ && excitation_->on_ellipse(excitation_time_) ? "ellipse" : "approach")
-          << ", t = " << Fixed(excitation_time_, 2) << " s): " << ModelSummary()
-          << "; servoing once converged"
+      status.reason = ServoReason::kModel;
+      if (!refusal_.empty()) {
+        status.reason = ServoReason::kGoalUnreachable;
+        msg << refusal_ << "; exciting on to refine the estimate: ";
+      }
+      if (options_.excitation_plan == ExcitationPlanKind::kTarget && target_excitation_) {
+        const Eigen::Vector2d parallax = target_excitation_->parallax_now() * kDegreesPerRadian;
+        msg << "exciting around the target (parallax " << Fixed(parallax.x(), 1) << " x "
+            << Fixed(parallax.y(), 1) << " deg";
+        if (planned_scale_.minCoeff() < 1.0) {
+          msg << ", shrunk to " << Fixed(100.0 * planned_scale_.x(), 0) << " x "
+              << Fixed(100.0 * planned_scale_.y(), 0) << " %";
+        }
+        msg << ", t = " << Fixed(excitation_time_, 2) << " s): ";
+      } else {
+        msg << "exciting ("
+            << (excitation_ && excitation_->on_ellipse(excitation_time_) ? "ellipse" : "approach")
+            << ", t = " << Fixed(excitation_time_, 2) << " s): ";
+      }
+      msg << "waiting for the model: " << ModelSummary()
           << (options_.model_convergence.min_updates > 0
-                  ? " or update_count >= " + std::to_string(options_.model_convergence.min_updates)
+                  ? " (or update_count >= " +
+                        std::to_string(options_.model_convergence.min_updates) + ")"
                   : "");
+      if (const std::string out_of_view = FeaturesOutOfView(); !out_of_view.empty()) {
+        msg << "; " << out_of_view;
+      }
       break;
     case ServoMode::kServo:
       msg << "servoing: |t| = " << Fixed(1e3 * status.error_translation_norm, 2)
@@ -544,13 +776,26 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
       if (last_velocity_scale_ < 1.0) {
         msg << ", q_dot scaled by " << Fixed(last_velocity_scale_, 3) << " to the velocity limits";
       }
+      if (pose_ && model_ && pose_->num_features_used < model_->points_O.cols()) {
+        msg << "; " << pose_->num_features_used << " of " << model_->points_O.cols()
+            << " features used";
+        if (const std::string out_of_view = FeaturesOutOfView(); !out_of_view.empty()) {
+          msg << " (" << out_of_view << ")";
+        }
+      }
       break;
     case ServoMode::kConverged:
       msg << "converged: |t| = " << Fixed(1e3 * status.error_translation_norm, 3)
           << " mm, |theta u| = " << Fixed(kDegreesPerRadian * status.error_rotation_norm, 3)
-          << " deg; holding";
+          << " deg";
+      if (last_unreachable_rotation_ > 1e-6) {
+        msg << " (" << Fixed(kDegreesPerRadian * last_unreachable_rotation_, 3)
+            << " deg of it the arm cannot turn)";
+      }
+      msg << "; regulating";
       break;
     case ServoMode::kHold:
+      status.reason = hold_code_ == ServoReason::kNone ? ServoReason::kPose : hold_code_;
       msg << "holding" << (q_hold_ ? "" : " (no position to command yet)") << ", resumes "
           << ToString(resume_mode_) << ": " << hold_reason_;
       break;

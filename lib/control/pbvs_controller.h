@@ -7,11 +7,21 @@
 //             excite, INITIALISING will do with excite_while_initialising); no commands.
 //             A desired pose that fails the start-up sanity check (control/reachability.h)
 //             keeps the controller here for good, saying why.
-//   EXCITE    the paper's periodic motion (control/excitation_trajectory.h) until the model
-//             estimator has converged: TARGET_MODEL.converged, or update_count >= min_updates.
+//   EXCITE    motion that gives the model estimator parallax, until the model has converged
+//             by its covariance (TARGET_MODEL.converged: every coordinate's std below the
+//             estimator's model_converged_std; optionally also update_count >= min_updates).
+//             Two plans (ExcitationPlanKind): kTarget (the default,
+//             control/target_excitation.h) puts the camera on a cone around the line of sight
+//             to the estimated target, keeping every feature's predicted image inside the
+//             image and apart, re-planned on every new model and shrunk (saying why) where the
+//             full parallax is infeasible; it needs a TRACKING pose and a TARGET_MODEL.
+//             kBaseEllipse is the paper's ellipse fixed in B (control/excitation_trajectory.h),
+//             which may run on an INITIALISING estimate (excite_while_initialising).
 //             Commands come from Tick() (time-driven). Skipped if the model has already
 //             converged or excitation is disabled.
-//   SERVO     PBVS (control/pbvs_law.h): on every TARGET_POSE,
+//   SERVO     PBVS (control/pbvs_law.h) in the camera frame with the model's centroid as the
+//             translation feature (its image moves on a straight line, so the target stays in
+//             view; the goal is X_EO* all the same): on every TARGET_POSE,
 //               q_cmd = clamp(q_measured + q_dot * dt),  q_dot velocity-limited,
 //             dt the interval between poses; q_measured there is taken as the last command
 //             if the arm is within command_base_tolerance of it (joint_safety.h StepBase:
@@ -21,8 +31,13 @@
 //             flange pose has been found reachable by inverse kinematics from the located
 //             target; otherwise it refuses (HOLD, with the reason, re-checked every
 //             reach_recheck_period).
-//   CONVERGED the estimated error stayed within the tolerances for converged_samples poses:
-//             holds the last command, for good.
+//   CONVERGED the estimate stayed within the tolerances for converged_samples poses: the
+//             flange motion the law still has to make (eJe q_dot / lambda) within
+//             converged_translation / converged_rotation, and the error the joints cannot take
+//             out (a tilt a 5-joint arm lacks, PbvsStep::reducible_error) within the
+//             reachability tolerances.
+//             The law keeps regulating on every pose (as in SERVO), so the true final error
+//             is set by the estimate and the encoders, not by the tolerance.
 //   HOLD      the pose is stale (|reference - pose.utime| > pose_timeout, reference =
 //             max(now, latest ROBOT_STATUS utime)), not TRACKING (while exciting with
 //             excite_while_initialising: LOST), or not finite; or the robot status is stale
@@ -32,17 +47,24 @@
 // Safety: poses are ignored until there is a fresh ROBOT_STATUS; every command is checked
 // finite before it leaves (otherwise no command and HOLD); positions are clamped to the
 // limits less position_limit_margin; velocities scaled to velocity_limit_factor * max.
-// Each command's source_utime is the utime of the TARGET_POSE it came from (SERVO and its
-// repeats), or of the ROBOT_STATUS it was planned on (EXCITE, HOLD, CONVERGED).
+// Each command's source_utime is the utime of the TARGET_POSE it came from (SERVO, CONVERGED
+// and their repeats), or of the ROBOT_STATUS it was planned on (EXCITE, HOLD).
+// PBVS_STATUS carries a reason code (ServoReason) and a message for every state that waits,
+// holds or refuses: what it waits for, which features are predicted out of view, the model's
+// std against its threshold and the estimator's last skipped update, the joint a refused
+// goal would need.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "camera/pinhole_camera.h"
 #include "control/excitation_trajectory.h"
 #include "control/pbvs_law.h"
 #include "control/reachability.h"
+#include "control/target_excitation.h"
 #include "lcm_bridge/bus_names.h"
 #include "lcm_bridge/bus_types.h"
 #include "robot/serial_arm.h"
@@ -51,13 +73,25 @@ namespace pbvs {
 
 // When the model estimator is taken to have converged (either criterion suffices).
 struct ModelConvergenceOptions {
-  bool use_converged_flag = true;  // TARGET_MODEL.converged
-  int min_updates = 10;            // TARGET_MODEL.update_count >= this; 0 disables it
+  bool use_converged_flag = true;  // TARGET_MODEL.converged (its covariance, the threshold
+                                   // in the estimator's config)
+  int min_updates = 0;             // TARGET_MODEL.update_count >= this; 0 disables it
 };
+
+enum class ExcitationPlanKind {
+  kTarget,       // around the estimated target (control/target_excitation.h)
+  kBaseEllipse,  // the paper's ellipse fixed in B (control/excitation_trajectory.h)
+};
+const char* ToString(ExcitationPlanKind kind);  // "target", "base_ellipse"
 
 struct PbvsControllerOptions {
   Pose X_EO_desired = Pose::Identity();  // X_E*O, the target in the desired flange frame
   PbvsGain gain;
+  // kTranslationFirst: the rotation only with the joints the translation leaves free, so an
+  // unreachable tilt of the estimate does not pull the flange off the goal position.
+  PbvsPriority priority = PbvsPriority::kTranslationFirst;
+  // rad: turn about the target before closing in while |theta u| exceeds this (pbvs_law.h).
+  double align_before_approach = 0.17453292519943295;  // 10 deg
   double converged_translation = 0.0005;             // m, |p_E*E| at most this...
   double converged_rotation = 0.008726646259971648;  // rad (0.5 deg), ...and |theta u|
   int converged_samples = 3;                         // for this many poses in a row, >= 1
@@ -73,7 +107,15 @@ struct PbvsControllerOptions {
   // EXCITE may start and run while TARGET_POSE is INITIALISING (not only TRACKING): the
   // motion does not use the pose, and an estimator that starts from two views needs it.
   bool excite_while_initialising = true;
-  ExcitationOptions excitation;
+  ExcitationPlanKind excitation_plan = ExcitationPlanKind::kTarget;
+  TargetExcitationOptions target_excitation;  // kTarget
+  ExcitationOptions excitation;               // kBaseEllipse
+  // The wrist camera's intrinsics: the features' predicted images (excitation plan, the
+  // out-of-view reasons).
+  CameraIntrinsics camera;
+  // m, each feature's dot diameter by label (target.yaml), for the separation check; a
+  // feature missing here counts as a point.
+  std::map<int, double> dot_diameters;
   ModelConvergenceOptions model_convergence;
   ReachabilityOptions reachability;
   double reach_recheck_period = 1.0;  // s, between refused reach checks, > 0
@@ -90,8 +132,8 @@ struct ControllerOutput {
 class PbvsController {
  public:
   // Throws std::invalid_argument for invalid options or arm, std::runtime_error if the
-  // excitation ellipse cannot be followed from home_position (checked before anything
-  // moves). A desired pose that fails CheckDesiredPoseSanity does not throw: the controller
+  // base-frame excitation ellipse (kBaseEllipse) cannot be followed from home_position
+  // (checked before anything moves). A desired pose that fails CheckDesiredPoseSanity does not throw: the controller
   // then stays in WAIT, saying why (startup_check()).
   PbvsController(const SerialArmOptions& arm, const Pose& X_EC, const JointVector& home_position,
                  const PbvsControllerOptions& options);
@@ -117,21 +159,28 @@ class PbvsController {
  private:
   struct Health {
     bool ok = false;
+    ServoReason code = ServoReason::kNone;
     std::string reason;  // why not ok
   };
   Health Assess(int64_t now_utime, bool allow_initialising) const;
   bool RobotFresh(int64_t now_utime, std::string* reason) const;
   bool ModelConverged() const;
   std::string ModelSummary() const;
+  // "features 1, 4 predicted out of view" from the latest model and pose, or "".
+  std::string FeaturesOutOfView() const;
+  // The plan's view of the target: the pose carried into B by the latest joints.
+  std::optional<ExcitationTarget> EstimatedTarget() const;
 
   void Update(int64_t now_utime, ControllerOutput* out);
   void EnterMode(ServoMode mode, const std::string& why, ControllerOutput* out);
-  void EnterHold(const std::string& reason, ControllerOutput* out);
+  void EnterHold(ServoReason code, const std::string& reason, ControllerOutput* out);
   void StartExcitation(int64_t now_utime, ControllerOutput* out);
   void TryStartServo(int64_t now_utime, ControllerOutput* out);
 
   std::optional<RobotCommand> ServoCommand(int64_t now_utime, ControllerOutput* out);
   std::optional<RobotCommand> ExciteCommand(int64_t now_utime, ControllerOutput* out);
+  // kTarget: a new model re-plans the cone; infeasible holds (saying why).
+  void MaybeReplanExcitation(int64_t now_utime, ControllerOutput* out);
   std::optional<RobotCommand> HoldCommand(int64_t now_utime) const;
   std::optional<RobotCommand> KeepAliveCommand(int64_t now_utime) const;
   // Records q as the last command if finite; else HOLD and nothing.
@@ -153,13 +202,19 @@ class PbvsController {
 
   ServoMode mode_ = ServoMode::kWait;
   ServoMode resume_mode_ = ServoMode::kWait;  // what HOLD interrupted
+  ServoReason hold_code_ = ServoReason::kNone;
   std::string hold_reason_;
   std::optional<JointVector> q_hold_;
   std::optional<JointVector> q_last_command_;
   int64_t last_command_utime_ = 0;
   int64_t last_command_source_utime_ = 0;
 
-  std::optional<ExcitationTrajectory> excitation_;
+  std::optional<ExcitationTrajectory> excitation_;         // kBaseEllipse
+  std::optional<TargetExcitation> target_excitation_;     // kTarget
+  int planned_model_version_ = -1;      // kTarget: the model the plan was made on
+  Eigen::Vector2d planned_scale_ = Eigen::Vector2d::Zero();  // kTarget: share of the parallax
+  std::string excitation_plan_message_;  // kTarget: what was planned (or shrunk, and why)
+  int64_t excitation_refused_utime_ = 0;  // kTarget: last infeasible start, for the retry
   double excitation_time_ = 0.0;        // s of excitation run so far
   int64_t excitation_clock_utime_ = 0;  // when excitation_time_ was last advanced
 
@@ -167,10 +222,14 @@ class PbvsController {
   int64_t last_reach_check_utime_ = 0;
   bool reach_checked_ = false;
   std::string reach_message_;
+  // Refused while exciting: the excitation goes on (the estimate may be what makes the goal
+  // look unreachable) and PBVS_STATUS says why it does not servo.
+  std::string refusal_;
   int64_t last_servo_pose_utime_ = 0;
   int converged_count_ = 0;
   double last_gain_ = 0.0;
   double last_velocity_scale_ = 1.0;
+  double last_unreachable_rotation_ = 0.0;  // rad, the error the arm cannot turn out
 };
 
 }  // namespace pbvs

@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpMatrix.h>
@@ -25,6 +28,19 @@ void CheckPoseArgument(const Pose& X, const char* name) {
                                 ": expected finite numbers, received NaN or infinity");
   }
   CheckRotation(X.linear(), (std::string("PBVS law: ") + name + " rotation").c_str());
+}
+
+// Moore-Penrose pseudo-inverse by SVD; singular values below 1e-9 of the largest count as
+// zero (the directions a 5-joint arm lacks).
+Eigen::MatrixXd PseudoInverse(const Eigen::MatrixXd& A) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& sigma = svd.singularValues();
+  const double threshold = 1e-9 * (sigma.size() > 0 ? sigma[0] : 0.0);
+  Eigen::VectorXd inverse = Eigen::VectorXd::Zero(sigma.size());
+  for (int i = 0; i < sigma.size(); ++i) {
+    if (sigma[i] > threshold) inverse[i] = 1.0 / sigma[i];
+  }
+  return svd.matrixV() * inverse.asDiagonal() * svd.matrixU().transpose();
 }
 
 }  // namespace
@@ -94,14 +110,30 @@ struct PbvsLaw::Impl {
   vpServo task;
 };
 
-PbvsLaw::PbvsLaw(const PbvsGain& gain) : impl_(std::make_unique<Impl>()) {
+PbvsLaw::PbvsLaw(const PbvsLawOptions& options)
+    : impl_(std::make_unique<Impl>()), options_(options) {
+  const PbvsGain& gain = options.gain;
+  CheckPoseArgument(options.X_ES, "X_ES");
+  if (!(std::isfinite(options.align_before_approach) && options.align_before_approach >= 0.0)) {
+    std::ostringstream msg;
+    msg << "PBVS law align_before_approach: expected an angle >= 0 rad, received "
+        << options.align_before_approach;
+    throw std::invalid_argument(msg.str());
+  }
+  const vpFeatureTranslation::vpFeatureTranslationRepresentationType translation =
+      options.translation == PbvsTranslationFeature::kTargetPoint ? vpFeatureTranslation::cMo
+                                                                  : vpFeatureTranslation::cdMc;
+  impl_->s_translation.setFeatureTranslationType(translation);
+  impl_->s_translation_desired.setFeatureTranslationType(translation);
   gain.Validate();
   vpServo& task = impl_->task;
   task.setServo(vpServo::EYEINHAND_L_cVe_eJe);
   // L at the current features: the exact derivative of e, so the step is Gauss-Newton.
   task.setInteractionMatrixType(vpServo::CURRENT, vpServo::PSEUDO_INVERSE);
-  // The servo frame is the flange E itself (the estimate is X_EO), so cVe is the identity.
-  task.set_cVe(vpVelocityTwistMatrix());
+  // vpServo's "camera" is the servo frame S: cVe carries the flange's twist into it.
+  vpHomogeneousMatrix sMe;
+  ToVisp(options.X_ES.inverse(Eigen::Isometry), &sMe);
+  task.set_cVe(vpVelocityTwistMatrix(sMe));
   if (gain.is_constant()) {
     task.setLambda(gain.at_zero);
   } else {
@@ -114,9 +146,13 @@ PbvsLaw::PbvsLaw(const PbvsGain& gain) : impl_(std::make_unique<Impl>()) {
 PbvsLaw::~PbvsLaw() = default;
 
 PbvsStep PbvsLaw::Compute(const Pose& X_EO, const Pose& X_EO_desired,
-                          const Eigen::Matrix<double, 6, Eigen::Dynamic>& eJe) {
+                          const Eigen::Matrix<double, 6, Eigen::Dynamic>& eJe,
+                          const Vector3& p_OP) {
   CheckPoseArgument(X_EO, "X_EO");
   CheckPoseArgument(X_EO_desired, "X_EO_desired");
+  if (!p_OP.allFinite()) {
+    throw std::invalid_argument("PBVS law: p_OP: expected a finite point (m), received NaN");
+  }
   if (eJe.cols() < 1 || !eJe.allFinite()) {
     std::ostringstream msg;
     msg << "PBVS law: eJe: expected a finite 6 x n Jacobian with n >= 1, received 6 x "
@@ -125,10 +161,30 @@ PbvsStep PbvsLaw::Compute(const Pose& X_EO, const Pose& X_EO_desired,
   }
   const int n = static_cast<int>(eJe.cols());
 
-  vpHomogeneousMatrix cdMc;  // ViSP's c = E, cd = E*
-  ToVisp(DesiredToCurrentFlange(X_EO, X_EO_desired), &cdMc);
-  impl_->s_translation.buildFrom(cdMc);
+  // ViSP's c = S, cd = S*, o = P.
+  const Pose X_SE = options_.X_ES.inverse(Eigen::Isometry);
+  vpHomogeneousMatrix cdMc;
+  ToVisp(X_SE * DesiredToCurrentFlange(X_EO, X_EO_desired) * options_.X_ES, &cdMc);
   impl_->s_theta_u.buildFrom(cdMc);
+  if (options_.translation == PbvsTranslationFeature::kTargetPoint) {
+    Pose X_OP = Pose::Identity();
+    X_OP.translation() = p_OP;
+    vpHomogeneousMatrix cMo, cdMo;
+    const Pose X_SP = X_SE * X_EO * X_OP;
+    Pose X_SdP = X_SE * X_EO_desired * X_OP;
+    const double angle = Eigen::AngleAxisd(
+        (X_SE * DesiredToCurrentFlange(X_EO, X_EO_desired) * options_.X_ES).linear()).angle();
+    if (options_.align_before_approach > 0.0 && angle > options_.align_before_approach &&
+        X_SdP.translation().norm() > 0.0) {
+      X_SdP.translation() *= X_SP.translation().norm() / X_SdP.translation().norm();
+    }
+    ToVisp(X_SP, &cMo);
+    ToVisp(X_SdP, &cdMo);
+    impl_->s_translation.buildFrom(cMo);
+    impl_->s_translation_desired.buildFrom(cdMo);
+  } else {
+    impl_->s_translation.buildFrom(cdMc);
+  }
 
   vpMatrix eJe_visp(6, n);
   for (int r = 0; r < 6; ++r) {
@@ -147,9 +203,29 @@ PbvsStep PbvsLaw::Compute(const Pose& X_EO, const Pose& X_EO_desired,
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) step.interaction(r, c) = L[r][c];
   }
-  // cVe = I, so the task Jacobian is L * eJe.
-  step.task_jacobian = step.interaction * eJe;
+  // The task Jacobian L * cVe * eJe.
+  Matrix6 cVe = Matrix6::Zero();
+  const vpVelocityTwistMatrix cVe_visp = task.get_cVe();
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) cVe(r, c) = cVe_visp[r][c];
+  }
+  step.task_jacobian = step.interaction * cVe * eJe;
   step.gain = task.lambda.getLastValue();
+  const Eigen::MatrixXd& J = step.task_jacobian;
+  if (options_.priority == PbvsPriority::kNone) {
+    step.reducible_error = J * PseudoInverse(J) * step.error;
+    return step;
+  }
+  const Eigen::MatrixXd J_t = J.topRows<3>(), J_r = J.bottomRows<3>();
+  const Eigen::MatrixXd J_t_pinv = PseudoInverse(J_t);
+  const Eigen::VectorXd q1 = J_t_pinv * step.error.head<3>();
+  const Eigen::MatrixXd P_t = Eigen::MatrixXd::Identity(n, n) - J_t_pinv * J_t;
+  const Eigen::MatrixXd J_rP = J_r * P_t;
+  const Eigen::MatrixXd J_rP_pinv = PseudoInverse(J_rP);
+  const Eigen::Vector3d rotation_left = step.error.tail<3>() - J_r * q1;
+  step.q_dot = -step.gain * (q1 + J_rP_pinv * rotation_left);
+  step.reducible_error.head<3>() = J_t * J_t_pinv * step.error.head<3>();
+  step.reducible_error.tail<3>() = J_rP * J_rP_pinv * rotation_left;
   return step;
 }
 

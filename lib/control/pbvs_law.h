@@ -17,7 +17,17 @@
 //   qdot  = -lambda * (L * eJe)^+ * e            (vpServo::EYEINHAND_L_cVe_eJe, L at the
 //                                                 current s, Moore-Penrose pseudo-inverse)
 // For a 5-joint arm L * eJe is 6 x 5: qdot is the least-squares step, exact whenever the
-// desired pose is one the arm can reach (see control/reachability.h).
+// desired pose is one the arm can reach (see control/reachability.h). That step weighs a
+// radian like a metre, so an unreachable tilt of the estimated target (a 5-joint arm cannot
+// tilt its flange across its arm plane) pulls the flange millimetres off the goal position.
+// PbvsPriority::kTranslationFirst solves the two tasks in order instead (Siciliano & Slotine,
+// "A general framework for managing multiple tasks in highly redundant robotic systems",
+// ICAR 1991): with J = L * eJe split into rows J_t (translation) and J_r (rotation),
+//   q1    = J_t^+ e_t,   P_t = I - J_t^+ J_t
+//   qdot  = -lambda * (q1 + (J_r P_t)^+ (e_r - J_r q1))
+// so the translation converges exactly and the rotation as far as the joints left over
+// allow. On an arm that can reach the goal pose both parts vanish together, as with vpServo's
+// step; vpServo still supplies L, e and lambda.
 
 #include <memory>
 
@@ -64,10 +74,49 @@ struct PbvsGain {
   void Validate() const;
 };
 
-// One evaluation of the law.
+enum class PbvsPriority {
+  kNone,              // vpServo's -lambda (L eJe)^+ e
+  kTranslationFirst,  // the two-level step above
+};
+
+// What the translation part of e is (the rotation part is always theta*u of R_S*S):
+enum class PbvsTranslationFeature {
+  // p_S*S, the servo frame's origin in the desired one (vpFeatureTranslation::cdMc): that
+  // origin moves on a straight line.
+  kServoFrame,
+  // p_SP - p_S*P for a point P of the target (vpFeatureTranslation::cMo, P for o): P moves on
+  // a straight line in S. With S the camera and P the target's centroid, the centroid's
+  // image moves on a straight line between its images at the start and at the goal, so a
+  // target seen whole at both ends stays in view on the way (the camera itself does not
+  // move straight).
+  kTargetPoint,
+};
+
+struct PbvsLawOptions {
+  PbvsGain gain;
+  PbvsPriority priority = PbvsPriority::kNone;
+  Pose X_ES = Pose::Identity();  // the servo frame S in the flange frame
+  PbvsTranslationFeature translation = PbvsTranslationFeature::kServoFrame;
+  // kTargetPoint: while |theta u| exceeds this (rad; 0 = never), the desired P is taken at
+  // its current distance from S (s_t* scaled by |s_t| / |s_t*|): the frame turns about P
+  // before it closes in, so a target that fits the image where the servo starts is not
+  // turned while it fills the image near the goal. Beyond that the law is unchanged.
+  double align_before_approach = 0.0;
+};
+
+// One evaluation of the law, servoing the frame S rigidly attached to the flange (X_ES): S = E
+// as above, or S = C, the wrist camera. The features are then those of X_S*S =
+// X_ES^-1 X_E*E X_ES and cVe the twist transform from E to S (vpVelocityTwistMatrix(sMe)), so
+// S's origin moves on a straight line and the frame turns about it: servoing the camera keeps
+// the target, which its optical axis points at, in view while the flange turns (the camera
+// sits off the flange's axis and would swing round it).
 struct PbvsStep {
-  JointVector q_dot;                 // rad/s, -lambda (L eJe)^+ e, size n
-  Vector6 error = Vector6::Zero();   // e = [p_E*E; theta*u(R_E*E)] (m, rad)
+  JointVector q_dot;                 // rad/s, size n
+  Vector6 error = Vector6::Zero();   // e = [p_S*S; theta*u(R_S*S)] (m, rad)
+  // The part of e the joints can take out (its projection onto the range of L eJe, the
+  // rotation within what the translation leaves free for kTranslationFirst); e minus this is
+  // what the arm cannot reach. Equal to e on an arm that reaches every pose.
+  Vector6 reducible_error = Vector6::Zero();
   Matrix6 interaction = Matrix6::Zero();                    // L
   Eigen::Matrix<double, 6, Eigen::Dynamic> task_jacobian;   // L * cVe * eJe, 6 x n
   double gain = 0.0;                 // 1/s, lambda actually applied
@@ -76,21 +125,25 @@ struct PbvsStep {
 // Holds one vpServo task (features, gain, servo type) across calls.
 class PbvsLaw {
  public:
-  // Throws std::invalid_argument for an invalid gain.
-  explicit PbvsLaw(const PbvsGain& gain);
+  // Throws std::invalid_argument for an invalid gain or a non-rigid X_ES.
+  explicit PbvsLaw(const PbvsLawOptions& options);
+  explicit PbvsLaw(const PbvsGain& gain) : PbvsLaw(PbvsLawOptions{gain}) {}
   ~PbvsLaw();
   PbvsLaw(const PbvsLaw&) = delete;
   PbvsLaw& operator=(const PbvsLaw&) = delete;
 
   // The joint velocity that drives X_EO towards X_EO_desired, given eJe (FlangeJacobian at
-  // the measured joints). Throws std::invalid_argument for non-finite or non-rigid poses or
-  // a Jacobian that is not 6 x n (n >= 1) with finite entries.
+  // the measured joints); p_OP is the target point of kTargetPoint (m, in O). Throws
+  // std::invalid_argument for non-finite or non-rigid poses, a non-finite p_OP or a Jacobian
+  // that is not 6 x n (n >= 1) with finite entries.
   PbvsStep Compute(const Pose& X_EO, const Pose& X_EO_desired,
-                   const Eigen::Matrix<double, 6, Eigen::Dynamic>& eJe);
+                   const Eigen::Matrix<double, 6, Eigen::Dynamic>& eJe,
+                   const Vector3& p_OP = Vector3::Zero());
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  PbvsLawOptions options_;
 };
 
 }  // namespace pbvs

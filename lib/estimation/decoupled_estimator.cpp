@@ -4,12 +4,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/roll_pitch_yaw.h"
 #include "target/target_frame.h"
 
 namespace pbvs {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+// chi-square(6 dof) at 0.999: the pose EKF and the model EKF's target pose disagree.
+constexpr double kPoseDisagreementChi2 = 22.458;
+// Step of the numerical d W_EO / d delta (rad, m).
+constexpr double kPerturbationStep = 1e-7;
 
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -178,10 +183,10 @@ void DecoupledEstimator::Reset() {
 bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {
   if (!AllFeaturesFound(view)) return false;
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip skip;
   if (!BuildModelMeasurement(camera_, layout_, X_EC_, *midpoint_anchor_, view,
-                             options_.pose_ekf.pixel_std,
-                             options_.init_min_parallax_deg * kDegToRad, &measurement, &why)) {
+                             {options_.pose_ekf.pixel_std, options_.init_min_parallax_deg * kDegToRad},
+                             &measurement, &skip)) {
     return false;  // not far enough apart yet (or degenerate): try the next view
   }
   // The midpoint model (eq. 9) in the frame of eq. (8), as for a midpoint start; the pose
@@ -216,9 +221,13 @@ bool DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
   if (static_cast<int>(history_.size()) < options_.model_update_interval + 1) return false;
   report->model_update_attempted = true;
   ModelMeasurement measurement;
-  if (!BuildModelMeasurement(camera_, layout_, X_EC_, history_.front(), history_.back(),
-                             options_.pose_ekf.pixel_std, options_.min_parallax_deg * kDegToRad,
-                             &measurement, &report->model_skip_reason)) {
+  ModelPairOptions pair;
+  pair.pixel_std = options_.pose_ekf.pixel_std;
+  pair.min_parallax = options_.min_parallax_deg * kDegToRad;
+  // The points measured in B need no eq. (8) frame: a pair updates what both views hold.
+  pair.require_frame_features = !options_.model_ekf.estimate_target_pose;
+  if (!BuildModelMeasurement(camera_, layout_, X_EC_, history_.front(), history_.back(), pair,
+                             &measurement, &report->model_skip)) {
     return false;
   }
   // Overlapping pairs use each view twice; the filter treats them as independent.
@@ -229,7 +238,45 @@ bool DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
   report->model_updated = true;
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
+  if (options_.model_ekf.estimate_target_pose) ReconcilePoseWithModel(history_.back(), report);
   return true;
+}
+
+void DecoupledEstimator::ReconcilePoseWithModel(const View& view, EstimatorFrameReport* report) {
+  const Pose X_EB = view.X_BE.inverse(Eigen::Isometry);
+  const PoseVector W_model = PoseVectorFromPose(X_EB * model_ekf_.X_BO());
+  // W_EO's sensitivity to the model's perturbation delta of X_BO (in O, right-multiplied).
+  Eigen::Matrix<double, 6, 6> J;
+  for (int i = 0; i < 6; ++i) {
+    TargetPoseDelta delta = TargetPoseDelta::Zero();
+    delta[i] = kPerturbationStep;
+    PoseVector d = PoseVectorFromPose(X_EB * PerturbTargetPose(model_ekf_.X_BO(), delta)) - W_model;
+    for (int a = kPosePhi; a <= kPosePsi; ++a) d[a] = WrapAngle(d[a]);
+    J.col(i) = d / kPerturbationStep;
+  }
+  const Eigen::Matrix<double, 6, 6> Sigma_model = J * model_ekf_.target_pose_covariance() * J.transpose();
+  Eigen::Matrix<double, 6, 6> Sigma_pose;
+  const PoseCovariance& P = pose_ekf_.covariance();
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) Sigma_pose(r, c) = P(PositionIndexOf(r), PositionIndexOf(c));
+  }
+  PoseVector difference = W_model - pose_ekf_.pose();
+  for (int a = kPosePhi; a <= kPosePsi; ++a) difference[a] = WrapAngle(difference[a]);
+  const Eigen::Matrix<double, 6, 6> Sigma = Sigma_pose + Sigma_model;
+  const double d2 = difference.dot(Sigma.ldlt().solve(difference));
+  report->pose_disagreement = d2;
+  if (!(d2 > kPoseDisagreementChi2)) return;
+  // Start the pose EKF again at the model's pose, keeping its rates and their covariance.
+  PoseState x = PoseStateFrom(W_model, PoseRatesOf(pose_ekf_.state()));
+  PoseCovariance P_new = PoseCovariance::Zero();
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) {
+      P_new(PositionIndexOf(r), PositionIndexOf(c)) = Sigma_model(r, c);
+      P_new(RateIndexOf(r), RateIndexOf(c)) = P(RateIndexOf(r), RateIndexOf(c));
+    }
+  }
+  pose_ekf_.Initialize(x, P_new);
+  report->pose_reseeded = true;
 }
 
 }  // namespace pbvs

@@ -96,6 +96,8 @@ class DecoupledEstimator final : public TargetEstimator {
   bool TrySwitchToMidpoint(const View& view);
   // True if the model was updated.
   bool MaybeUpdateModel(EstimatorFrameReport* report);
+  // estimate_target_pose, after a model update: the check above.
+  void ReconcilePoseWithModel(const View& view, EstimatorFrameReport* report);
 
   PinholeCamera camera_;
   TargetLayout layout_;

@@ -50,9 +50,9 @@ std::optional<StartEstimate> EstimatorStart::Offer(const View& view) {
     return std::nullopt;
   }
   ModelMeasurement measurement;
-  std::string why;
-  if (!BuildModelMeasurement(camera_, layout_, X_EC_, *anchor_, view, options_.pixel_std,
-                             options_.min_parallax, &measurement, &why)) {
+  ModelSkip skip;
+  if (!BuildModelMeasurement(camera_, layout_, X_EC_, *anchor_, view,
+                             {options_.pixel_std, options_.min_parallax}, &measurement, &skip)) {
     return std::nullopt;  // not far enough apart yet (or degenerate): try the next view
   }
   // The midpoint model (eq. 9) in the frame of eq. (8); every point is in.

@@ -4,7 +4,8 @@
 // gate_chi2, with S_k = H_k P H_k^T + r I (+ an allowance of the caller's) its own 2 x 2
 // block of the innovation covariance. A gate that would reject most features says the
 // prediction is off (a model that just changed, a pose that drifted), not the measurements:
-// then it rejects none and says it was overridden.
+// then it rejects none and says it was overridden. So does one that would keep fewer than
+// four of four or more (three points leave the pose ambiguous, feature_gate.cpp).
 
 #include <Eigen/Core>
 #include <vector>

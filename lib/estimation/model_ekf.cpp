@@ -121,6 +121,11 @@ ModelUpdateResult ModelEkf::Update(const ModelMeasurement& z, double noise_scale
 }
 
 ModelUpdateResult ModelEkf::UpdateInTargetFrame(const ModelMeasurement& z, double noise_scale) {
+  if (!z.has_frame) {
+    throw std::invalid_argument(
+        "model EKF: expected a measurement with the eq. (8) frame (origin, axis and plane "
+        "features in both views), received one without");
+  }
   const double scale = noise_scale * options_.measurement_noise_scale;
   // H_k = dF/dbeta_O at W_EO from eq. (8) (not the pose EKF's estimate).
   Eigen::MatrixXd H = ModelOutputJacobian(layout_, z.X_EO, z.point_indices);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,10 +11,29 @@
 
 namespace pbvs {
 
+const char* ToString(ModelSkipKind kind) {
+  switch (kind) {
+    case ModelSkipKind::kNone:
+      return "none";
+    case ModelSkipKind::kFeatureMissing:
+      return "feature missing";
+    case ModelSkipKind::kLowParallax:
+      return "low parallax";
+    case ModelSkipKind::kDegenerate:
+      return "degenerate";
+  }
+  return "unknown";
+}
+
 bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layout,
                            const Pose& X_EC, const View& previous, const View& current,
-                           double pixel_std, double min_parallax, ModelMeasurement* measurement,
-                           std::string* why) {
+                           const ModelPairOptions& options, ModelMeasurement* measurement,
+                           ModelSkip* skip) {
+  const auto fail = [&](ModelSkipKind kind, const std::string& reason) {
+    skip->kind = kind;
+    skip->reason = reason;
+    return false;
+  };
   const int p = layout.num_points();
   for (const View* view : {&previous, &current}) {
     if (view->uv_px.cols() != p || static_cast<int>(view->found.size()) != p) {
@@ -27,12 +47,26 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
     return previous.found[j] && current.found[j] && previous.uv_px.col(j).allFinite() &&
            current.uv_px.col(j).allFinite();
   };
-  for (const int j : {layout.origin_index(), layout.axis_index(), layout.plane_index()}) {
+  const std::vector<int> frame_features = {layout.origin_index(), layout.axis_index(),
+                                           layout.plane_index()};
+  bool has_frame = true;
+  std::string missing;
+  for (const int j : frame_features) {
     if (!seen_in_both(j)) {
-      *why = "frame feature " + std::to_string(layout.labels()[j]) + " missing from a view";
-      return false;
+      has_frame = false;
+      missing += (missing.empty() ? "" : ", ") + std::to_string(layout.labels()[j]);
     }
   }
+  if (!has_frame && options.require_frame_features) {
+    return fail(ModelSkipKind::kFeatureMissing,
+                "frame feature " + missing + " missing from a view (eq. 8 needs origin " +
+                    std::to_string(layout.origin_label()) + ", axis " +
+                    std::to_string(layout.axis_label()) + " and plane " +
+                    std::to_string(layout.plane_label()) + " in both)");
+  }
+  int in_both = 0;
+  for (int j = 0; j < p; ++j) in_both += seen_in_both(j) ? 1 : 0;
+  if (in_both == 0) return fail(ModelSkipKind::kFeatureMissing, "no feature in both views");
   // Eq. (4) and (6): both cameras in the current end-effector frame E_k.
   const Pose X_EkC_current = X_EC;
   const Pose X_EkC_previous = current.X_BE.inverse() * previous.X_BE * X_EC;
@@ -46,7 +80,7 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
       if (!seen_in_both(j)) continue;
       const TriangulatedPoint point =
           TriangulateMidpoint(camera, X_EkC_previous, previous.uv_px.col(j), X_EkC_current,
-                              current.uv_px.col(j), pixel_std);
+                              current.uv_px.col(j), options.pixel_std);
       points_E.col(j) = point.p_A;
       covariances[j] = point.covariance;
       triangulated[j] = true;
@@ -54,22 +88,22 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
       result.max_gap = std::max(result.max_gap, point.gap);
     }
   } catch (const std::domain_error& e) {
-    *why = e.what();
-    return false;
+    return fail(ModelSkipKind::kDegenerate, e.what());
   }
-  if (result.min_parallax < min_parallax) {
+  if (result.min_parallax < options.min_parallax) {
     std::ostringstream msg;
-    msg << "parallax " << result.min_parallax * 180.0 / M_PI << " deg below the threshold "
-        << min_parallax * 180.0 / M_PI << " deg";
-    *why = msg.str();
-    return false;
+    msg << "parallax " << std::fixed << std::setprecision(2) << result.min_parallax * 180.0 / M_PI
+        << " deg below the threshold " << options.min_parallax * 180.0 / M_PI << " deg";
+    return fail(ModelSkipKind::kLowParallax, msg.str());
   }
-  try {
-    // Missing non-frame points do not affect the frame (eq. 8 uses origin, axis, plane).
-    result.X_EO = EstablishTargetFrame(layout, points_E).X_AO;
-  } catch (const std::domain_error& e) {
-    *why = e.what();
-    return false;
+  if (has_frame) {
+    try {
+      // Missing non-frame points do not affect the frame (eq. 8 uses origin, axis, plane).
+      result.X_EO = EstablishTargetFrame(layout, points_E).X_AO;
+      result.has_frame = true;
+    } catch (const std::domain_error& e) {
+      if (options.require_frame_features) return fail(ModelSkipKind::kDegenerate, e.what());
+    }
   }
   for (int j = 0; j < p; ++j) {
     if (triangulated[j] && j != layout.origin_index()) result.point_indices.push_back(j);

@@ -25,6 +25,30 @@ struct View {
   Pose X_BE = Pose::Identity();
 };
 
+// Why a view pair gave no measurement (counted per kind and carried on TARGET_MODEL).
+enum class ModelSkipKind {
+  kNone = 0,
+  kFeatureMissing,  // a feature it needs is not in both views
+  kLowParallax,     // the rays of some point meet at less than min_parallax
+  kDegenerate,      // triangulation or the frame of eq. (8) is degenerate
+};
+const char* ToString(ModelSkipKind kind);  // "none", "feature missing", ...
+
+struct ModelSkip {
+  ModelSkipKind kind = ModelSkipKind::kNone;
+  std::string reason;  // in words, naming the feature or the angle
+};
+
+struct ModelPairOptions {
+  double pixel_std = 0.5;     // px, the noise triangulation covariances are propagated from
+  double min_parallax = 0.0;  // rad, the smallest ray angle accepted over the measured points
+  // Eq. (8) builds the frame from the origin, axis and plane features, so the paper's pair
+  // needs all three in both views. The measurement in B (estimate_target_pose,
+  // base_point_measurement.h) needs no frame: false lets a pair measure whatever points
+  // both views hold (at least one).
+  bool require_frame_features = true;
+};
+
 struct ModelMeasurement {
   std::vector<int> point_indices;   // model indices of the measured non-origin points
   Eigen::VectorXd p_E;              // P^Ek of eq. (15): stacked 3-vectors of those points
@@ -32,20 +56,22 @@ struct ModelMeasurement {
   Eigen::Matrix3Xd points_E;        // every triangulated point in E_k (3 x p, layout order)
   std::vector<bool> triangulated;   // which columns of points_E hold a point
   std::vector<Matrix3> point_covariances;  // each triangulated point's covariance (m^2)
+  bool has_frame = false;           // the frame features were triangulated: X_EO holds
   Pose X_EO;                        // eq. (8) from the triangulated points
   Pose X_BE = Pose::Identity();     // E_k in the base: the current view's encoder pose
   double min_parallax = 0.0;        // rad, smallest ray angle over the measured points
   double max_gap = 0.0;             // m, largest ray miss distance
 };
 
-// Fails (returns false, with the reason in *why) when a frame feature is missing from a
-// view, when the pair's parallax is below min_parallax (rad), or when triangulation is
-// degenerate; never throws for geometry. Throws std::invalid_argument if a view does not
-// hold p positions and p flags.
+// Fails (returns false, with the kind and reason in *skip) when a feature it needs is
+// missing from a view (a frame feature, with options.require_frame_features; else every
+// feature), when the pair's parallax is below options.min_parallax, or when triangulation
+// (or the frame) is degenerate; never throws for geometry. Throws std::invalid_argument if
+// a view does not hold p positions and p flags.
 bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layout,
                            const Pose& X_EC, const View& previous, const View& current,
-                           double pixel_std, double min_parallax, ModelMeasurement* measurement,
-                           std::string* why);
+                           const ModelPairOptions& options, ModelMeasurement* measurement,
+                           ModelSkip* skip);
 
 // Eq. (15): F(W_EO, beta_O) = R V1 + V2 for the measured points, and H = dF/dbeta_O.
 Eigen::VectorXd ModelOutput(const TargetLayout& layout, const Pose& X_EO,

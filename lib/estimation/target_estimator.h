@@ -31,9 +31,14 @@ struct EstimatorFrameReport {
   // The state became NaN or infinite (or hit gimbal lock) in this frame: the estimator reset
   // itself and initialises again on a later frame.
   bool reset_non_finite = false;
+  // estimate_target_pose: the pose EKF disagreed with the model EKF's own target pose
+  // (X_BE^-1 X_BO) beyond chi-square(6, 0.999) and was started again from it
+  // (decoupled_estimator.h); pose_disagreement is that Mahalanobis distance squared.
+  bool pose_reseeded = false;
+  double pose_disagreement = 0.0;
   bool model_update_attempted = false;
   bool model_updated = false;
-  std::string model_skip_reason;  // when attempted but not updated
+  ModelSkip model_skip;  // when attempted but not updated: why
   ModelUpdateResult model_update;
 };
 

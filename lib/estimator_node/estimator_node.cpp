@@ -324,8 +324,38 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
           "switched from the rough to the midpoint model at utime " + std::to_string(frame.utime),
           now_utime);
   }
-  if (report.model_updated) ++counters_.model_updates;
-  if (report.model_update_attempted && !report.model_updated) ++counters_.model_update_skips;
+  if (report.model_updated) {
+    ++counters_.model_updates;
+    last_skip_reason_.clear();
+  }
+  if (report.pose_reseeded) {
+    ++counters_.pose_reseeds;
+    std::ostringstream what;
+    what << "the pose EKF disagreed with the model EKF's target pose (Mahalanobis distance "
+         << "squared " << report.pose_disagreement << " > 22.46) at utime " << frame.utime
+         << ": started it again from the model's pose";
+    Event("pose_reseed", what.str(), now_utime);
+  }
+  if (report.model_update_attempted && !report.model_updated) {
+    ++counters_.model_update_skips;
+    switch (report.model_skip.kind) {
+      case ModelSkipKind::kFeatureMissing:
+        ++counters_.model_skips_feature_missing;
+        break;
+      case ModelSkipKind::kLowParallax:
+        ++counters_.model_skips_low_parallax;
+        break;
+      case ModelSkipKind::kDegenerate:
+      case ModelSkipKind::kNone:
+        ++counters_.model_skips_degenerate;
+        break;
+    }
+    last_skip_reason_ = report.model_skip.reason;
+    Event("model_skip",
+          "skipped the model update at utime " + std::to_string(frame.utime) + " (" +
+              ToString(report.model_skip.kind) + "): " + report.model_skip.reason,
+          now_utime);
+  }
 
   // A filter that has left the finite numbers cannot recover by itself.
   if (estimator_.initialized() &&
@@ -410,6 +440,11 @@ ModelEstimate EstimatorNode::MakeModel(int64_t utime, int64_t now_utime) const {
   estimate.update_count = model_ekf.num_updates();
   estimate.model_version = estimator_.model_version();
   estimate.converged = estimator_.model_converged();
+  estimate.converged_std = estimator_.options().model_converged_std;
+  estimate.skips_feature_missing = static_cast<int>(counters_.model_skips_feature_missing);
+  estimate.skips_low_parallax = static_cast<int>(counters_.model_skips_low_parallax);
+  estimate.skips_degenerate = static_cast<int>(counters_.model_skips_degenerate);
+  estimate.last_skip_reason = last_skip_reason_;
   estimate.origin_label = layout_.origin_label();
   estimate.axis_label = layout_.axis_label();
   estimate.plane_label = layout_.plane_label();

@@ -18,6 +18,8 @@
 //     (pose_ekf.gate_chi2 of estimator.yaml), fewer than min_features features = predict only,
 //     model EKF every N frames. The optional rough -> midpoint switch (section II) is the
 //     library's midpoint_after_rough option (estimator.yaml), not the node's.
+//     A model update that is skipped is counted by kind (ModelSkipKind), its reason logged
+//     (event "model_skip") and carried on TARGET_MODEL (last_skip_reason, skips_*).
 //  5. Publishes TARGET_MODEL when the model changed (and every model_republish_interval_s),
 //     TARGET_POSE for every processed frame (while INITIALISING its pose is the identity with
 //     zero rates and std: no estimate yet), and FEATURE_PREDICTION for the next frame while
@@ -87,8 +89,13 @@ struct EstimatorNodeCounters {
   int64_t initialisations = 0;
   int64_t reinitialisations = 0;  // resets after a loss or a non-finite state
   int64_t midpoint_switches = 0;
+  // The pose EKF disagreed with the model EKF's target pose and was started again from it.
+  int64_t pose_reseeds = 0;
   int64_t model_updates = 0;
-  int64_t model_update_skips = 0;  // attempted, refused (parallax, missing features)
+  int64_t model_update_skips = 0;  // attempted, refused (parallax, missing features), and:
+  int64_t model_skips_feature_missing = 0;
+  int64_t model_skips_low_parallax = 0;
+  int64_t model_skips_degenerate = 0;
   int64_t estimator_errors = 0;    // exceptions from the library estimator
   int64_t non_finite_skipped = 0;  // outgoing messages with NaN/inf: not published
   int64_t poses_published = 0;
@@ -175,6 +182,7 @@ class EstimatorNode {
   int last_published_model_version_ = 0;
   int64_t last_model_publish_utime_ = 0;  // image time
   int64_t last_model_change_utime_ = 0;   // image time of the frame that changed the model
+  std::string last_skip_reason_;  // the latest model update attempt's, "" if it updated
 };
 
 }  // namespace pbvs

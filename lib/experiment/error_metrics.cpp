@@ -40,7 +40,7 @@ SampleStatistics Summarize(const std::vector<double>& samples) {
   SampleStatistics stats;
   stats.count = static_cast<int>(finite.size());
   if (finite.empty()) {
-    stats.mean = stats.std = stats.p95 = stats.max = std::nan("");
+    stats.mean = stats.std = stats.median = stats.p95 = stats.max = std::nan("");
     return stats;
   }
   double sum = 0.0;
@@ -50,6 +50,8 @@ SampleStatistics Summarize(const std::vector<double>& samples) {
   for (const double x : finite) squares += (x - stats.mean) * (x - stats.mean);
   stats.std = finite.size() > 1 ? std::sqrt(squares / (finite.size() - 1)) : 0.0;
   std::sort(finite.begin(), finite.end());
+  const size_t n = finite.size();
+  stats.median = n % 2 == 1 ? finite[n / 2] : 0.5 * (finite[n / 2 - 1] + finite[n / 2]);
   // Nearest-rank 95th percentile.
   const size_t rank = static_cast<size_t>(std::ceil(0.95 * finite.size()));
   stats.p95 = finite[std::max<size_t>(rank, 1) - 1];

@@ -24,6 +24,7 @@ PoseVector PoseVectorErrors(const Pose& X_estimated, const Pose& X_true);
 struct SampleStatistics {
   double mean = 0.0;
   double std = 0.0;
+  double median = 0.0;
   double p95 = 0.0;
   double max = 0.0;
   int count = 0;

@@ -1,11 +1,11 @@
 #include "experiment/report.h"
 
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
 #include "experiment/error_metrics.h"
+#include "experiment/json_format.h"
 
 namespace pbvs {
 namespace {
@@ -53,39 +53,10 @@ std::string Cell(const std::vector<double>& samples, int digits) {
   return Fixed(s.mean, digits) + " ± " + Fixed(s.std, digits) + " (" + Fixed(s.p95, digits) + ")";
 }
 
-std::string Json(double value) {
-  if (!std::isfinite(value)) return "null";
-  std::ostringstream out;
-  out << std::setprecision(10) << value;
-  return out.str();
-}
-
 std::string JsonStats(const std::vector<double>& samples) {
   const SampleStatistics s = Summarize(samples);
   return "{\"mean\": " + Json(s.mean) + ", \"std\": " + Json(s.std) + ", \"p95\": " + Json(s.p95) +
          ", \"max\": " + Json(s.max) + ", \"count\": " + std::to_string(s.count) + "}";
-}
-
-// A JSON string literal: quotes, backslashes and every control character escaped.
-std::string JsonString(const std::string& text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      quoted += '\\';
-      quoted += c;
-    } else if (c == '\n') {
-      quoted += "\\n";
-    } else if (c == '\t') {
-      quoted += "\\t";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof(escaped), "\\u%04x", static_cast<unsigned char>(c));
-      quoted += escaped;
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "\"";
 }
 
 double FractionTrue(const std::vector<bool>& flags) {

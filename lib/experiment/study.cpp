@@ -38,9 +38,11 @@ Study LoadStudy(const std::string& path) {
           ? YamlReader::FromFile(base_path).WithOverrides(
                 reader.Child("overrides"), base_path + " (with the overrides of " + path + ")")
           : YamlReader::FromFile(base_path);
+  study.kind = base.GetString("kind", "dekf");
   const bool has_trials = reader.Has("trials");
   const int trials = reader.GetInt("trials", 1);
   if (trials < 1) reader.Fail("trials", "at least 1", std::to_string(trials));
+  if (has_trials) study.trials = trials;
   std::set<std::string> names;
   const std::vector<YamlReader> variants = reader.Sequence("variants");
   if (variants.empty()) reader.Fail("variants", "at least one variant", "none");
@@ -57,9 +59,9 @@ Study LoadStudy(const std::string& path) {
     }
     variant.description = entry.GetString("description", "");
     const std::string source = base_path + " (variant " + variant.name + " of " + path + ")";
-    variant.scenario = entry.Has("overrides")
-                           ? LoadScenario(base.WithOverrides(entry.Child("overrides"), source))
-                           : LoadScenario(base);
+    variant.config =
+        entry.Has("overrides") ? base.WithOverrides(entry.Child("overrides"), source) : base;
+    if (study.kind != "closed_loop") variant.scenario = LoadScenario(*variant.config);
     variant.scenario.file = source;
     variant.scenario.name = variant.name;
     if (!variant.description.empty()) variant.scenario.description = variant.description;

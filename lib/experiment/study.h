@@ -3,9 +3,11 @@
 // each the base with a few keys overridden (pixel noise, start, motion, target, estimators),
 // run one after the other. docs/RESULTS.md is made of its tables and plots.
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "config/yaml_reader.h"
 #include "experiment/scenario.h"
 
 namespace pbvs {
@@ -13,11 +15,17 @@ namespace pbvs {
 struct StudyVariant {
   std::string name;  // also its output file names: letters, digits, '_', '-', '.'
   std::string description;
-  Scenario scenario;  // the base with the variant's overrides
+  // The base with the variant's overrides merged in, as YAML (every kind) ...
+  std::optional<YamlReader> config;
+  // ... and loaded, for the kinds LoadScenario reads (not closed_loop, whose runner loads
+  // `config` itself).
+  Scenario scenario;
 };
 
 struct Study {
   std::string name;
+  std::string kind;  // the base scenario's: "two_view", "dekf" or "closed_loop"
+  int trials = 0;    // the study's own trials for every variant, 0 if it sets none
   std::string description;
   std::string file;
   std::vector<StudyVariant> variants;

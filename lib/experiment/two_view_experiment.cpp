@@ -33,10 +33,10 @@ ExperimentResults RunTwoViewExperiment(const Scenario& scenario,
 
     // Midpoint (eq. 3-9) on the pair; no parallax threshold: the table shows what it gives.
     ModelMeasurement measurement;
-    std::string why;
+    ModelSkip skip;
     if (BuildModelMeasurement(simulator.camera(), layout, scenario.camera.X_EC, view1.view,
-                              view2.view, scenario.estimator.pose_ekf.pixel_std, 0.0,
-                              &measurement, &why) &&
+                              view2.view, {scenario.estimator.pose_ekf.pixel_std, 0.0},
+                              &measurement, &skip) &&
         measurement.point_indices.size() + 1 == static_cast<size_t>(layout.num_points())) {
       const TargetFrame frame = EstablishTargetFrame(layout, measurement.points_E);
       midpoint.model_errors.push_back(

@@ -30,4 +30,28 @@ const char* ToString(ServoMode mode) {
   return "UNKNOWN";
 }
 
+const char* ToString(ServoReason reason) {
+  switch (reason) {
+    case ServoReason::kNone:
+      return "NONE";
+    case ServoReason::kRobotStatus:
+      return "ROBOT_STATUS";
+    case ServoReason::kPose:
+      return "POSE";
+    case ServoReason::kNotTracking:
+      return "NOT_TRACKING";
+    case ServoReason::kModel:
+      return "MODEL";
+    case ServoReason::kOutOfView:
+      return "OUT_OF_VIEW";
+    case ServoReason::kGoalUnreachable:
+      return "GOAL_UNREACHABLE";
+    case ServoReason::kExcitation:
+      return "EXCITATION";
+    case ServoReason::kCommand:
+      return "COMMAND";
+  }
+  return "UNKNOWN";
+}
+
 }  // namespace pbvs

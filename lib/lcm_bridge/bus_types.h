@@ -118,6 +118,12 @@ struct ModelEstimate {
   int update_count = 0;
   int model_version = 0;
   bool converged = false;
+  double converged_std = 0.0;  // m, the threshold of `converged` on every coordinate's std
+  // Skipped model updates since the start, per kind, and the latest attempt's reason.
+  int skips_feature_missing = 0;
+  int skips_low_parallax = 0;
+  int skips_degenerate = 0;
+  std::string last_skip_reason;
   // The features that define O (DESIGN.md): origin, +x axis, xy-plane.
   int origin_label = 0;
   int axis_label = 0;
@@ -129,6 +135,19 @@ struct ModelEstimate {
 // Values match servo_status_t::MODE_*.
 enum class ServoMode : int8_t { kWait = 0, kExcite = 1, kServo = 2, kConverged = 3, kHold = 4 };
 
+// Values match servo_status_t::REASON_*: what the controller waits for, or why it refuses.
+enum class ServoReason : int8_t {
+  kNone = 0,
+  kRobotStatus = 1,     // no, stale or rejected ROBOT_STATUS
+  kPose = 2,            // no, stale or rejected TARGET_POSE
+  kNotTracking = 3,     // TARGET_POSE INITIALISING or LOST
+  kModel = 4,           // exciting until the model has converged
+  kOutOfView = 5,       // features out of view or not used
+  kGoalUnreachable = 6, // the desired pose is refused
+  kExcitation = 7,      // no feasible excitation from here
+  kCommand = 8,         // the law or a command was not finite
+};
+
 struct ServoStatus {
   int64_t utime = 0;          // us; utime of the pose estimate acted on
   int64_t publish_utime = 0;  // us
@@ -139,6 +158,7 @@ struct ServoStatus {
   double error_translation_norm = 0.0;  // m
   double error_rotation_norm = 0.0;     // rad
   Pose X_EO_desired = Pose::Identity();
+  ServoReason reason = ServoReason::kNone;
   std::string message;
 };
 

@@ -59,6 +59,11 @@ void CheckModel(const target_model_t& message) {
   CheckRowsOfThree("target_model_t.std_O", message.std_O, /* non_negative = */ true);
   CheckNonNegative("target_model_t.update_count", message.update_count);
   CheckNonNegative("target_model_t.model_version", message.model_version);
+  CheckFiniteArray("target_model_t.converged_std", &message.converged_std, 1,
+                   /* non_negative = */ true);
+  CheckNonNegative("target_model_t.skips_feature_missing", message.skips_feature_missing);
+  CheckNonNegative("target_model_t.skips_low_parallax", message.skips_low_parallax);
+  CheckNonNegative("target_model_t.skips_degenerate", message.skips_degenerate);
   // An empty model (before initialisation) has no frame yet; a non-empty one is expressed in
   // the frame these three features define, so they must be distinct members of it.
   if (message.num_features > 0) {
@@ -135,6 +140,11 @@ ModelEstimate FromLcm(const target_model_t& message) {
   estimate.update_count = message.update_count;
   estimate.model_version = message.model_version;
   estimate.converged = message.converged;
+  estimate.converged_std = message.converged_std;
+  estimate.skips_feature_missing = message.skips_feature_missing;
+  estimate.skips_low_parallax = message.skips_low_parallax;
+  estimate.skips_degenerate = message.skips_degenerate;
+  estimate.last_skip_reason = message.last_skip_reason;
   estimate.origin_label = message.origin_label;
   estimate.axis_label = message.axis_label;
   estimate.plane_label = message.plane_label;
@@ -159,6 +169,11 @@ target_model_t ToLcm(const ModelEstimate& estimate) {
   message.update_count = estimate.update_count;
   message.model_version = estimate.model_version;
   message.converged = estimate.converged;
+  message.converged_std = estimate.converged_std;
+  message.skips_feature_missing = estimate.skips_feature_missing;
+  message.skips_low_parallax = estimate.skips_low_parallax;
+  message.skips_degenerate = estimate.skips_degenerate;
+  message.last_skip_reason = estimate.last_skip_reason;
   message.origin_label = estimate.origin_label;
   message.axis_label = estimate.axis_label;
   message.plane_label = estimate.plane_label;

@@ -29,6 +29,8 @@ std::string ShippedTextWithAbsolutePaths() {
   text = ReplaceOnce(text, "robot: robot.yaml", "robot: " + SourceConfigDir() + "/robot.yaml");
   text = ReplaceOnce(text, "camera: camera.yaml",
                      "camera: " + SourceConfigDir() + "/camera.yaml");
+  text = ReplaceOnce(text, "target: target.yaml",
+                     "target: " + SourceConfigDir() + "/target.yaml");
   return text;
 }
 
@@ -45,7 +47,17 @@ TEST(ControllerConfigTest, ShippedFileMatchesTheTestFixturesAndConstructsAContro
   EXPECT_DOUBLE_EQ(o.converged_translation, 0.0005);
   EXPECT_NEAR(o.converged_rotation, Degrees(0.5), 1e-15);
   EXPECT_DOUBLE_EQ(o.pose_timeout, 0.2);
-  EXPECT_EQ(o.model_convergence.min_updates, 10);
+  // The excitation ends on the model's covariance, planned around the target.
+  EXPECT_EQ(o.model_convergence.min_updates, 0);
+  EXPECT_TRUE(o.model_convergence.use_converged_flag);
+  EXPECT_EQ(o.excitation_plan, ExcitationPlanKind::kTarget);
+  EXPECT_EQ(o.priority, PbvsPriority::kTranslationFirst);
+  EXPECT_NEAR(o.target_excitation.parallax.x(), Degrees(24.0), 1e-12);
+  EXPECT_NEAR(o.target_excitation.parallax.y(), Degrees(16.0), 1e-12);
+  // The dot sizes of target.yaml, by label, and the camera's intrinsics.
+  ASSERT_EQ(o.dot_diameters.size(), 5u);
+  EXPECT_DOUBLE_EQ(o.dot_diameters.at(3), 0.011);
+  EXPECT_EQ(o.camera.width, config.camera.intrinsics.width);
   EXPECT_FALSE(o.gain.is_constant());
   EXPECT_EQ(config.command_rate_hz, 50.0);
   EXPECT_EQ(config.status_rate_hz, 10.0);
@@ -90,7 +102,7 @@ TEST(ControllerConfigTest, EchoReloadsToTheSameOptions) {
   EXPECT_EQ(ControllerConfigToYaml(again), echo);
   EXPECT_TRUE(again.controller.X_EO_desired.isApprox(config.controller.X_EO_desired, 1e-12));
   EXPECT_EQ(again.controller.gain.slope_at_zero, config.controller.gain.slope_at_zero);
-  EXPECT_TRUE(Contains(echo, "gain: {at_zero: 1.2, at_infinity: 0.4, slope_at_zero: 10}"));
+  EXPECT_TRUE(Contains(echo, "gain: {at_zero: 4, at_infinity: 2, slope_at_zero: 10}"));
   EXPECT_TRUE(Contains(echo, "rpy_deg: [90, 0, 180]"));
 }
 
@@ -118,15 +130,22 @@ TEST(ControllerConfigTest, ErrorsNameTheKeyAndWhatWasExpected) {
   };
   EXPECT_TRUE(Contains(error_for("status_rate_hz: 10", "status_rate_hz: 2"),
                        "key 'status_rate_hz': expected a rate in [10, 1000] Hz"));
-  EXPECT_TRUE(Contains(error_for("gain: {at_zero: 1.2,", "gain: {constant: 1, at_zero: 1.2,"),
+  EXPECT_TRUE(Contains(error_for("gain: {at_zero: 4.0,", "gain: {constant: 1, at_zero: 4.0,"),
                        "either 'constant' or the adaptive"));
-  EXPECT_TRUE(Contains(error_for("gain: {at_zero: 1.2,", "gain: {at_zero: 0.1,"),
+  EXPECT_TRUE(Contains(error_for("gain: {at_zero: 4.0,", "gain: {at_zero: 0.1,"),
                        "at_zero: expected a finite number >= at_infinity"));
   EXPECT_TRUE(Contains(error_for("timeouts: {pose: 0.2,", "timeouts: {pose: -1,"),
                        "pose_timeout: expected a number > 0 s, received -1"));
   EXPECT_TRUE(Contains(error_for("limits: {velocity_factor: 0.5", "limits: {velocity_factr: 0.5"),
                        "velocity_factr"));
-  EXPECT_TRUE(Contains(error_for("period: 4.0 ", "period: 0.0 "), "period"));
+  EXPECT_TRUE(Contains(error_for("period: 4.0                     # s", "period: 0.0 # s"),
+                       "period"));
+  EXPECT_TRUE(Contains(error_for("period: 4.0                  # s: the", "period: 0 # s: the"),
+                       "target excitation period: expected a time > 0 s, received 0"));
+  EXPECT_TRUE(Contains(error_for("  plan: target\n", "  plan: spiral\n"),
+                       "key 'excite.plan': expected 'target' or 'base_ellipse', received 'spiral'"));
+  EXPECT_TRUE(Contains(error_for("task_priority: translation_first", "task_priority: first"),
+                       "expected 'translation_first' or 'none', received 'first'"));
 }
 
 }  // namespace

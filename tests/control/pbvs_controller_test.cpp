@@ -30,7 +30,11 @@ PbvsControllerOptions ShippedLikeOptions() {
   options.gain.at_zero = 1.2;
   options.gain.at_infinity = 0.4;
   options.gain.slope_at_zero = 10.0;
+  // These tests drive the base-frame ellipse (the pose-independent plan); the target plan
+  // has its own tests below.
+  options.excitation_plan = ExcitationPlanKind::kBaseEllipse;
   options.excitation = test::ShippedExcitation();
+  options.model_convergence.min_updates = 10;
   return options;
 }
 
@@ -218,7 +222,7 @@ TEST(PbvsControllerTest, ClosedLoopExcitesServosAndConvergesOnTheTrueTarget) {
   ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 10.0)) << loop.last_status().message;
   EXPECT_NEAR(loop.t(), 12.0, 0.05);
   ASSERT_TRUE(loop.RunUntilMode(ServoMode::kConverged, 60.0)) << loop.last_status().message;
-  loop.Run(1.0);
+  loop.Run(5.0);
   const PbvsError error = loop.TrueError();
   EXPECT_LT(error.translation_norm(), 0.0005);
   EXPECT_LT(error.rotation_norm(), Degrees(0.5));
@@ -227,10 +231,14 @@ TEST(PbvsControllerTest, ClosedLoopExcitesServosAndConvergesOnTheTrueTarget) {
                                                   ServoMode::kServo, ServoMode::kConverged}));
   EXPECT_EQ(loop.nan_outputs(), 0);
   ExpectCommandsWithinVelocityLimits(loop, 0.5);
-  // CONVERGED keeps commanding the same held position.
+  // CONVERGED keeps regulating: the commands settle to within an encoder step of each other
+  // and the arm sits on them.
   const RobotCommand& last = loop.commands().back();
-  EXPECT_EQ(last.position, loop.commands()[loop.commands().size() - 10].position);
-  EXPECT_LT((loop.q() - last.position).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((last.position - loop.commands()[loop.commands().size() - 10].position)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-4);
+  EXPECT_LT((loop.q() - last.position).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 TEST(PbvsControllerTest, QuantisedEncodersDoNotStallTheServoShortOfTheGoal) {
@@ -313,7 +321,7 @@ TEST(PbvsControllerTest, ExcitesUntilTheModelConvergesByFlagOrByUpdateCount) {
   loop.model_at = [](double) { return ModelWith(3, false); };
   loop.Run(30.0);
   EXPECT_EQ(loop.controller().mode(), ServoMode::kExcite);
-  EXPECT_TRUE(Contains(loop.last_status().message, "model update_count 3, converged no"));
+  EXPECT_TRUE(Contains(loop.last_status().message, "after 3 updates"));
   EXPECT_TRUE(Contains(loop.last_status().message, "update_count >= 10"));
   // update_count reaching min_updates ends it, without the flag.
   loop.model_at = [](double) { return ModelWith(10, false); };

@@ -68,10 +68,10 @@ TEST(BasePointMeasurementTest, ExactViewsGiveTheTruePointsInTheBase) {
   View current = scene.ViewFrom(scene.OrbitX_BC(0.6, 0.08, 0.22), 2);
   current.found[1] = false;  // feature 2 (not a frame feature) missing
   ModelMeasurement measurement;
-  std::string why;
-  ASSERT_TRUE(BuildModelMeasurement(scene.camera(), layout, scene.X_EC(), previous, current, 0.5,
-                                    0.0, &measurement, &why))
-      << why;
+  ModelSkip why;
+  ASSERT_TRUE(BuildModelMeasurement(scene.camera(), layout, scene.X_EC(), previous, current,
+                                    {0.5, 0.0}, &measurement, &why))
+      << why.reason;
   const BasePointMeasurement in_B = BasePointMeasurementOf(measurement);
   // Every triangulated point, the origin feature included.
   EXPECT_EQ(in_B.point_indices, (std::vector<int>{0, 2, 3, 4}));

@@ -67,7 +67,7 @@ TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesFromTheRoughStart) {
     EXPECT_EQ(report.num_features_used, 5);
     EXPECT_EQ(report.model_update_attempted, k % 30 == 0) << "frame " << k;
     if (report.model_update_attempted) {
-      EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip_reason;
+      EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip.reason;
     }
     if (report.model_updated) ++model_updates;
   }
@@ -186,8 +186,8 @@ TEST(DecoupledEstimatorTest, SmallMotionSkipsModelUpdatesWithAReason) {
   for (int k = 1; k <= 3; ++k) report = estimator.ProcessFrame(FrameAt(scene, k));
   EXPECT_TRUE(report.model_update_attempted);
   EXPECT_FALSE(report.model_updated);
-  EXPECT_NE(report.model_skip_reason.find("parallax"), std::string::npos)
-      << report.model_skip_reason;
+  EXPECT_NE(report.model_skip.reason.find("parallax"), std::string::npos)
+      << report.model_skip.reason;
   EXPECT_EQ(estimator.model_version(), 1);
 }
 
@@ -315,7 +315,7 @@ std::vector<int> RunNoiseFree(DecoupledEstimator* estimator, const SyntheticScen
     const EstimatorFrameReport report = estimator->ProcessFrame(FrameAt(scene, k));
     if (!report.model_update_attempted) continue;
     attempted.push_back(k);
-    EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip_reason;
+    EXPECT_TRUE(report.model_updated) << "frame " << k << ": " << report.model_skip.reason;
   }
   return attempted;
 }

@@ -28,10 +28,10 @@ ModelMeasurement ExactMeasurement(const SyntheticScene& scene, int pair, double 
   const View previous = scene.ViewFrom(scene.OrbitX_BC(phase), 1);
   const View current = scene.ViewFrom(scene.OrbitX_BC(phase + 0.6, 0.08, 0.22), 2);
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   EXPECT_TRUE(BuildModelMeasurement(scene.camera(), PaperLayout(), scene.X_EC(), previous,
-                                    current, pixel_std, 0.0, &measurement, &why))
-      << why;
+                                    current, {pixel_std, 0.0}, &measurement, &why))
+      << why.reason;
   return measurement;
 }
 
@@ -103,10 +103,10 @@ TEST(ModelEkfTest, UnmeasuredPointKeepsItsEstimate) {
   View current = scene.ViewFrom(scene.OrbitX_BC(0.6), 2);
   current.found[2] = false;  // feature 3
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   ASSERT_TRUE(BuildModelMeasurement(scene.camera(), PaperLayout(), scene.X_EC(), previous,
-                                    current, 0.5, 0.0, &measurement, &why))
-      << why;
+                                    current, {0.5, 0.0}, &measurement, &why))
+      << why.reason;
   ekf.Update(measurement);
   // beta indices 4..6 are X3 Y3 Z3.
   EXPECT_EQ(ekf.beta_O().segment<3>(4), WrongStart().segment<3>(4));

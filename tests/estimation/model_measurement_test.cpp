@@ -68,9 +68,9 @@ class BuildModelMeasurementTest : public ::testing::Test {
     return scene_.ViewFrom(scene_.OrbitX_BC(phase), utime);
   }
   bool Build(const View& previous, const View& current, double min_parallax,
-             ModelMeasurement* measurement, std::string* why) const {
+             ModelMeasurement* measurement, ModelSkip* why) const {
     return BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), previous, current,
-                                 0.5, min_parallax, measurement, why);
+                                 {0.5, min_parallax}, measurement, why);
   }
 
   SyntheticScene scene_;
@@ -81,8 +81,8 @@ TEST_F(BuildModelMeasurementTest, ExactViewsGiveExactPointsAndPose) {
   const View previous = ViewAt(0.0, 1000);
   const View current = ViewAt(0.6, 2000000);
   ModelMeasurement measurement;
-  std::string why;
-  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why;
+  ModelSkip why;
+  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why.reason;
   const Pose X_EO = scene_.X_EO(current);
   EXPECT_LT((measurement.X_EO.matrix() - X_EO.matrix()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_EQ(measurement.point_indices, (std::vector<int>{0, 1, 2, 3}));  // not the origin
@@ -109,10 +109,10 @@ TEST_F(BuildModelMeasurementTest, ResidualCovarianceMatchesMonteCarlo) {
   const View previous = ViewAt(0.0, 1);
   const View current = ViewAt(0.6, 2);
   ModelMeasurement exact;
-  std::string why;
+  ModelSkip why;
   ASSERT_TRUE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), previous, current,
-                                    sigma, 0.0, &exact, &why))
-      << why;
+                                    {sigma, 0.0}, &exact, &why))
+      << why.reason;
   const Eigen::MatrixXd predicted = ModelResidualCovariance(layout_, exact, PaperModelVector());
   ASSERT_EQ(predicted.rows(), 12);
   std::mt19937 rng(64);
@@ -127,8 +127,8 @@ TEST_F(BuildModelMeasurementTest, ResidualCovarianceMatchesMonteCarlo) {
     }
     ModelMeasurement measurement;
     ASSERT_TRUE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), noisy_previous,
-                                      noisy_current, sigma, 0.0, &measurement, &why))
-        << why;
+                                      noisy_current, {sigma, 0.0}, &measurement, &why))
+        << why.reason;
     residuals.col(i) = measurement.p_E - ModelOutput(layout_, measurement.X_EO,
                                                      PaperModelVector(),
                                                      measurement.point_indices);
@@ -153,8 +153,8 @@ TEST_F(BuildModelMeasurementTest, CovarianceIsBlockDiagonalFromThePixelNoise) {
   const View previous = ViewAt(0.0, 1);
   const View current = ViewAt(0.6, 2);
   ModelMeasurement measurement;
-  std::string why;
-  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why;
+  ModelSkip why;
+  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why.reason;
   ASSERT_EQ(measurement.covariance.rows(), 12);
   ASSERT_EQ(measurement.covariance.cols(), 12);
   const Pose X_EkC_previous = current.X_BE.inverse() * previous.X_BE * scene_.X_EC();
@@ -178,8 +178,8 @@ TEST_F(BuildModelMeasurementTest, NoisyPixelsLeaveAGapBetweenTheRays) {
   const View current = ViewAt(0.6, 2);
   previous.uv_px(1, 2) += 2.0;
   ModelMeasurement measurement;
-  std::string why;
-  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why;
+  ModelSkip why;
+  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why.reason;
   EXPECT_GT(measurement.max_gap, 1e-5);
 }
 
@@ -187,18 +187,18 @@ TEST_F(BuildModelMeasurementTest, SmallParallaxFailsWithAReason) {
   const View previous = ViewAt(0.0, 1);
   const View current = ViewAt(0.005, 2);  // 0.4 mm of camera motion
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   EXPECT_FALSE(Build(previous, current, 2.0 * kDeg, &measurement, &why));
-  EXPECT_NE(why.find("parallax"), std::string::npos) << why;
-  EXPECT_NE(why.find("below the threshold"), std::string::npos) << why;
+  EXPECT_NE(why.reason.find("parallax"), std::string::npos) << why.reason;
+  EXPECT_NE(why.reason.find("below the threshold"), std::string::npos) << why.reason;
 }
 
 TEST_F(BuildModelMeasurementTest, IdenticalViewsFailWithoutThrowing) {
   const View view = ViewAt(0.0, 1);
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   EXPECT_FALSE(Build(view, view, 0.0, &measurement, &why));
-  EXPECT_NE(why.find("non-parallel"), std::string::npos) << why;
+  EXPECT_NE(why.reason.find("non-parallel"), std::string::npos) << why.reason;
 }
 
 TEST_F(BuildModelMeasurementTest, MissingFrameFeatureFails) {
@@ -207,17 +207,17 @@ TEST_F(BuildModelMeasurementTest, MissingFrameFeatureFails) {
     View current = ViewAt(0.6, 2);
     current.found[layout_.IndexOfLabel(missing_label)] = false;
     ModelMeasurement measurement;
-    std::string why;
+    ModelSkip why;
     EXPECT_FALSE(Build(previous, current, 2.0 * kDeg, &measurement, &why));
-    EXPECT_NE(why.find("frame feature " + std::to_string(missing_label) + " missing"),
+    EXPECT_NE(why.reason.find("frame feature " + std::to_string(missing_label) + " missing"),
               std::string::npos)
-        << why;
+        << why.reason;
   }
   // NaN pixels count as missing.
   View previous = ViewAt(0.0, 1);
   previous.uv_px.col(layout_.origin_index()).setConstant(std::nan(""));
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   EXPECT_FALSE(Build(previous, ViewAt(0.6, 2), 2.0 * kDeg, &measurement, &why));
 }
 
@@ -226,8 +226,8 @@ TEST_F(BuildModelMeasurementTest, MissingNonFrameFeatureIsLeftOut) {
   const View current = ViewAt(0.6, 2);
   previous.found[1] = false;  // feature 2
   ModelMeasurement measurement;
-  std::string why;
-  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why;
+  ModelSkip why;
+  ASSERT_TRUE(Build(previous, current, 2.0 * kDeg, &measurement, &why)) << why.reason;
   EXPECT_EQ(measurement.point_indices, (std::vector<int>{0, 2, 3}));
   EXPECT_EQ(measurement.p_E.size(), 9);
   EXPECT_LT((measurement.X_EO.matrix() - scene_.X_EO(current).matrix()).cwiseAbs().maxCoeff(),
@@ -239,7 +239,7 @@ TEST_F(BuildModelMeasurementTest, WrongViewSizesThrow) {
   const View current = ViewAt(0.6, 2);
   previous.found.pop_back();
   ModelMeasurement measurement;
-  std::string why;
+  ModelSkip why;
   test::ExpectThrowWithMessage<std::invalid_argument>(
       [&] { Build(previous, current, 2.0 * kDeg, &measurement, &why); },
       {"expected 5 features per view", "4 flags"});

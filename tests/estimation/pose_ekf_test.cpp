@@ -174,21 +174,23 @@ TEST(PoseEkfTest, WithoutTheGateTheOutlierPullsTheEstimate) {
   EXPECT_GT(PositionError(ekf.pose(), truth.W(60)), 1e-4);
 }
 
-TEST(PoseEkfTest, GatingBelowMinFeaturesReportsTheGatedFeature) {
+TEST(PoseEkfTest, WithThreeOrFourFeaturesTheGateRejectsNone) {
+  // Three points fix a perspective pose only up to P3P's ambiguity, so the gate never leaves
+  // fewer than four (feature_gate.h): with three or four visible it keeps them all.
   const ConstantVelocityTruth truth;
   PoseEkfOptions options;
   options.gate_chi2 = 13.8;
-  PoseEkf ekf = ConvergedFilter(truth, 60, options);
-  ekf.Predict(kDt);
-  const PoseState predicted = ekf.state();
-  Eigen::Matrix2Xd uv = truth.Pixels(60);
-  uv(1, 0) -= 50.0;
-  const std::vector<bool> found = {true, true, false, false, true};
-  const PoseUpdateResult result = ekf.Update(uv, found, PaperPointsO());
-  EXPECT_FALSE(result.updated);
-  EXPECT_EQ(result.gated, std::vector<int>{0});
-  EXPECT_EQ(result.num_gated, 1);
-  EXPECT_EQ(ekf.state(), predicted);
+  for (const std::vector<bool>& found : {std::vector<bool>{true, true, false, false, true},
+                                         std::vector<bool>{true, true, true, false, true}}) {
+    PoseEkf ekf = ConvergedFilter(truth, 60, options);
+    ekf.Predict(kDt);
+    Eigen::Matrix2Xd uv = truth.Pixels(60);
+    uv(1, 0) -= 50.0;
+    const PoseUpdateResult result = ekf.Update(uv, found, PaperPointsO());
+    EXPECT_TRUE(result.updated);
+    EXPECT_TRUE(result.gated.empty());
+    EXPECT_TRUE(result.gate_overridden);
+  }
 }
 
 TEST(PoseEkfTest, AGateRejectingMostFeaturesIsOverridden) {
