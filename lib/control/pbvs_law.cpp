@@ -213,7 +213,7 @@ PbvsStep PbvsLaw::Compute(const Pose& X_EO, const Pose& X_EO_desired,
   step.gain = task.lambda.getLastValue();
   const Eigen::MatrixXd& J = step.task_jacobian;
   if (options_.priority == PbvsPriority::kNone) {
-    step.reducible_error = J * PseudoInverse(J) * step.error;
+    step.reducible_error = -J * step.q_dot / step.gain;
     return step;
   }
   const Eigen::MatrixXd J_t = J.topRows<3>(), J_r = J.bottomRows<3>();
@@ -224,8 +224,8 @@ PbvsStep PbvsLaw::Compute(const Pose& X_EO, const Pose& X_EO_desired,
   const Eigen::MatrixXd J_rP_pinv = PseudoInverse(J_rP);
   const Eigen::Vector3d rotation_left = step.error.tail<3>() - J_r * q1;
   step.q_dot = -step.gain * (q1 + J_rP_pinv * rotation_left);
-  step.reducible_error.head<3>() = J_t * J_t_pinv * step.error.head<3>();
-  step.reducible_error.tail<3>() = J_rP * J_rP_pinv * rotation_left;
+  // What the whole step (q_dot / lambda) takes out of e.
+  step.reducible_error = -J * step.q_dot / step.gain;
   return step;
 }
 

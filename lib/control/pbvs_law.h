@@ -113,9 +113,10 @@ struct PbvsLawOptions {
 struct PbvsStep {
   JointVector q_dot;                 // rad/s, size n
   Vector6 error = Vector6::Zero();   // e = [p_S*S; theta*u(R_S*S)] (m, rad)
-  // The part of e the joints can take out (its projection onto the range of L eJe, the
-  // rotation within what the translation leaves free for kTranslationFirst); e minus this is
-  // what the arm cannot reach. Equal to e on an arm that reaches every pose.
+  // The part of e the whole step q_dot / lambda takes out, -L eJe q_dot / lambda (for kNone
+  // e's projection onto the range of L eJe; for kTranslationFirst all of the translation and
+  // the rotation as far as the joints it leaves free allow); e minus this is what the arm
+  // cannot reach. Equal to e on an arm that reaches the goal.
   Vector6 reducible_error = Vector6::Zero();
   Matrix6 interaction = Matrix6::Zero();                    // L
   Eigen::Matrix<double, 6, Eigen::Dynamic> task_jacobian;   // L * cVe * eJe, 6 x n

@@ -75,6 +75,22 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
   std::vector<bool> triangulated(p, false);
   ModelMeasurement result;
   result.min_parallax = M_PI;
+  // A pair too close for the threshold is no parallax whether its rays still meet (the
+  // angle check below) or are parallel, as for two views from one place (the triangulation's
+  // domain error): test the ray angles first.
+  for (int j = 0; j < p; ++j) {
+    if (!seen_in_both(j)) continue;
+    const Vector3 d_previous = X_EkC_previous.linear() * camera.Ray(previous.uv_px.col(j));
+    const Vector3 d_current = X_EkC_current.linear() * camera.Ray(current.uv_px.col(j));
+    const double angle = std::atan2(d_previous.cross(d_current).norm(), d_previous.dot(d_current));
+    if (angle < options.min_parallax || angle < 1e-9) {
+      std::ostringstream msg;
+      msg << "parallax " << std::fixed << std::setprecision(2) << angle * 180.0 / M_PI
+          << " deg of feature " << layout.labels()[j] << " below the threshold "
+          << options.min_parallax * 180.0 / M_PI << " deg";
+      return fail(ModelSkipKind::kLowParallax, msg.str());
+    }
+  }
   try {
     for (int j = 0; j < p; ++j) {
       if (!seen_in_both(j)) continue;

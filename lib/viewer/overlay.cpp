@@ -1,11 +1,13 @@
 #include "viewer/overlay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "lcm_bridge/bus_names.h"
 
@@ -26,8 +28,36 @@ bool ProjectIfVisible(const PinholeCamera& camera, const Vector3& p_C, Vector2* 
   return uv->allFinite() && std::abs(uv->x()) < 1e5 && std::abs(uv->y()) < 1e5;
 }
 
+// The number of characters of the status font that fit a line of the image.
+int CharactersPerLine(int width) { return std::max(20, (width - 16) / 9); }
+
+// `text` split at spaces into lines of at most `width` characters (longer words are cut),
+// at most max_lines of them (the last ending in "..." if text is left over).
+std::vector<std::string> Wrap(const std::string& text, size_t width, size_t max_lines) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream words(text);
+  std::string word;
+  while (words >> word) {
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word.substr(0, width);
+  }
+  if (!line.empty()) lines.push_back(line);
+  if (lines.size() > max_lines) {
+    lines.resize(max_lines);
+    std::string& last = lines.back();
+    last = last.substr(0, width > 3 ? width - 3 : 0) + "...";
+  }
+  return lines;
+}
+
 void StatusLine(cv::Mat* canvas, const std::string& text, int row) {
-  const cv::Point at(8, 20 + 20 * row);
+  // Rows from the top for row >= 0, from the bottom for row < 0 (-1 the last).
+  const int y = row >= 0 ? 20 + 20 * row : canvas->rows + 20 * row + 6;
+  const cv::Point at(8, y);
   cv::putText(*canvas, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack, 3, cv::LINE_AA);
   cv::putText(*canvas, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, kWhite, 1, cv::LINE_AA);
 }
@@ -97,16 +127,32 @@ ColorImage DrawOverlay(const ViewerInputs& in, const PinholeCamera& camera, cons
     const double max_std = in.model->std_O.size() ? in.model->std_O.maxCoeff() : 0.0;
     line2 << std::fixed << std::setprecision(3) << "model v" << in.model->model_version << " "
           << in.model->update_count << " updates, max std " << 1e3 * max_std << " mm"
-          << (in.model->converged ? " (converged)" : "");
+          << (in.model->converged ? " (converged, " : " (threshold ") << 1e3 * in.model->converged_std
+          << " mm)";
   }
   if (in.servo) {
     line3 << std::fixed << std::setprecision(2) << "servo " << ToString(in.servo->mode) << " |t| "
           << 1e3 * in.servo->error_translation_norm << " mm |tu| "
           << in.servo->error_rotation_norm * 180.0 / M_PI << " deg";
+    if (in.servo->reason != ServoReason::kNone) line3 << "  waits: " << ToString(in.servo->reason);
   }
   StatusLine(&canvas, line1.str(), 0);
   if (!line2.str().empty()) StatusLine(&canvas, line2.str(), 1);
   if (!line3.str().empty()) StatusLine(&canvas, line3.str(), 2);
+  // At the bottom, what the controller says and why the model last skipped an update.
+  std::vector<std::string> bottom;
+  const size_t width = static_cast<size_t>(CharactersPerLine(canvas.cols));
+  if (in.model && !in.model->converged && !in.model->last_skip_reason.empty()) {
+    for (const std::string& line : Wrap("model skipped: " + in.model->last_skip_reason, width, 2)) {
+      bottom.push_back(line);
+    }
+  }
+  if (in.servo && !in.servo->message.empty()) {
+    for (const std::string& line : Wrap(in.servo->message, width, 3)) bottom.push_back(line);
+  }
+  for (size_t k = 0; k < bottom.size(); ++k) {
+    StatusLine(&canvas, bottom[k], -static_cast<int>(bottom.size() - k));
+  }
 
   ColorImage out;
   out.width = canvas.cols;

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "control/control_test_fixtures.h"
+#include "test_support/paper_target.h"
 #include "test_support/config_test_support.h"
 #include "test_support/test_checks.h"
 
@@ -189,6 +190,32 @@ ModelEstimate ModelWith(int update_count, bool converged) {
   return model;
 }
 
+// TARGET_MODEL of the paper's target with every coordinate's std `std_m` against the 0.5 mm
+// threshold, converged when below it.
+ModelEstimate PaperModel(double std_m, int update_count) {
+  ModelEstimate model;
+  model.labels = {1, 2, 3, 4, 5};
+  model.points_O = test::PaperPointsO();
+  model.std_O = Eigen::Matrix3Xd::Constant(3, 5, std_m);
+  model.update_count = update_count;
+  model.model_version = update_count + 1;
+  model.converged_std = 0.0005;
+  model.converged = std_m < model.converged_std;
+  model.origin_label = 5;
+  model.axis_label = 1;
+  model.plane_label = 4;
+  return model;
+}
+
+// The shipped controller: the excitation planned around the target.
+PbvsControllerOptions TargetPlanOptions() {
+  PbvsControllerOptions options = ShippedLikeOptions();
+  options.excitation_plan = ExcitationPlanKind::kTarget;
+  options.model_convergence.min_updates = 0;
+  options.dot_diameters = {{1, 0.006}, {2, 0.007}, {3, 0.011}, {4, 0.008}, {5, 0.009}};
+  return options;
+}
+
 // Every command's joint speed, from the measurement it was computed on, within the limits.
 void ExpectCommandsWithinVelocityLimits(const ClosedLoop& loop, double factor) {
   for (size_t k = 0; k < loop.commands().size(); ++k) {
@@ -239,6 +266,83 @@ TEST(PbvsControllerTest, ClosedLoopExcitesServosAndConvergesOnTheTrueTarget) {
                 .maxCoeff(),
             1e-4);
   EXPECT_LT((loop.q() - last.position).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+TEST(PbvsControllerTest, TargetPlanExcitesAroundTheEstimateUntilTheModelHasConverged) {
+  ClosedLoop loop(TargetPlanOptions());
+  // TARGET_MODEL every 2 s from 2 s on; its std falls below the threshold at 6 s.
+  loop.model_at = [](double t) { return PaperModel(t >= 6.0 ? 0.0003 : 0.0009, 2); };
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kExcite, 2.5)) << loop.last_status().message;
+  loop.Run(1.0);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kModel);
+  EXPECT_TRUE(Contains(loop.last_status().message, "exciting around the target"))
+      << loop.last_status().message;
+  EXPECT_TRUE(Contains(loop.last_status().message, "model std 0.90 mm above 0.50 mm"))
+      << loop.last_status().message;
+  // The camera moves around the target, keeping it in view (the true projections).
+  const Pose X_BC_start = CameraPoseInBase(loop.arm(), loop.q(), test::ShippedX_EC());
+  loop.Run(1.5);
+  const Pose X_BC_later = CameraPoseInBase(loop.arm(), loop.q(), test::ShippedX_EC());
+  EXPECT_GT((X_BC_later.translation() - X_BC_start.translation()).norm(), 0.01);
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 4.0)) << loop.last_status().message;
+  EXPECT_NEAR(loop.t(), 6.0, 0.05);
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kConverged, 20.0)) << loop.last_status().message;
+  loop.Run(3.0);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kNone);
+  EXPECT_LT(loop.TrueError().translation_norm(), 0.0002);
+  EXPECT_LT(loop.TrueError().rotation_norm(), Degrees(0.05));
+  EXPECT_EQ(loop.nan_outputs(), 0);
+  ExpectCommandsWithinVelocityLimits(loop, 0.5);
+}
+
+TEST(PbvsControllerTest, EveryStateThatWaitsNamesItsReason) {
+  ClosedLoop loop(TargetPlanOptions());
+  loop.send_status = false;
+  loop.send_poses = false;
+  loop.Run(0.5);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kRobotStatus);
+  loop.send_status = true;
+  loop.Run(0.5);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kPose);
+  EXPECT_TRUE(Contains(loop.last_status().message, "no TARGET_POSE yet"));
+  // The planned excitation needs a TRACKING estimate, and says so.
+  loop.send_poses = true;
+  loop.pose_status = PoseEstimateStatus::kInitialising;
+  loop.Run(0.5);
+  EXPECT_EQ(loop.controller().mode(), ServoMode::kWait);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kNotTracking);
+  EXPECT_TRUE(Contains(loop.last_status().message, "planned around the estimated target"));
+  // Without a model there is nothing to plan the excitation around.
+  loop.pose_status = PoseEstimateStatus::kTracking;
+  loop.Run(0.5);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kModel);
+  EXPECT_TRUE(Contains(loop.last_status().message, "waiting for TARGET_MODEL"))
+      << loop.last_status().message;
+  // A LOST estimate whose features the pose puts outside the image says which.
+  loop.model_at = [](double) { return PaperModel(0.002, 0); };
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kExcite, 2.5)) << loop.last_status().message;
+  loop.pose_status = PoseEstimateStatus::kLost;
+  loop.corrupt_pose = [](PoseEstimate* pose) { pose->X_EO.translation().y() += 0.2; };
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kHold, 0.5));
+  loop.Run(0.2);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kOutOfView) << loop.last_status().message;
+  EXPECT_TRUE(Contains(loop.last_status().message, "predicted out of view"))
+      << loop.last_status().message;
+}
+
+TEST(PbvsControllerTest, AGoalRefusedWhileExcitingKeepsTheExcitationGoing) {
+  PbvsControllerOptions options = TargetPlanOptions();
+  options.X_EO_desired.translation().z() = 0.7;  // out of the arm's reach
+  ClosedLoop loop(options);
+  loop.model_at = [](double t) { return PaperModel(t >= 4.0 ? 0.0003 : 0.002, 1); };
+  loop.Run(7.0);
+  EXPECT_EQ(loop.controller().mode(), ServoMode::kExcite);
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kGoalUnreachable);
+  EXPECT_TRUE(Contains(loop.last_status().message, "refusing to servo"));
+  EXPECT_TRUE(Contains(loop.last_status().message, "exciting on"));
+  int refusals = 0;
+  for (const std::string& event : loop.events()) refusals += Contains(event, "refusing") ? 1 : 0;
+  EXPECT_EQ(refusals, 1);
 }
 
 TEST(PbvsControllerTest, QuantisedEncodersDoNotStallTheServoShortOfTheGoal) {

@@ -163,6 +163,121 @@ TEST(PbvsLawTest, ClosedLoopKinematicArmConvergesToTheGoal) {
   EXPECT_LT(last_translation, 0.0005);
 }
 
+// The law the controller runs: the camera as the servo frame, the target's centroid as the
+// translation feature, translation first.
+PbvsLawOptions CameraCentroidOptions(double align = 0.0) {
+  PbvsLawOptions options;
+  options.gain = PbvsGain::Constant(1.0);
+  options.priority = PbvsPriority::kTranslationFirst;
+  options.X_ES = test::ShippedX_EC();
+  options.translation = PbvsTranslationFeature::kTargetPoint;
+  options.align_before_approach = align;
+  return options;
+}
+
+const Vector3 kCentroid_O(0.0362, 0.0101, 0.0038);  // m, the paper target's, roughly
+
+TEST(PbvsLawTest, TargetPointFeatureInTheCameraHasTheDerivativeItsJacobianSays) {
+  // e = [p_CP - p_C*P; theta*u(R_C*C)] with C the camera: L * cVe * eJe against numerical
+  // differences of e(q).
+  const SerialArm arm(test::MakeA255ArmOptions());
+  const Pose X_BO = test::PaperTableX_BO();
+  const Pose X_EO_desired = TrueX_EO(arm, GoalJoints(), X_BO);
+  const Pose X_CE = test::ShippedX_EC().inverse();
+  PbvsLaw law(CameraCentroidOptions());
+  const auto error_at = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+    const Pose X_EO = TrueX_EO(arm, q, X_BO);
+    Eigen::VectorXd e(6);
+    e.head<3>() = X_CE * X_EO * kCentroid_O - X_CE * X_EO_desired * kCentroid_O;
+    const Pose X_CdC = X_CE * DesiredToCurrentFlange(X_EO, X_EO_desired) * test::ShippedX_EC();
+    const Eigen::AngleAxisd theta_u(X_CdC.linear());
+    e.tail<3>() = theta_u.angle() * theta_u.axis();
+    return e;
+  };
+  std::mt19937 random(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    JointVector q = GoalJoints();
+    for (int i = 0; i < 5; ++i) q[i] += std::uniform_real_distribution<double>(-0.3, 0.3)(random);
+    const PbvsStep step =
+        law.Compute(TrueX_EO(arm, q, X_BO), X_EO_desired, FlangeJacobian(arm, q), kCentroid_O);
+    EXPECT_LT((step.error - error_at(q)).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::MatrixXd numeric = NumericalJacobian(error_at, q, 1e-6);
+    EXPECT_LT((numeric - step.task_jacobian).cwiseAbs().maxCoeff(), 1e-6)
+        << "numeric\n" << numeric << "\nL cVe eJe\n" << step.task_jacobian;
+  }
+}
+
+TEST(PbvsLawTest, TranslationFirstTakesTheTranslationOutExactlyAndSaysWhatItCannotTurn) {
+  const SerialArm arm(test::MakeA255ArmOptions());
+  const Pose X_BO = test::PaperTableX_BO();
+  JointVector q = GoalJoints();
+  q[0] += 0.1;
+  q[2] -= 0.1;
+  const Pose X_EO = TrueX_EO(arm, q, X_BO);
+  // A goal tilted 2 deg about the flange's x axis: a rotation the five joints lack together
+  // with the translation.
+  Pose X_EO_desired = TrueX_EO(arm, GoalJoints(), X_BO);
+  X_EO_desired = MakePose(Eigen::AngleAxisd(Degrees(2.0), Vector3::UnitX()).toRotationMatrix(),
+                          Vector3::Zero()) * X_EO_desired;
+  PbvsLaw law(CameraCentroidOptions());
+  const PbvsStep step = law.Compute(X_EO, X_EO_desired, FlangeJacobian(arm, q), kCentroid_O);
+  // The translation rows of the step are exactly -lambda e_t.
+  const Eigen::Vector3d moved = step.task_jacobian.topRows<3>() * step.q_dot;
+  EXPECT_LT((moved + step.gain * step.error.head<3>()).norm(), 1e-9);
+  // Run to rest (a kinematic arm): the translation goes to zero, the rotation to the part the
+  // arm cannot turn, which the step then says it cannot take out.
+  const auto settle = [&](const Pose& goal) {
+    JointVector q_run = q;
+    PbvsStep last;
+    for (int k = 0; k < 400; ++k) {
+      last = law.Compute(TrueX_EO(arm, q_run, X_BO), goal, FlangeJacobian(arm, q_run),
+                         kCentroid_O);
+      q_run += 0.05 * last.q_dot;
+    }
+    return last;
+  };
+  const PbvsStep tilted = settle(X_EO_desired);
+  EXPECT_LT(tilted.error.head<3>().norm(), 1e-9);
+  EXPECT_LT(tilted.q_dot.norm(), 1e-9);
+  EXPECT_GT(tilted.error.tail<3>().norm(), Degrees(0.2));  // of the 2 deg tilt
+  EXPECT_LT(((tilted.error - tilted.reducible_error) - tilted.error).norm(), 1e-9);
+  // On a goal the arm reaches, nothing is left over.
+  const PbvsStep exact = settle(TrueX_EO(arm, GoalJoints(), X_BO));
+  EXPECT_LT(exact.error.norm(), 1e-9);
+  EXPECT_LT((exact.error - exact.reducible_error).norm(), 1e-9);
+}
+
+TEST(PbvsLawTest, AlignBeforeApproachKeepsTheTargetPointAtItsDistanceWhileTurning) {
+  const SerialArm arm(test::MakeA255ArmOptions());
+  const Pose X_BO = test::PaperTableX_BO();
+  JointVector q = GoalJoints();
+  q[4] += Degrees(60);  // 60 deg about the wrist roll
+  q[2] += 0.2;          // and farther away
+  const Pose X_EO = TrueX_EO(arm, q, X_BO);
+  const Pose X_EO_desired = TrueX_EO(arm, GoalJoints(), X_BO);
+  const Pose X_CE = test::ShippedX_EC().inverse();
+  const Vector3 p_CP = X_CE * X_EO * kCentroid_O;
+  const Vector3 p_CdP = X_CE * X_EO_desired * kCentroid_O;
+  ASSERT_GT(std::abs(p_CP.norm() - p_CdP.norm()), 0.01);
+  PbvsLaw aligning(CameraCentroidOptions(Degrees(10.0)));
+  const PbvsStep step = aligning.Compute(X_EO, X_EO_desired, FlangeJacobian(arm, q), kCentroid_O);
+  // The desired point is the goal's direction at the current distance.
+  const Vector3 desired = p_CdP * (p_CP.norm() / p_CdP.norm());
+  EXPECT_LT((step.error.head<3>() - (p_CP - desired)).norm(), 1e-12);
+  // Within 10 deg of the goal orientation the law is the plain one: the target 2 cm farther
+  // along the optical axis and turned 5 deg about it.
+  PbvsLaw plain(CameraCentroidOptions());
+  const Pose X_CdO = X_CE * X_EO_desired;
+  const Pose X_CO_near =
+      MakePose(Eigen::AngleAxisd(Degrees(5.0), Vector3::UnitZ()).toRotationMatrix(),
+               Vector3(0.0, 0.0, 0.02)) * X_CdO;
+  const Pose X_EO_near = test::ShippedX_EC() * X_CO_near;
+  const ArmJacobian eJe = FlangeJacobian(arm, GoalJoints());
+  const PbvsStep a = aligning.Compute(X_EO_near, X_EO_desired, eJe, kCentroid_O);
+  const PbvsStep b = plain.Compute(X_EO_near, X_EO_desired, eJe, kCentroid_O);
+  EXPECT_LT((a.q_dot - b.q_dot).norm(), 1e-12);
+}
+
 TEST(PbvsLawTest, RejectsInvalidInputsAndGains) {
   const SerialArm arm(test::MakeA255ArmOptions());
   const JointVector q = GoalJoints();
@@ -183,6 +298,16 @@ TEST(PbvsLawTest, RejectsInvalidInputsAndGains) {
                                                 {"at_zero", ">= at_infinity"});
   ExpectThrowWithMessage<std::invalid_argument>([&] { PbvsLaw bad_law(PbvsGain::Constant(0.0)); },
                                                 {"at_infinity", "> 0"});
+  PbvsLawOptions options = CameraCentroidOptions(-1.0);
+  ExpectThrowWithMessage<std::invalid_argument>([&] { PbvsLaw bad_law(options); },
+                                                {"align_before_approach", ">= 0 rad"});
+  PbvsLaw centroid(CameraCentroidOptions());
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] {
+        centroid.Compute(Pose::Identity(), Pose::Identity(), FlangeJacobian(arm, q),
+                         Vector3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+      },
+      {"p_OP", "finite"});
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "estimation/midpoint.h"
 #include "test_support/paper_target.h"
 #include "test_support/synthetic_scene.h"
+#include "test_support/config_test_support.h"
 #include "test_support/test_checks.h"
 
 namespace pbvs {
@@ -198,7 +199,8 @@ TEST_F(BuildModelMeasurementTest, IdenticalViewsFailWithoutThrowing) {
   ModelMeasurement measurement;
   ModelSkip why;
   EXPECT_FALSE(Build(view, view, 0.0, &measurement, &why));
-  EXPECT_NE(why.reason.find("non-parallel"), std::string::npos) << why.reason;
+  EXPECT_EQ(why.kind, ModelSkipKind::kLowParallax);
+  EXPECT_NE(why.reason.find("parallax 0.00 deg"), std::string::npos) << why.reason;
 }
 
 TEST_F(BuildModelMeasurementTest, MissingFrameFeatureFails) {
@@ -232,6 +234,54 @@ TEST_F(BuildModelMeasurementTest, MissingNonFrameFeatureIsLeftOut) {
   EXPECT_EQ(measurement.p_E.size(), 9);
   EXPECT_LT((measurement.X_EO.matrix() - scene_.X_EO(current).matrix()).cwiseAbs().maxCoeff(),
             1e-9);
+}
+
+TEST_F(BuildModelMeasurementTest, SkipsSayTheirKind) {
+  ModelMeasurement measurement;
+  ModelSkip why;
+  const View previous = ViewAt(0.0, 1);
+  View current = ViewAt(0.6, 2);
+  EXPECT_FALSE(Build(previous, ViewAt(0.005, 2), 2.0 * kDeg, &measurement, &why));
+  EXPECT_EQ(why.kind, ModelSkipKind::kLowParallax);
+  // Identical views: the rays coincide, which is no parallax either.
+  EXPECT_FALSE(Build(previous, previous, 0.0, &measurement, &why));
+  EXPECT_EQ(why.kind, ModelSkipKind::kLowParallax) << why.reason;
+  current.found[layout_.IndexOfLabel(1)] = false;
+  EXPECT_FALSE(Build(previous, current, 2.0 * kDeg, &measurement, &why));
+  EXPECT_EQ(why.kind, ModelSkipKind::kFeatureMissing);
+  EXPECT_TRUE(test::Contains(why.reason, "eq. 8 needs origin 5, axis 1 and plane 4")) << why.reason;
+  EXPECT_STREQ(ToString(ModelSkipKind::kFeatureMissing), "feature missing");
+}
+
+TEST_F(BuildModelMeasurementTest, WithoutTheFrameRuleAPairMeasuresWhatBothViewsHold) {
+  // estimate_target_pose measures the points in B, so no eq. (8) frame is needed: a pair
+  // missing frame features still measures the rest, exactly (noise-free views).
+  View previous = ViewAt(0.0, 1);
+  View current = ViewAt(0.6, 2);
+  previous.found[layout_.IndexOfLabel(5)] = false;  // the origin feature
+  current.found[layout_.IndexOfLabel(1)] = false;   // and the axis feature
+  ModelPairOptions options{0.5, 2.0 * kDeg, /*require_frame_features=*/false};
+  ModelMeasurement measurement;
+  ModelSkip why;
+  ASSERT_TRUE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), previous, current,
+                                    options, &measurement, &why))
+      << why.reason;
+  EXPECT_FALSE(measurement.has_frame);
+  EXPECT_EQ(measurement.triangulated,
+            (std::vector<bool>{false, true, true, true, false}));  // labels 1 2 3 4 5
+  const Pose X_EO = scene_.X_EO(current);
+  for (const int j : {1, 2, 3}) {
+    EXPECT_LT((measurement.points_E.col(j) - X_EO * Vector3(scene_.points_O().col(j))).norm(),
+              1e-9)
+        << "feature " << j;
+  }
+  // No feature in both views: nothing to measure, said as a missing feature.
+  for (int j = 0; j < 5; ++j) current.found[j] = (j == 0);
+  for (int j = 0; j < 5; ++j) previous.found[j] = (j != 0);
+  EXPECT_FALSE(BuildModelMeasurement(scene_.camera(), layout_, scene_.X_EC(), previous, current,
+                                     options, &measurement, &why));
+  EXPECT_EQ(why.kind, ModelSkipKind::kFeatureMissing);
+  EXPECT_EQ(why.reason, "no feature in both views");
 }
 
 TEST_F(BuildModelMeasurementTest, WrongViewSizesThrow) {
