@@ -16,6 +16,8 @@ constexpr double kDegreesPerRadian = 180.0 / M_PI;
 // Longest excitation time step taken from one Tick to the next: a stalled process must not
 // make the excitation jump ahead on the ellipse.
 constexpr double kMaxExcitationStep = 0.1;  // s
+// A joint held at its limit this long while servoing is reported as stalling the servo.
+constexpr double kStallTime = 1.0;  // s
 
 double Seconds(int64_t utime) { return 1e-6 * static_cast<double>(utime); }
 
@@ -309,6 +311,10 @@ std::string PbvsController::FeaturesOutOfView() const {
          " predicted out of view" + first_position;
 }
 
+Pose PbvsController::GoalCameraPose(const ExcitationTarget& target) const {
+  return target.X_BO * options_.X_EO_desired.inverse(Eigen::Isometry) * X_EC_;
+}
+
 std::optional<ExcitationTarget> PbvsController::EstimatedTarget() const {
   if (!model_ || !pose_ || !robot_status_ || model_->points_O.cols() == 0) return std::nullopt;
   ExcitationTarget target;
@@ -374,7 +380,7 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
                                options_.velocity_limit_factor, options_.position_limit_margin);
     ExcitationPlanReport report;
     try {
-      report = target_excitation_->Start(q, *target);
+      report = target_excitation_->Start(q, *target, GoalCameraPose(*target));
     } catch (const std::exception& e) {
       report.feasible = false;
       report.message = std::string("cannot plan the excitation: ") + e.what();
@@ -431,7 +437,7 @@ void PbvsController::MaybeReplanExcitation(int64_t now_utime, ControllerOutput* 
   planned_model_version_ = model_->model_version;
   ExcitationPlanReport report;
   try {
-    report = target_excitation_->Replan(*target);
+    report = target_excitation_->Replan(*target, GoalCameraPose(*target));
   } catch (const std::exception& e) {
     report.feasible = false;
     report.message = std::string("cannot re-plan the excitation: ") + e.what();
@@ -470,8 +476,11 @@ void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   const JointVector& q = robot_status_->joints.position;
   // Where the estimate puts the target: X_BO = X_BE(q) * X_EO.
   const Pose X_BO = arm_.ForwardKinematics(q) * pose_->X_EO;
-  const ReachabilityResult reach = CheckDesiredPoseReachable(
-      arm_, X_BO, options_.X_EO_desired, {q, home_position_}, options_.reachability);
+  // From where the arm is first (the branch it would servo on), then the other branches.
+  std::vector<JointVector> seeds = ReachabilitySeeds(arm_, q);
+  seeds.push_back(home_position_);
+  const ReachabilityResult reach =
+      CheckDesiredPoseReachable(arm_, X_BO, options_.X_EO_desired, seeds, options_.reachability);
   reach_message_ = reach.message;
   if (!reach.reachable) {
     const std::string reason = "refusing to servo: " + reach.message;
@@ -492,6 +501,8 @@ void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   servo_verified_ = true;
   refusal_.clear();
   converged_count_ = 0;
+  stalled_count_ = 0;
+  clamped_since_utime_ = 0;
   last_servo_pose_utime_ = 0;
   EnterMode(ServoMode::kServo, ModelSummary() + "; " + reach.message, out);
 }
@@ -599,6 +610,16 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   command.position = q_command;
   // The feed-forward matches the step actually taken (zero where a limit clamped it).
   command.velocity = (q_command - q_base) / dt;
+  // A joint the limits stop from taking its step, pose after pose, stalls the servo.
+  clamped_joint_ = -1;
+  for (int i = 0; i < arm_.num_joints(); ++i) {
+    if (std::abs(q_command[i] - (q_base[i] + step.q_dot[i] * dt)) > 1e-9) clamped_joint_ = i;
+  }
+  if (clamped_joint_ < 0) {
+    clamped_since_utime_ = 0;
+  } else if (clamped_since_utime_ == 0) {
+    clamped_since_utime_ = now_utime;
+  }
 
   // Within tolerance: the motion the law still has to make, the flange's displacement for
   // the whole remaining step q_dot / lambda (eJe maps it into E), is within the tolerances;
@@ -610,10 +631,15 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   const double r_norm = remaining.tail<3>().norm();
   const Vector6 unreachable = step.error - step.reducible_error;
   last_unreachable_rotation_ = unreachable.tail<3>().norm();
-  const bool within = t_norm <= options_.converged_translation &&
-                      r_norm <= options_.converged_rotation &&
-                      unreachable.head<3>().norm() <= options_.reachability.position_tolerance &&
-                      last_unreachable_rotation_ <= options_.reachability.rotation_tolerance;
+  const bool at_rest = t_norm <= options_.converged_translation &&
+                       r_norm <= options_.converged_rotation;
+  last_unreachable_translation_ = unreachable.head<3>().norm();
+  const bool reached = last_unreachable_translation_ <= options_.reachability.position_tolerance &&
+                       last_unreachable_rotation_ <= options_.reachability.rotation_tolerance;
+  const bool within = at_rest && reached;
+  // At rest short of the goal: nothing the law can still take out, more than the goal was
+  // accepted with left (a joint limit or another branch of the arm in the way).
+  stalled_count_ = at_rest && !reached ? stalled_count_ + 1 : 0;
   converged_count_ = within ? converged_count_ + 1 : 0;
   if (mode_ == ServoMode::kServo && converged_count_ >= options_.converged_samples) {
     std::ostringstream why;
@@ -770,6 +796,24 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
       }
       break;
     case ServoMode::kServo:
+      if (clamped_joint_ >= 0 && clamped_since_utime_ != 0 &&
+          Seconds(now_utime - clamped_since_utime_) >= kStallTime) {
+        const DhJoint& joint = arm_.options().joints[static_cast<size_t>(clamped_joint_)];
+        status.reason = ServoReason::kGoalUnreachable;
+        msg << "servo held by joint '" << joint.name << "' at its limit ["
+            << Fixed(joint.min_position, 3) << ", " << Fixed(joint.max_position, 3) << "] less "
+            << options_.position_limit_margin << " rad for "
+            << Fixed(Seconds(now_utime - clamped_since_utime_), 1)
+            << " s (the goal is on another branch of the arm, or out of its range); ";
+      } else if (stalled_count_ >= options_.converged_samples) {
+        status.reason = ServoReason::kGoalUnreachable;
+        msg << "servo stalled short of the goal: " << Fixed(1e3 * last_unreachable_translation_, 2)
+            << " mm and " << Fixed(kDegreesPerRadian * last_unreachable_rotation_, 2)
+            << " deg of the error the arm cannot take out from where it is, expected at most "
+            << 1e3 * options_.reachability.position_tolerance << " mm and "
+            << kDegreesPerRadian * options_.reachability.rotation_tolerance
+            << " deg (a joint limit or another branch of the arm in the way); ";
+      }
       msg << "servoing: |t| = " << Fixed(1e3 * status.error_translation_norm, 2)
           << " mm, |theta u| = " << Fixed(kDegreesPerRadian * status.error_rotation_norm, 2)
           << " deg, gain " << Fixed(last_gain_, 3) << " 1/s";

@@ -13,8 +13,9 @@
 //             Two plans (ExcitationPlanKind): kTarget (the default,
 //             control/target_excitation.h) puts the camera on a cone around the line of sight
 //             to the estimated target, keeping every feature's predicted image inside the
-//             image and apart, re-planned on every new model and shrunk (saying why) where the
-//             full parallax is infeasible; it needs a TRACKING pose and a TARGET_MODEL.
+//             image and apart, turning the view about the line of sight towards the goal's
+//             roll, re-planned on every new model and shrunk (saying why) where the full
+//             parallax is infeasible; it needs a TRACKING pose and a TARGET_MODEL.
 //             kBaseEllipse is the paper's ellipse fixed in B (control/excitation_trajectory.h),
 //             which may run on an INITIALISING estimate (excite_while_initialising).
 //             Commands come from Tick() (time-driven). Skipped if the model has already
@@ -31,6 +32,10 @@
 //             flange pose has been found reachable by inverse kinematics from the located
 //             target; otherwise it refuses (HOLD, with the reason, re-checked every
 //             reach_recheck_period).
+//             At rest short of the goal (nothing left the law can take out, more than the
+//             reachability tolerances left over), or held by a joint at its limit for 1 s, it
+//             says so on PBVS_STATUS, reason GOAL_UNREACHABLE, naming what is left or the
+//             joint.
 //   CONVERGED the estimate stayed within the tolerances for converged_samples poses: the
 //             flange motion the law still has to make (eJe q_dot / lambda) within
 //             converged_translation / converged_rotation, and the error the joints cannot take
@@ -170,6 +175,8 @@ class PbvsController {
   std::string FeaturesOutOfView() const;
   // The plan's view of the target: the pose carried into B by the latest joints.
   std::optional<ExcitationTarget> EstimatedTarget() const;
+  // Where the servo will put the camera for that target: X_BC* = X_BO X_EO*^-1 X_EC.
+  Pose GoalCameraPose(const ExcitationTarget& target) const;
 
   void Update(int64_t now_utime, ControllerOutput* out);
   void EnterMode(ServoMode mode, const std::string& why, ControllerOutput* out);
@@ -230,6 +237,10 @@ class PbvsController {
   double last_gain_ = 0.0;
   double last_velocity_scale_ = 1.0;
   double last_unreachable_rotation_ = 0.0;  // rad, the error the arm cannot turn out
+  double last_unreachable_translation_ = 0.0;  // m, likewise
+  int stalled_count_ = 0;  // poses in a row at rest short of the goal
+  int clamped_joint_ = -1;  // the joint the limits clamped in the last servo step, or -1
+  int64_t clamped_since_utime_ = 0;  // since when a joint has been clamped, 0 if none
 };
 
 }  // namespace pbvs

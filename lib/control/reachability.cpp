@@ -51,6 +51,18 @@ double ArmReach(const SerialArm& arm) {
   return reach;
 }
 
+std::vector<JointVector> ReachabilitySeeds(const SerialArm& arm, const JointVector& q) {
+  std::vector<JointVector> seeds = {q};
+  for (int i = 0; i < arm.num_joints(); ++i) {
+    for (int k = 1; k < 8; ++k) {
+      JointVector seed = q;
+      seed[i] += 2.0 * M_PI * k / 8.0;
+      seeds.push_back(arm.ClampToLimits(seed));
+    }
+  }
+  return seeds;
+}
+
 ReachabilityResult CheckDesiredPoseSanity(const SerialArm& arm, const Pose& X_EC,
                                           const Pose& X_EO_desired,
                                           const ReachabilityOptions& options) {

@@ -45,6 +45,12 @@ ReachabilityResult CheckDesiredPoseSanity(const SerialArm& arm, const Pose& X_EC
                                           const Pose& X_EO_desired,
                                           const ReachabilityOptions& options);
 
+// IK seeds for CheckDesiredPoseReachable around q: q itself, then q with each joint turned by
+// every eighth of a turn (clamped into its limits). Inverse kinematics finds one branch per
+// seed, and the branch a goal is reachable on (a 5-joint arm's wrist roll turned the other
+// way round, its wrist flipped) may be far from where the arm is.
+std::vector<JointVector> ReachabilitySeeds(const SerialArm& arm, const JointVector& q);
+
 // Runtime check once the target is located at X_BO: inverse kinematics for X_BE* from each
 // seed; reachable if the best answer is within the tolerances and the margin of the joint
 // limits. Throws std::invalid_argument for invalid options, no seeds, or bad seeds.

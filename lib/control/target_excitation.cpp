@@ -81,6 +81,10 @@ void ExcitationTarget::Validate() const {
   }
 }
 
+Vector3 ConeGeometry::XReference(double roll) const {
+  return std::cos(roll) * across_u_B + std::sin(roll) * axis_B.cross(across_u_B);
+}
+
 Vector3 ConeGeometry::CameraPosition(double phase, const Eigen::Vector2d& scale,
                                      const Eigen::Vector2d& alpha) const {
   const Vector3 direction = axis_B +
@@ -155,22 +159,27 @@ std::optional<std::string> TargetExcitation::FeatureOutsideImage(const JointVect
 
 std::optional<TargetExcitation::ConeFailure> TargetExcitation::CheckCone(
     const ConeGeometry& cone, const Eigen::Vector2d& scale, double phase,
-    const JointVector& q_seed, const ExcitationTarget& target) const {
+    const JointVector& q_seed, const ExcitationTarget& target, double roll_from,
+    double roll_to) const {
   const Eigen::Vector2d alpha = 0.5 * options_.parallax;
   const double dt = options_.period / options_.samples;
   const int p = static_cast<int>(target.points_O.cols());
+  const double roll_step = RollRate() * dt;
+  const int roll_samples = static_cast<int>(std::ceil(std::abs(roll_to - roll_from) / roll_step));
   JointVector q = q_seed;
   Eigen::Matrix2Xd uv(2, p);
   Eigen::VectorXd radius_px = Eigen::VectorXd::Zero(p);
-  for (int s = 0; s <= options_.samples; ++s) {
+  for (int s = 0; s <= roll_samples + options_.samples; ++s) {
     const double phi = phase + 2.0 * M_PI * s / options_.samples;
+    const double roll = MoveTowards(roll_from, roll_to, s * roll_step);
     std::ostringstream where;
     where << "at phase " << Fixed(std::fmod(phi * kDegreesPerRadian, 360.0), 0) << " deg";
     const auto fail = [&](const std::string& reason) {
       return std::optional<ConeFailure>(ConeFailure{reason, phi});
     };
     const Vector3 p_BC = cone.CameraPosition(phi, scale, alpha);
-    const std::optional<JointVector> solved = SolveView(p_BC, cone.centre_B, cone.across_u_B, cone.depth, q);
+    const std::optional<JointVector> solved =
+        SolveView(p_BC, cone.centre_B, cone.XReference(roll), cone.depth, q);
     if (!solved) {
       return fail("the arm cannot put the camera at [" + Fixed(p_BC.x(), 3) + ", " +
                   Fixed(p_BC.y(), 3) + ", " + Fixed(p_BC.z(), 3) + "] m looking at the target " +
@@ -213,31 +222,53 @@ std::optional<TargetExcitation::ConeFailure> TargetExcitation::CheckCone(
 
 ExcitationPlanReport TargetExcitation::Plan(const ConeGeometry& cone, double phase,
                                             const JointVector& q_seed,
-                                            const ExcitationTarget& target) {
+                                            const ExcitationTarget& target, double roll_from,
+                                            const std::optional<Pose>& X_BC_goal,
+                                            double* roll_to) {
+  // With a goal, first turn towards its roll (the short way round, else the long way) at the
+  // largest amplitude that allows it; only if no amplitude does, plan without the turn, which
+  // the excitation itself does not need.
+  std::vector<std::vector<double>> passes;
+  if (X_BC_goal) {
+    const Vector3 x_goal = X_BC_goal->linear().col(0);
+    const Vector3 u = cone.XReference(roll_from);
+    const double turn = std::atan2(u.cross(x_goal).dot(cone.axis_B), u.dot(x_goal));
+    passes.push_back({roll_from + turn, roll_from + turn - std::copysign(2.0 * M_PI, turn)});
+  }
+  passes.push_back({roll_from});
   ExcitationPlanReport report;
   std::string first_failure;
   std::string last_failure;
-  Eigen::Vector2d scale(1.0, 1.0);
   const double floor = options_.min_scale - 1e-12;
-  while (true) {
-    const std::optional<ConeFailure> failure = CheckCone(cone, scale, phase, q_seed, target);
-    if (!failure) {
-      report.feasible = true;
-      report.scale = scale;
-      break;
+  for (const std::vector<double>& rolls : passes) {
+    Eigen::Vector2d scale(1.0, 1.0);
+    while (!report.feasible) {
+      std::optional<ConeFailure> failure;
+      for (const double roll : rolls) {
+        failure = CheckCone(cone, scale, phase, q_seed, target, roll_from, roll);
+        if (!failure) {
+          report.feasible = true;
+          report.scale = scale;
+          *roll_to = roll;
+          break;
+        }
+        if (first_failure.empty()) first_failure = failure->reason;
+      }
+      if (report.feasible) break;
+      last_failure = failure->reason;
+      // Shrink the axis the failure lies along; the other once that one is at its floor.
+      const bool along_u =
+          std::abs(std::cos(failure->phase)) >= std::abs(std::sin(failure->phase));
+      const int axis = along_u ? 0 : 1;
+      if (scale[axis] * options_.shrink_factor >= floor) {
+        scale[axis] *= options_.shrink_factor;
+      } else if (scale[1 - axis] * options_.shrink_factor >= floor) {
+        scale[1 - axis] *= options_.shrink_factor;
+      } else {
+        break;
+      }
     }
-    if (first_failure.empty()) first_failure = failure->reason;
-    last_failure = failure->reason;
-    // Shrink the axis the failure lies along; the other once that one is at its floor.
-    const bool along_u = std::abs(std::cos(failure->phase)) >= std::abs(std::sin(failure->phase));
-    const int axis = along_u ? 0 : 1;
-    if (scale[axis] * options_.shrink_factor >= floor) {
-      scale[axis] *= options_.shrink_factor;
-    } else if (scale[1 - axis] * options_.shrink_factor >= floor) {
-      scale[1 - axis] *= options_.shrink_factor;
-    } else {
-      break;
-    }
+    if (report.feasible) break;
   }
   std::ostringstream msg;
   const Eigen::Vector2d full = options_.parallax * kDegreesPerRadian;
@@ -247,6 +278,13 @@ ExcitationPlanReport TargetExcitation::Plan(const ConeGeometry& cone, double pha
         << Fixed(cone.depth, 3) << " m, parallax " << Fixed(report.scale.x() * full.x(), 1)
         << " x " << Fixed(report.scale.y() * full.y(), 1) << " deg, period "
         << Fixed(options_.period, 1) << " s";
+    if (X_BC_goal && std::abs(*roll_to - roll_from) > 1e-3) {
+      msg << ", turning the view " << Fixed((*roll_to - roll_from) * kDegreesPerRadian, 0)
+          << " deg about the line of sight towards the goal's";
+    } else if (X_BC_goal && passes.size() > 1 && *roll_to == roll_from &&
+               std::abs(passes.front().front() - roll_from) > 1e-3) {
+      msg << ", not turning towards the goal's roll (neither way round is feasible)";
+    }
     if (report.scale.minCoeff() < 1.0) {
       msg << " (shrunk from " << Fixed(full.x(), 1) << " x " << Fixed(full.y(), 1)
           << " deg: " << first_failure << ")";
@@ -261,7 +299,8 @@ ExcitationPlanReport TargetExcitation::Plan(const ConeGeometry& cone, double pha
 }
 
 ExcitationPlanReport TargetExcitation::Start(const JointVector& q_start,
-                                             const ExcitationTarget& target) {
+                                             const ExcitationTarget& target,
+                                             const std::optional<Pose>& X_BC_goal) {
   target.Validate();
   const Pose X_BC = arm_.ForwardKinematics(q_start) * X_EC_;
   ConeGeometry cone;
@@ -296,9 +335,12 @@ ExcitationPlanReport TargetExcitation::Start(const JointVector& q_start,
       return report;
     }
   }
-  report = Plan(cone, 0.0, *q_first, target);
+  double roll_to = 0.0;
+  report = Plan(cone, 0.0, *q_first, target, 0.0, X_BC_goal, &roll_to);
   if (!report.feasible) return report;
   started_ = true;
+  roll_ = 0.0;
+  planned_roll_ = roll_to;
   cone_ = cone;
   target_centre_B_ = cone.centre_B;
   q_start_ = q_start;
@@ -319,15 +361,19 @@ ExcitationPlanReport TargetExcitation::Start(const JointVector& q_start,
   return report;
 }
 
-ExcitationPlanReport TargetExcitation::Replan(const ExcitationTarget& target) {
+ExcitationPlanReport TargetExcitation::Replan(const ExcitationTarget& target,
+                                              const std::optional<Pose>& X_BC_goal) {
   if (!started_) throw std::logic_error("target excitation: Replan before a feasible Start");
   target.Validate();
   ConeGeometry cone = cone_;
   cone.centre_B = CentreOf(target);
-  const ExcitationPlanReport report = Plan(cone, phase_, q_path_, target);
+  double roll_to = roll_;
+  const ExcitationPlanReport report =
+      Plan(cone, phase_, q_path_, target, roll_, X_BC_goal, &roll_to);
   if (report.feasible) {
     target_centre_B_ = cone.centre_B;
     planned_scale_ = report.scale;
+    planned_roll_ = roll_to;
   }
   return report;
 }
@@ -341,8 +387,10 @@ JointVector TargetExcitation::Step(double dt) {
     scale_[axis] = MoveTowards(scale_[axis], planned_scale_[axis], dt / options_.ramp_time);
   }
   cone_.centre_B = MoveTowards(cone_.centre_B, target_centre_B_, options_.centre_speed * dt);
+  roll_ = MoveTowards(roll_, planned_roll_, RollRate() * dt);
   const Vector3 p_BC = cone_.CameraPosition(phase_, scale_, 0.5 * options_.parallax);
-  const std::optional<JointVector> q = SolveView(p_BC, cone_.centre_B, cone_.across_u_B, cone_.depth, q_path_);
+  const std::optional<JointVector> q =
+      SolveView(p_BC, cone_.centre_B, cone_.XReference(roll_), cone_.depth, q_path_);
   if (!q) {
     std::ostringstream msg;
     msg << "the arm cannot follow the excitation: no look-at solution for the camera at ["

@@ -69,6 +69,8 @@ struct ExcitationTarget {
 
 // The cone of camera positions (see the top of this file).
 struct ConeGeometry {
+  // The view's x axis at `roll` (rad) about the axis: e_u turned by roll about a.
+  Vector3 XReference(double roll) const;
   Vector3 centre_B = Vector3::Zero();  // c, m
   Vector3 axis_B = Vector3::UnitZ();   // a, unit
   Vector3 across_u_B = Vector3::UnitX();  // e_u, unit, perpendicular to a
@@ -86,14 +88,20 @@ class TargetExcitation {
                    const TargetExcitationOptions& options, double velocity_factor,
                    double limit_margin);
 
-  // Plans around the estimated target from the arm at rest at q_start. An infeasible plan
+  // Plans around the estimated target from the arm at rest at q_start. With a goal camera
+  // pose (the one the servo will drive to, X_BC* = X_BO X_EO*^-1 X_EC) the views turn about
+  // the line of sight towards its roll, at half a turn per period, the way round whose whole
+  // motion is feasible: the servo then has the large turn about the optical axis done (which
+  // a 5-joint arm makes with its wrist roll, limited to one turn). An infeasible plan
   // (report.feasible false) leaves nothing to run. Throws std::invalid_argument for bad
   // arguments.
-  ExcitationPlanReport Start(const JointVector& q_start, const ExcitationTarget& target);
-  // Re-plans around a new estimate from where the motion is: the centre moves to it at
-  // centre_speed, the amplitude to the new scale at 1 / ramp_time per second. Infeasible:
-  // the motion keeps its last plan and the report says why (the caller decides).
-  ExcitationPlanReport Replan(const ExcitationTarget& target);
+  ExcitationPlanReport Start(const JointVector& q_start, const ExcitationTarget& target,
+                             const std::optional<Pose>& X_BC_goal = std::nullopt);
+  // Re-plans around a new estimate (and goal) from where the motion is: the centre moves to
+  // it at centre_speed, the amplitude to the new scale at 1 / ramp_time per second.
+  // Infeasible: the motion keeps its last plan and the report says why (the caller decides).
+  ExcitationPlanReport Replan(const ExcitationTarget& target,
+                              const std::optional<Pose>& X_BC_goal = std::nullopt);
 
   // Advances the motion by dt >= 0 s and returns the joint target. Throws
   // std::runtime_error if the IK fails (the arm cannot follow).
@@ -101,6 +109,8 @@ class TargetExcitation {
 
   bool started() const { return started_; }
   double time() const { return time_; }          // s since Start
+  double roll() const { return roll_; }          // rad, the views' turn about the axis
+  double planned_roll() const { return planned_roll_; }
   // The amplitude in use and planned, shares of `parallax` along u and v.
   const Eigen::Vector2d& scale() const { return scale_; }
   const Eigen::Vector2d& planned_scale() const { return planned_scale_; }
@@ -114,12 +124,17 @@ class TargetExcitation {
     double phase = 0.0;  // rad, where it failed
   };
   // Why the cone at `scale` is infeasible (the first failure met), or nothing if it is
-  // feasible; the IK starts at q_seed, the samples cover one period from `phase` (rad).
+  // feasible; the IK starts at q_seed, the samples run from `phase` (rad) while the roll turns
+  // from roll_from to roll_to at the roll rate, then one more period.
   std::optional<ConeFailure> CheckCone(const ConeGeometry& cone, const Eigen::Vector2d& scale,
                                        double phase, const JointVector& q_seed,
-                                       const ExcitationTarget& target) const;
+                                       const ExcitationTarget& target, double roll_from,
+                                       double roll_to) const;
+  // The largest feasible scales from `phase`, `q_seed` and `roll_from`, turning to the goal's
+  // roll (the short way round, else the long one) if there is a goal.
   ExcitationPlanReport Plan(const ConeGeometry& cone, double phase, const JointVector& q_seed,
-                            const ExcitationTarget& target);
+                            const ExcitationTarget& target, double roll_from,
+                            const std::optional<Pose>& X_BC_goal, double* roll_to);
   // "feature 4 would leave the image (u, v = ...)" if a feature's predicted image at q is
   // not margin_px (plus its dot's radius) inside the image; fills uv and radius_px if given.
   std::optional<std::string> FeatureOutsideImage(const JointVector& q,
@@ -127,6 +142,8 @@ class TargetExcitation {
                                                  double margin_px,
                                                  Eigen::Matrix2Xd* uv = nullptr,
                                                  Eigen::VectorXd* radius_px = nullptr) const;
+  // rad/s: the views turn about the line of sight at half a turn per period.
+  double RollRate() const { return M_PI / options_.period; }
   // The least-squares view (see the top) of the camera at `p_BC` looking at `look_at_B`
   // with x_C towards x_reference_B, from `seed`; nullopt if the solver gives nothing finite.
   std::optional<JointVector> SolveView(const Vector3& p_BC, const Vector3& look_at_B,
@@ -148,6 +165,8 @@ class TargetExcitation {
   double ramp_duration_ = 1.0;    // s, the blend from q_start onto the cone
   double time_ = 0.0;
   double phase_ = 0.0;            // rad
+  double roll_ = 0.0;             // rad
+  double planned_roll_ = 0.0;     // rad
   Eigen::Vector2d scale_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d planned_scale_ = Eigen::Vector2d::Zero();
 };

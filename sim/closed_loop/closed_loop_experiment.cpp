@@ -219,6 +219,14 @@ void WriteClosedLoopJson(const ClosedLoopResults& r, std::ostream& out) {
           << ", \"start_s\": " << Json(t.modes[m].start) << ", \"end_s\": " << Json(t.modes[m].end)
           << ", \"message\": " << JsonString(t.modes[m].reason) << "}";
     }
+    out << "], \"controller_events\": [";
+    bool first_event = true;
+    for (const ClosedLoopEvent& event : t.events) {
+      if (event.source != "controller") continue;
+      out << (first_event ? "" : ", ") << "{\"t_s\": " << Json(event.t)
+          << ", \"text\": " << JsonString(event.text) << "}";
+      first_event = false;
+    }
     out << "], \"history\": {\"t_s\": [";
     const auto series = [&](const char* name, const auto& value) {
       out << "], \"" << name << "\": [";

@@ -82,10 +82,12 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
   trial.X_BO = setup.X_BO;
   trial.num_features = layout.num_points();
   {
+    // The truth: the goal for the true target, on any branch (the controller checks the
+    // same seeds around where the arm is when it has located the target).
+    std::vector<JointVector> seeds =
+        ReachabilitySeeds(true_arm, setup.robot_sim.options.StartPosition());
     const ReachabilityResult reach = CheckDesiredPoseReachable(
-        true_arm, setup.X_BO, cc.controller.X_EO_desired,
-        {setup.robot_sim.options.StartPosition(), cc.robot.home_position},
-        cc.controller.reachability);
+        true_arm, setup.X_BO, cc.controller.X_EO_desired, seeds, cc.controller.reachability);
     trial.goal_reachable = reach.reachable;
     trial.goal_check = reach.message;
   }
