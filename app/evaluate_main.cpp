@@ -13,7 +13,9 @@
 #include "config/command_line.h"
 #include "evaluation/bus_log.h"
 #include "evaluation/plot.h"
+#include "experiment/json_format.h"
 #include "evaluation/run_evaluation.h"
+#include "experiment/json_format.h"
 #include "experiment/error_metrics.h"
 
 namespace {
@@ -188,6 +190,13 @@ int main(int argc, char** argv) {
           << kDeg * r.servo_final_rotation_error << " deg -> "
           << (r.servo_converged ? "converged" : "NOT converged") << "\n";
     }
+    if (r.time_to_controller_converged >= 0.0) {
+      out << "controller: CONVERGED at " << r.time_to_controller_converged << " s\n";
+    }
+    if (!r.final_servo_mode.empty() && r.final_servo_mode != "CONVERGED") {
+      out << "controller: ended in " << r.final_servo_mode << " (reason " << r.final_servo_reason
+          << "): " << r.final_servo_message << "\n";
+    }
     out << "latency image on the bus -> command: p50 " << p50 << " ms, p99 " << p99 << " ms, max "
         << latency_max << " ms (" << r.latency_ms.size() << " servo commands)\n";
     out << "latency image exposure -> command: p50 " << exposure_p50 << " ms, p99 " << exposure_p99
@@ -213,6 +222,12 @@ int main(int argc, char** argv) {
            << Json(r.time_to_converge >= 0 ? r.time_to_converge : std::nan(""))
            << ",\n  \"servo_converged\": " << (r.servo_converged ? "true" : "false")
            << ",\n  \"controller_converged\": " << (r.controller_converged ? "true" : "false")
+           << ",\n  \"time_to_converged_s\": "
+           << Json(r.time_to_controller_converged >= 0 ? r.time_to_controller_converged
+                                                        : std::nan(""))
+           << ",\n  \"final_mode\": \"" << r.final_servo_mode << "\""
+           << ",\n  \"final_reason\": \"" << r.final_servo_reason << "\""
+           << ",\n  \"final_message\": " << pbvs::JsonString(r.final_servo_message)
            << ",\n  \"servo_final_error_mm\": "
            << Json(r.servo_t.empty() ? std::nan("") : kMm * r.servo_final_translation_error)
            << ",\n  \"servo_final_error_deg\": "

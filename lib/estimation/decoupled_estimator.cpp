@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "geometry/roll_pitch_yaw.h"
+#include "estimation/pose_reseed.h"
 #include "target/target_frame.h"
 
 namespace pbvs {
@@ -13,8 +13,6 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 // chi-square(6 dof) at 0.999: the pose EKF and the model EKF's target pose disagree.
 constexpr double kPoseDisagreementChi2 = 22.458;
-// Step of the numerical d W_EO / d delta (rad, m).
-constexpr double kPerturbationStep = 1e-7;
 
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -243,35 +241,22 @@ bool DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
 }
 
 void DecoupledEstimator::ReconcilePoseWithModel(const View& view, EstimatorFrameReport* report) {
-  const Pose X_EB = view.X_BE.inverse(Eigen::Isometry);
-  const PoseVector W_model = PoseVectorFromPose(X_EB * model_ekf_.X_BO());
-  // W_EO's sensitivity to the model's perturbation delta of X_BO (in O, right-multiplied).
-  Eigen::Matrix<double, 6, 6> J;
-  for (int i = 0; i < 6; ++i) {
-    TargetPoseDelta delta = TargetPoseDelta::Zero();
-    delta[i] = kPerturbationStep;
-    PoseVector d = PoseVectorFromPose(X_EB * PerturbTargetPose(model_ekf_.X_BO(), delta)) - W_model;
-    for (int a = kPosePhi; a <= kPosePsi; ++a) d[a] = WrapAngle(d[a]);
-    J.col(i) = d / kPerturbationStep;
-  }
-  const Eigen::Matrix<double, 6, 6> Sigma_model = J * model_ekf_.target_pose_covariance() * J.transpose();
-  Eigen::Matrix<double, 6, 6> Sigma_pose;
   const PoseCovariance& P = pose_ekf_.covariance();
+  Eigen::Matrix<double, 6, 6> P_pose;
   for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < 6; ++c) Sigma_pose(r, c) = P(PositionIndexOf(r), PositionIndexOf(c));
+    for (int c = 0; c < 6; ++c) P_pose(r, c) = P(PositionIndexOf(r), PositionIndexOf(c));
   }
-  PoseVector difference = W_model - pose_ekf_.pose();
-  for (int a = kPosePhi; a <= kPosePsi; ++a) difference[a] = WrapAngle(difference[a]);
-  const Eigen::Matrix<double, 6, 6> Sigma = Sigma_pose + Sigma_model;
-  const double d2 = difference.dot(Sigma.ldlt().solve(difference));
-  report->pose_disagreement = d2;
-  if (!(d2 > kPoseDisagreementChi2)) return;
+  const PoseDisagreement check =
+      ComparePoseWithTargetPose(pose_ekf_.pose(), P_pose, view.X_BE.inverse(Eigen::Isometry),
+                                model_ekf_.X_BO(), model_ekf_.target_pose_covariance());
+  report->pose_disagreement = check.mahalanobis_squared;
+  if (!(check.mahalanobis_squared > kPoseDisagreementChi2)) return;
   // Start the pose EKF again at the model's pose, keeping its rates and their covariance.
-  PoseState x = PoseStateFrom(W_model, PoseRatesOf(pose_ekf_.state()));
+  const PoseState x = PoseStateFrom(check.W_model, PoseRatesOf(pose_ekf_.state()));
   PoseCovariance P_new = PoseCovariance::Zero();
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) {
-      P_new(PositionIndexOf(r), PositionIndexOf(c)) = Sigma_model(r, c);
+      P_new(PositionIndexOf(r), PositionIndexOf(c)) = check.Sigma_model(r, c);
       P_new(RateIndexOf(r), RateIndexOf(c)) = P(RateIndexOf(r), RateIndexOf(c));
     }
   }

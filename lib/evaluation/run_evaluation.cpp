@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "experiment/error_metrics.h"
+#include "lcm_bridge/bus_names.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
@@ -77,6 +78,19 @@ void EvaluatePoseAndServo(const BusLog& log, const EvaluationOptions& options, R
     r->servo_translation_error.push_back(X_EdE.translation().norm());
     r->servo_rotation_error.push_back(Eigen::AngleAxisd(X_EdE.linear()).angle());
     r->servo_mode.push_back(static_cast<int>(status.mode));
+  }
+  for (const ServoStatus& status : log.servo_status) {
+    if (status.mode == ServoMode::kConverged) {
+      r->time_to_controller_converged =
+          1e-6 * (static_cast<double>(status.publish_utime) - r->start_utime);
+      break;
+    }
+  }
+  if (!log.servo_status.empty()) {
+    const ServoStatus& last = log.servo_status.back();
+    r->final_servo_mode = ToString(last.mode);
+    r->final_servo_reason = ToString(last.reason);
+    r->final_servo_message = last.message;
   }
   if (!r->servo_t.empty()) {
     r->servo_final_translation_error = r->servo_translation_error.back();

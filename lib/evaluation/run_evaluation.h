@@ -47,6 +47,12 @@ struct RunEvaluation {
   bool controller_converged = false;            // controller reached CONVERGED
   double servo_final_translation_error = -1.0;  // m, -1 without a servo
   double servo_final_rotation_error = -1.0;     // rad
+  // From every PBVS_STATUS: when CONVERGED came first (s since start_utime, -1 if never), and
+  // the mode, reason (ServoReason name) and message of the last one ("" if none).
+  double time_to_controller_converged = -1.0;
+  std::string final_servo_mode;
+  std::string final_servo_reason;
+  std::string final_servo_message;
   // Latency of the first command the controller produced from an image while servoing
   // (SERVO or CONVERGED), to its publish time: from the image's arrival on the bus (the
   // processing chain: tracker, estimator, controller), and from its exposure

@@ -181,6 +181,59 @@ run study_unknown --study no_such_study --out "$tmp/x"
 [[ $status -eq 1 ]] || fail "an unknown study exited $status"
 expect_contains "$tmp/study_unknown.err" "expected a study file or a name in config/studies/"
 
+# The closed loop in process: the launcher's scenario, two short runs, Markdown and JSON.
+cat >"$tmp/loop.yaml" <<LOOP
+name: loop
+kind: closed_loop
+duration: 12
+robot_sim: $config/robot_sim.yaml
+camera_sim: $config/camera_sim.yaml
+tracker: $config/tracker.yaml
+estimator: $config/estimator_node.yaml
+controller: $config/controller.yaml
+in_process: {trials: 2, pixel_noise_std: 0.05}
+LOOP
+run loop "$tmp/loop.yaml" --json "$tmp/loop.json"
+[[ $status -eq 0 ]] || fail "closed_loop exited $status: $(cat "$tmp/loop.err")"
+expect_contains "$tmp/loop.out" "## loop"
+expect_contains "$tmp/loop.out" "| reachable runs that reached CONVERGED | 2 (100.0 %) |"
+expect_contains "$tmp/loop.err" "run 2/2"
+python3 - "$tmp/loop.json" <<'PY' || fail "closed-loop JSON check"
+import json, sys
+d = json.load(open(sys.argv[1]))
+s, runs = d["summary"], d["runs"]
+problems = []
+if s["trials"] != 2 or len(runs) != 2: problems.append(f"trials {s['trials']}, runs {len(runs)}")
+for r in runs:
+    for key in ("seed", "X_BO", "goal_reachable", "converged", "time_to_converged_s",
+                "final_translation_error_mm", "final_mode", "final_reason", "modes", "history",
+                "model_skips", "controller_events"):
+        if key not in r: problems.append(f"run {r.get('seed')}: no '{key}'")
+    if r.get("final_mode") != "CONVERGED": problems.append(f"run {r['seed']}: {r.get('final_mode')}")
+for p in problems: print(p, file=sys.stderr)
+sys.exit(1 if problems else 0)
+PY
+run loop_csv "$tmp/loop.yaml" --csv "$tmp/loop.csv"
+[[ $status -eq 2 ]] || fail "closed_loop --csv exited $status"
+expect_contains "$tmp/loop_csv.err" "expected --json only, received --csv"
+# A closed-loop study: random placements and random targets, one run each.
+cat >"$tmp/loop_study.yaml" <<STUDY
+name: loops
+base: $tmp/loop.yaml
+trials: 1
+variants:
+  - {name: placed, overrides: {in_process: {placement: {random: true}}}}
+  - {name: targets, overrides: {in_process: {placement: {random: true}, target: {random: true}}}}
+STUDY
+run loop_study --study "$tmp/loop_study.yaml" --out "$tmp/loop_study" --quiet
+[[ $status -eq 0 ]] || fail "closed-loop study exited $status: $(cat "$tmp/loop_study.err")"
+for variant in placed targets; do
+  for suffix in .md .json; do
+    [[ -s "$tmp/loop_study/$variant$suffix" ]] || fail "closed-loop study wrote no $variant$suffix"
+  done
+done
+expect_contains "$tmp/loop_study/summary.md" "## targets"
+
 # A scenario file given by path, outside the source tree, naming the shipped configs.
 sed -e "s|^camera: .*|camera: $config/camera.yaml|" -e "s|^robot: .*|robot: $config/robot.yaml|" \
     -e "s|^target: .*|target: $config/target.yaml|" \

@@ -392,5 +392,38 @@ TEST(YamlReaderTest, WithOverridesKeepsTheBaseDirectoryForPaths) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(YamlReaderTest, ExtendsIsItsBaseWithItsOwnKeysOver) {
+  TempDir dir;
+  dir.Write("base.yaml", "robot: robot.yaml\nrate: 10\nexcite: {plan: target, period: 4}\n");
+  const std::string variant =
+      dir.Write("variant.yaml", "extends: base.yaml\nrobot: other.yaml\nexcite: {period: 6}\n");
+  const YamlReader reader = YamlReader::FromFile(variant);
+  EXPECT_FALSE(reader.Has("extends"));
+  EXPECT_EQ(reader.GetInt("rate"), 10);
+  EXPECT_EQ(reader.Child("excite").GetString("plan"), "target");
+  EXPECT_EQ(reader.Child("excite").GetInt("period"), 6);
+  EXPECT_EQ(std::filesystem::path(reader.GetPath("robot")).filename(), "other.yaml");
+  // Chains, and messages that name both files.
+  const std::string again = dir.Write("again.yaml", "extends: variant.yaml\nrate: 20\n");
+  const YamlReader chained = YamlReader::FromFile(again);
+  EXPECT_EQ(chained.GetInt("rate"), 20);
+  EXPECT_EQ(chained.Child("excite").GetInt("period"), 6);
+  const std::string message = ErrorOf([&] { chained.GetDouble("robot"); });
+  EXPECT_TRUE(Contains(message, "again.yaml (extending ")) << message;
+}
+
+TEST(YamlReaderTest, ExtendsRefusesAMissingBaseAndACycle) {
+  TempDir dir;
+  const std::string missing = dir.Write("missing.yaml", "extends: nowhere.yaml\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { YamlReader::FromFile(missing); }),
+                       "nowhere.yaml' (no such file)"));
+  const std::string self = dir.Write("self.yaml", "extends: self.yaml\na: 1\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { YamlReader::FromFile(self); }),
+                       "key 'extends': expected a chain of at most 8 base files"));
+  const std::string mapping = dir.Write("mapping.yaml", "extends: {a: 1}\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { YamlReader::FromFile(mapping); }),
+                       "key 'extends': expected the path of the config file"));
+}
+
 }  // namespace
 }  // namespace pbvs

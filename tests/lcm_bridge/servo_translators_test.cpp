@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lcm_bridge/bus_names.h"
 #include "lcm_bridge/lcm_test_helpers.h"
 
 namespace pbvs {
@@ -24,6 +25,7 @@ ServoStatus MakeServoStatus() {
   PoseVector W;
   W << 0.0, 0.0, 0.4, 0.0, 0.0, 3.0;
   status.X_EO_desired = PoseFromVector(W);
+  status.reason = ServoReason::kOutOfView;
   status.message = "servoing: 5 features";
   return status;
 }
@@ -41,7 +43,20 @@ TEST(ServoTranslatorsTest, RoundTripThroughBytes) {
   EXPECT_TRUE(received.X_EO_desired.translation() == sent.X_EO_desired.translation());
   // The desired pose travels as rpy: exact to rounding only.
   EXPECT_TRUE(received.X_EO_desired.linear().isApprox(sent.X_EO_desired.linear(), 1e-14));
+  EXPECT_EQ(received.reason, sent.reason);
   EXPECT_EQ(received.message, sent.message);
+}
+
+TEST(ServoTranslatorsTest, EveryReasonRoundTripsAndAnUnknownOneIsRejected) {
+  for (int code = 0; code <= static_cast<int>(ServoReason::kCommand); ++code) {
+    ServoStatus status = MakeServoStatus();
+    status.reason = static_cast<ServoReason>(code);
+    EXPECT_EQ(FromLcm(test::EncodeDecode(ToLcm(status))).reason, status.reason);
+    EXPECT_STRNE(ToString(status.reason), "UNKNOWN");
+  }
+  servo_status_t message = ToLcm(MakeServoStatus());
+  message.reason = 9;
+  EXPECT_REJECTED(FromLcm(message), "servo_status_t.reason");
 }
 
 TEST(ServoTranslatorsTest, EveryModeRoundTrips) {

@@ -47,6 +47,11 @@ ModelEstimate MakeModelEstimate() {
   estimate.update_count = 12;
   estimate.model_version = 13;
   estimate.converged = true;
+  estimate.converged_std = 0.0005;
+  estimate.skips_feature_missing = 3;
+  estimate.skips_low_parallax = 40;
+  estimate.skips_degenerate = 1;
+  estimate.last_skip_reason = "frame feature 4 missing from a view";
   estimate.origin_label = 5;
   estimate.axis_label = 1;
   estimate.plane_label = 4;
@@ -148,6 +153,11 @@ TEST(TargetTranslatorsTest, ModelRoundTripThroughBytesIsExact) {
   EXPECT_EQ(received.update_count, sent.update_count);
   EXPECT_EQ(received.model_version, sent.model_version);
   EXPECT_EQ(received.converged, sent.converged);
+  EXPECT_EQ(received.converged_std, sent.converged_std);
+  EXPECT_EQ(received.skips_feature_missing, sent.skips_feature_missing);
+  EXPECT_EQ(received.skips_low_parallax, sent.skips_low_parallax);
+  EXPECT_EQ(received.skips_degenerate, sent.skips_degenerate);
+  EXPECT_EQ(received.last_skip_reason, sent.last_skip_reason);
   EXPECT_EQ(received.origin_label, sent.origin_label);
   EXPECT_EQ(received.axis_label, sent.axis_label);
   EXPECT_EQ(received.plane_label, sent.plane_label);
@@ -198,6 +208,12 @@ TEST(TargetTranslatorsTest, ModelFromLcmRejectsBadValues) {
   message = good;
   message.update_count = -1;
   EXPECT_REJECTED(FromLcm(message), "target_model_t.update_count");
+  message = good;
+  message.converged_std = kNaN;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.converged_std");
+  message = good;
+  message.skips_low_parallax = -1;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.skips_low_parallax");
 }
 
 TEST(TargetTranslatorsTest, ModelFrameLabelsMustBeDistinctModelLabels) {
