@@ -36,7 +36,7 @@ case "$arm" in
       "issue_yaw45 0.39 -0.02 0.015 45"
       "issue_yaw20 0.38 -0.03 0.015 20"
       "issue_yaw75 0.39 -0.02 0.015 75"
-      "near_left 0.33 -0.09 0.015 -60"
+      "near_left 0.335 -0.08 0.015 -60"
       "far_yaw120 0.41 -0.08 0.015 120"
       "right_yaw-150 0.36 0.00 0.015 -150"
     ) ;;
@@ -62,7 +62,13 @@ table="$out/placements.md"
 } > "$table"
 
 json_field() {  # FILE KEY: a scalar of pbvs_evaluate's JSON (numbers, true/false, strings)
-  python3 -c 'import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print("n/a" if v is None else (f"{v:.3f}" if isinstance(v, float) else v))' "$1" "$2"
+  python3 -c '
+import json, sys
+v = json.load(open(sys.argv[1])).get(sys.argv[2])
+if v is None: print("n/a")
+elif isinstance(v, bool): print("yes" if v else "no")
+elif isinstance(v, float): print(f"{v:.3f}")
+else: print(v)' "$1" "$2"
 }
 
 for entry in "${placements[@]}"; do

@@ -242,9 +242,14 @@ PbvsController::Health PbvsController::Assess(int64_t now_utime,
         why << " (" << out_of_view << ")";
         health.code = ServoReason::kOutOfView;
       }
-    } else if (options_.excite && options_.excitation_plan == ExcitationPlanKind::kTarget &&
-               !ModelConverged()) {
-      why << " (the excitation is planned around the estimated target)";
+    } else {
+      why << " (the estimator found " << pose_->num_features_used
+          << " features in its last frame and starts once it sees every feature of the target";
+      if (options_.excite && options_.excitation_plan == ExcitationPlanKind::kTarget &&
+          !ModelConverged()) {
+        why << "; the excitation is planned around its estimate";
+      }
+      why << ")";
     }
   } else {
     // The pose's utime is its image's exposure; compare it with the freshest clock we have.

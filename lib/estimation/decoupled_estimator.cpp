@@ -143,11 +143,17 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
   }
   const bool scheduled = IsModelUpdateFrame(options_.model_update_pairs,
                                             options_.model_update_interval, frames_since_init_);
+  const bool retrying = options_.retry_skipped_updates &&
+                        options_.model_update_pairs == ModelUpdatePairs::kPaper;
+  if (scheduled) frames_retried_ = 0;
   if (scheduled || update_retry_pending_) {
-    const bool updated = MaybeUpdateModel(&report);
-    update_retry_pending_ = !updated && report.model_update_attempted &&
-                            options_.retry_skipped_updates &&
-                            options_.model_update_pairs == ModelUpdatePairs::kPaper;
+    // With retries, a pair that misses a feature waits for a whole one for half an interval
+    // (a whole pair measures every point; the paper's one pair per N frames should not be
+    // spent on part of the target), then takes what it has.
+    const bool accept_partial = !retrying || 2 * frames_retried_ >= options_.model_update_interval;
+    const bool updated = MaybeUpdateModel(accept_partial, &report);
+    update_retry_pending_ = !updated && report.model_update_attempted && retrying;
+    if (update_retry_pending_) ++frames_retried_;
   }
   return report;
 }
@@ -213,19 +219,41 @@ void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const 
   history_.push_back(view);
   frames_since_init_ = 0;
   update_retry_pending_ = false;
+  frames_retried_ = 0;
 }
 
-bool DecoupledEstimator::MaybeUpdateModel(EstimatorFrameReport* report) {
+bool DecoupledEstimator::MaybeUpdateModel(bool accept_partial, EstimatorFrameReport* report) {
   if (static_cast<int>(history_.size()) < options_.model_update_interval + 1) return false;
   report->model_update_attempted = true;
   ModelMeasurement measurement;
   ModelPairOptions pair;
   pair.pixel_std = options_.pose_ekf.pixel_std;
   pair.min_parallax = options_.min_parallax_deg * kDegToRad;
-  // The points measured in B need no eq. (8) frame: a pair updates what both views hold.
-  pair.require_frame_features = !options_.model_ekf.estimate_target_pose;
-  if (!BuildModelMeasurement(camera_, layout_, X_EC_, history_.front(), history_.back(), pair,
-                             &measurement, &report->model_skip)) {
+  // The points measured in B need no eq. (8) frame: a pair updates what both views hold,
+  // once a pair with the frame features has pulled the target pose in from the start's
+  // (a first update on a few points leaves X_BO's rotation about them where the rough start
+  // had it, and the iterated update then settles there: the 1.5x amplitude study variant
+  // went from 0.09 to 2.4 mm).
+  pair.require_frame_features =
+      !options_.model_ekf.estimate_target_pose || model_ekf_.num_updates() == 0;
+  const View& previous = history_.front();
+  const View& current = history_.back();
+  if (!accept_partial && !pair.require_frame_features) {
+    std::string missing;
+    for (int j = 0; j < layout_.num_points(); ++j) {
+      if (!(previous.found[j] && current.found[j])) {
+        missing += (missing.empty() ? "" : ", ") + std::to_string(layout_.labels()[j]);
+      }
+    }
+    if (!missing.empty()) {
+      report->model_skip.kind = ModelSkipKind::kFeatureMissing;
+      report->model_skip.reason = "feature " + missing +
+                                  " missing from a view: waiting for a pair with every feature";
+      return false;
+    }
+  }
+  if (!BuildModelMeasurement(camera_, layout_, X_EC_, previous, current, pair, &measurement,
+                             &report->model_skip)) {
     return false;
   }
   // Overlapping pairs use each view twice; the filter treats them as independent.

@@ -39,7 +39,9 @@ struct DecoupledEstimatorOptions {
   // kPaper: a scheduled update whose pair is skipped (a feature out of view, too little
   // parallax) is tried again on the next frames' pairs (k'-N, k') until one succeeds or the
   // next scheduled frame comes. Off: the paper, which then waits N frames; with a periodic
-  // motion of period 2N that can be the same unusable pair forever (docs/RESULTS.md).
+  // motion of period 2N that can be the same unusable pair forever (docs/RESULTS.md). With
+  // model_ekf.estimate_target_pose a pair missing some features may update the rest, but a
+  // retried one waits up to N/2 frames for a pair with every feature first.
   bool retry_skipped_updates = true;
   double min_parallax_deg = 2.0;              // skip model updates on pairs below this
   double init_min_parallax_deg = 5.0;         // midpoint initialisation waits for this
@@ -94,8 +96,9 @@ class DecoupledEstimator final : public TargetEstimator {
   void InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO, double model_std,
                       const View& view, const PoseVector& W_EO_dot = PoseVector::Zero());
   bool TrySwitchToMidpoint(const View& view);
-  // True if the model was updated.
-  bool MaybeUpdateModel(EstimatorFrameReport* report);
+  // True if the model was updated; accept_partial: a pair that misses features may update
+  // (estimate_target_pose, after the first update) what both its views hold.
+  bool MaybeUpdateModel(bool accept_partial, EstimatorFrameReport* report);
   // estimate_target_pose, after a model update: the check above.
   void ReconcilePoseWithModel(const View& view, EstimatorFrameReport* report);
 
@@ -115,6 +118,7 @@ class DecoupledEstimator final : public TargetEstimator {
   int64_t last_utime_ = 0;
   int64_t frames_since_init_ = 0;
   bool update_retry_pending_ = false;  // retry_skipped_updates: the last scheduled one failed
+  int frames_retried_ = 0;             // frames since the scheduled frame while retrying
   int model_version_ = 0;
 };
 

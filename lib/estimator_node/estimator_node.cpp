@@ -390,7 +390,23 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
       last_model_publish_utime_ = frame.utime;
     }
   }
-  Emit(MakePose(frame, report.num_features_used, now_utime), now_utime, out);
+  if (!estimator_.initialized()) {
+    // Why the estimate has not started, for the log and, through the feature count, the bus.
+    std::string missing;
+    for (int j = 0; j < layout_.num_points(); ++j) {
+      if (!mapped.found[j]) missing += (missing.empty() ? "" : ", ") + std::to_string(layout_.labels()[j]);
+    }
+    Event("waiting_to_start",
+          missing.empty()
+              ? "not started at utime " + std::to_string(frame.utime) +
+                    ": every feature found, the start is waiting for a usable view"
+              : "not started: feature " + missing + " not found in the frame at utime " +
+                    std::to_string(frame.utime) + " (the start needs every feature of the target)",
+          now_utime);
+  }
+  Emit(MakePose(frame, estimator_.initialized() ? report.num_features_used : mapped.num_found,
+                now_utime),
+       now_utime, out);
   if (options_.publish_predictions && status_now == PoseEstimateStatus::kTracking) {
     std::optional<FeatureFrame> prediction = MakePrediction(frame, q, now_utime);
     if (prediction) Emit(std::move(*prediction), now_utime, out);

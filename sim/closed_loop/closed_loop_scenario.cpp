@@ -75,8 +75,14 @@ ClosedLoopScenario LoadClosedLoopScenario(const YamlReader& reader) {
     setup.feature_latency = in.GetDouble("feature_latency", setup.feature_latency);
     if (in.Has("placement")) {
       const YamlReader placement = in.Child("placement");
-      placement.RejectUnknownKeys({"random", "yaw_deg"});
+      placement.RejectUnknownKeys({"random", "yaw_deg", "border_px"});
       scenario.random_placement = placement.GetBool("random", true);
+      scenario.placement_border_px = placement.GetDouble(
+          "border_px", setup.controller.controller.target_excitation.image_margin_px);
+      if (!(scenario.placement_border_px >= 0.0)) {
+        placement.Fail("border_px", "a number >= 0 px",
+                       FormatYamlNumber(scenario.placement_border_px));
+      }
       const Eigen::Vector2d yaw = GetRange(placement, "yaw_deg", Eigen::Vector2d(-180, 180));
       scenario.min_yaw = kRadiansPerDegree * yaw[0];
       scenario.max_yaw = kRadiansPerDegree * yaw[1];
@@ -150,8 +156,10 @@ ClosedLoopSetup TrialSetup(const ClosedLoopScenario& scenario, int trial) {
       const Vector3 p_BO(box[0] + (box[1] - box[0]) * unit(rng),
                          box[2] + (box[3] - box[2]) * unit(rng), z);
       const Pose X_BO = MakePose(RotationFromRpy(Vector3(yaw, 0.0, 0.0)), p_BO);
+      FeatureCameraOptions home_view = setup.feature_camera;
+      home_view.border_px = std::max(home_view.border_px, scenario.placement_border_px);
       const FeatureCamera camera(setup.camera.intrinsics, setup.camera.X_EC, setup.target, X_BO,
-                                 setup.feature_camera, 0);
+                                 home_view, 0);
       const FeatureVisibility seen = camera.See(X_BE_home);
       placed = std::all_of(seen.found.begin(), seen.found.end(), [](bool f) { return f; });
       if (placed) setup.X_BO = X_BO;

@@ -10,10 +10,12 @@
 //   feature_latency         s from exposure to IMAGE_FEATURES (default 0.03, as measured
 //                           on the processes)
 //   border_px, min_gap_px   FeatureCamera's visibility rule
-//   placement: {random: true, yaw_deg: [lo, hi]}
+//   placement: {random: true, yaw_deg: [lo, hi], border_px: 20}
 //       each trial puts the target at a random x, y in the region of the table the home view
-//       covers and a random yaw, keeping only placements whose every feature the home view
-//       shows; else camera_sim.yaml's X_BO
+//       covers and a random yaw, keeping only placements whose every dot the home view shows
+//       border_px inside the image (default: the controller's planned image margin, the
+//       room the dot tracker needs: a dot 2 px from the edge it does not find); else
+//       camera_sim.yaml's X_BO
 //   target: {random: true, features: [lo, hi], extent: [lo, hi], max_height, min_depth,
 //            desired_fill}
 //       each trial draws a target (experiment/random_scene.h) and its desired pose (the
@@ -39,6 +41,7 @@ struct ClosedLoopScenario {
   bool random_placement = false;
   double min_yaw = -M_PI;  // rad
   double max_yaw = M_PI;   // rad
+  double placement_border_px = 20.0;  // px, every dot this far inside the home view
   bool random_target = false;
   RandomTargetOptions target;
   double desired_fill = 0.5;  // share of the image the random target spans at the goal

@@ -311,7 +311,9 @@ TEST(PbvsControllerTest, EveryStateThatWaitsNamesItsReason) {
   loop.Run(0.5);
   EXPECT_EQ(loop.controller().mode(), ServoMode::kWait);
   EXPECT_EQ(loop.last_status().reason, ServoReason::kNotTracking);
-  EXPECT_TRUE(Contains(loop.last_status().message, "planned around the estimated target"));
+  EXPECT_TRUE(Contains(loop.last_status().message, "planned around its estimate"))
+      << loop.last_status().message;
+  EXPECT_TRUE(Contains(loop.last_status().message, "starts once it sees every feature"));
   // Without a model there is nothing to plan the excitation around.
   loop.pose_status = PoseEstimateStatus::kTracking;
   loop.Run(0.5);
