@@ -78,8 +78,10 @@ limits: {velocity_factor: 0.5, position_margin: 0.05, command_base_tolerance: 0.
 #   Every feature's predicted image stays image_margin_px inside the image and
 #   min_separation_px (plus the dots' radii) from the others, every joint within its limits
 #   and velocity_factor of its speed; where that fails the parallax shrinks by shrink_factor
-#   down to min_scale, and the log and PBVS_STATUS say why. Re-planned on every new model; the
-#   cone's centre follows the estimate at no more than centre_speed. Needs a TRACKING pose.
+#   down to min_scale, and the log and PBVS_STATUS say why. Re-planned on a new model (at
+#   most every replan_period); the cone's centre follows the estimate at no more than
+#   centre_speed; the view turns about the line of sight towards the goal's roll. Needs a
+#   TRACKING pose.
 # plan: base_ellipse is the paper's motion (section V.B, as config/excite.yaml): the camera
 #   centre on `motion`, an ellipse fixed in B, after approach_time; it may run while the
 #   estimate is still INITIALISING (while_initialising; a two-view estimator start needs it).
@@ -96,6 +98,7 @@ excite:
     min_scale: 0.25
     shrink_factor: 0.8
     centre_speed: 0.02           # m/s
+    replan_period: 1.0           # s, at most one re-plan per this (a plan is costly)
   while_initialising: true       # base_ellipse only
   approach_time: 3.0             # s, base_ellipse: shortest move to the ellipse start
   motion:                        # base_ellipse

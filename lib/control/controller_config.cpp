@@ -135,7 +135,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     const YamlReader t = excite.Child("target");
     t.RejectUnknownKeys({"parallax_deg", "period", "ramp_time", "image_margin_px",
                          "min_separation_px", "min_scale", "shrink_factor", "centre_speed",
-                         "samples"});
+                         "replan_period", "samples"});
     TargetExcitationOptions& te = o.target_excitation;
     if (t.Has("parallax_deg")) te.parallax = kRadiansPerDegree * t.GetVector("parallax_deg", 2);
     te.period = t.GetDouble("period", te.period);
@@ -145,6 +145,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
     te.min_scale = t.GetDouble("min_scale", te.min_scale);
     te.shrink_factor = t.GetDouble("shrink_factor", te.shrink_factor);
     te.centre_speed = t.GetDouble("centre_speed", te.centre_speed);
+    te.replan_period = t.GetDouble("replan_period", te.replan_period);
     te.samples = t.GetInt("samples", te.samples);
     t.Check("", "valid target-excitation options", [&] { te.Validate(); });
   }
@@ -224,6 +225,7 @@ std::string ControllerConfigToYaml(const ControllerConfig& config) {
       << ", min_scale: " << FormatYamlNumber(o.target_excitation.min_scale)
       << ", shrink_factor: " << FormatYamlNumber(o.target_excitation.shrink_factor)
       << ", centre_speed: " << FormatYamlNumber(o.target_excitation.centre_speed)
+      << ", replan_period: " << FormatYamlNumber(o.target_excitation.replan_period)
       << ", samples: " << o.target_excitation.samples << "}\n"
       << "  while_initialising: " << (o.excite_while_initialising ? "true" : "false") << "\n"
       << "  approach_time: " << FormatYamlNumber(o.excitation.approach_time) << "\n"

@@ -403,6 +403,7 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
     }
     excitation_refused_utime_ = 0;
     planned_model_version_ = model_->model_version;
+    last_replan_utime_ = now_utime;
     planned_scale_ = report.scale;
     excitation_time_ = 0.0;
     excitation_clock_utime_ = now_utime;
@@ -437,6 +438,8 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
 
 void PbvsController::MaybeReplanExcitation(int64_t now_utime, ControllerOutput* out) {
   if (!target_excitation_ || !model_ || model_->model_version == planned_model_version_) return;
+  if (Seconds(now_utime - last_replan_utime_) < options_.target_excitation.replan_period) return;
+  last_replan_utime_ = now_utime;
   const std::optional<ExcitationTarget> target = EstimatedTarget();
   if (!target) return;
   planned_model_version_ = model_->model_version;

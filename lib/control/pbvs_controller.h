@@ -219,6 +219,7 @@ class PbvsController {
   std::optional<ExcitationTrajectory> excitation_;         // kBaseEllipse
   std::optional<TargetExcitation> target_excitation_;     // kTarget
   int planned_model_version_ = -1;      // kTarget: the model the plan was made on
+  int64_t last_replan_utime_ = 0;       // kTarget: when it was (re-)planned
   Eigen::Vector2d planned_scale_ = Eigen::Vector2d::Zero();  // kTarget: share of the parallax
   std::string excitation_plan_message_;  // kTarget: what was planned (or shrunk, and why)
   int64_t excitation_refused_utime_ = 0;  // kTarget: last infeasible start, for the retry

@@ -62,6 +62,7 @@ void TargetExcitationOptions::Validate() const {
   Require(shrink_factor > 0.0 && shrink_factor < 1.0, "shrink_factor", "a share in (0, 1)",
           shrink_factor);
   Require(positive(centre_speed), "centre_speed", "a speed > 0 m/s", centre_speed);
+  Require(positive(replan_period), "replan_period", "a time > 0 s", replan_period);
   Require(samples >= 8, "samples", "an integer >= 8", samples);
 }
 

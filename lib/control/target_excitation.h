@@ -44,6 +44,9 @@ struct TargetExcitationOptions {
   double min_scale = 0.25;          // (0, 1]: the smallest share of `parallax` tried
   double shrink_factor = 0.8;       // (0, 1): each try's share of the previous
   double centre_speed = 0.02;       // m/s, > 0
+  // s, > 0: a new estimate re-plans at most this often (a plan is ~40-300 look-at solutions;
+  // the all-images estimator changes the model on every frame).
+  double replan_period = 1.0;
   int samples = 36;                 // per period, >= 8
   // Throws std::invalid_argument naming the field that is wrong.
   void Validate() const;

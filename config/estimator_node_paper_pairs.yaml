@@ -1,0 +1,4 @@
+# The estimator process with config/estimator.yaml (one model-update pair every 60 frames)
+# instead of estimator_all_images.yaml: the closed loop as it landed, for docs/RESULTS.md.
+extends: estimator_node.yaml
+estimator: estimator.yaml
