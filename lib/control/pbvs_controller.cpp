@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "config/option_checks.h"
 #include "control/joint_safety.h"
 
 namespace pbvs {
@@ -37,11 +38,9 @@ bool IsRigid(const Pose& X) {
   return true;
 }
 
+// RequireOption with this file's prefix.
 void Require(bool ok, const char* field, const std::string& expected, double received) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "PBVS controller " << field << ": expected " << expected << ", received " << received;
-  throw std::invalid_argument(msg.str());
+  RequireOption(ok, std::string("PBVS controller ") + field, expected, received);
 }
 
 }  // namespace

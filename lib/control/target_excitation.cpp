@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/option_checks.h"
 #include "robot/inverse_kinematics.h"
 
 namespace pbvs {
@@ -23,11 +24,9 @@ std::string Fixed(double value, int digits) {
   return text.str();
 }
 
+// RequireOption with this file's prefix.
 void Require(bool ok, const char* field, const std::string& expected, double received) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "target excitation " << field << ": expected " << expected << ", received " << received;
-  throw std::invalid_argument(msg.str());
+  RequireOption(ok, std::string("target excitation ") + field, expected, received);
 }
 
 // `from` moved towards `to` by at most `step` (>= 0).

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/option_checks.h"
+
 namespace pbvs {
 namespace {
 
@@ -15,11 +17,9 @@ namespace {
 constexpr double kPlateScale = 1.5;
 constexpr int kMaxDraws = 1000;
 
+// RequireOption with this file's prefix.
 void Require(bool ok, const char* field, const std::string& expected, double received) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "random target " << field << ": expected " << expected << ", received " << received;
-  throw std::invalid_argument(msg.str());
+  RequireOption(ok, std::string("random target ") + field, expected, received);
 }
 
 }  // namespace

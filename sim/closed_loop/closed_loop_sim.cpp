@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "config/option_checks.h"
 #include "control/pbvs_law.h"
 #include "control/reachability.h"
 #include "lcm_bridge/bus_names.h"
@@ -22,11 +23,9 @@ constexpr int64_t kStepUs = 1000;  // the robot servo's 1 ms
 
 int64_t PeriodUs(double rate_hz) { return std::llround(1e6 / rate_hz); }
 
+// RequireOption with this file's prefix.
 void Require(bool ok, const char* field, const std::string& expected, double received) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "closed loop " << field << ": expected " << expected << ", received " << received;
-  throw std::invalid_argument(msg.str());
+  RequireOption(ok, std::string("closed loop ") + field, expected, received);
 }
 
 // RMS over the free coordinates of the estimated model against the truth (both in the
