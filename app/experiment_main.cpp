@@ -83,8 +83,8 @@ std::string KindOf(const std::string& path) {
   return pbvs::YamlReader::FromFile(path).GetString("kind", "dekf");
 }
 
-pbvs::ClosedLoopResults RunClosedLoop(pbvs::ClosedLoopScenario scenario,
-                                      const pbvs::CommandLine& cli, bool quiet) {
+pbvs::ClosedLoopResults RunClosedLoopScenario(pbvs::ClosedLoopScenario scenario,
+                                              const pbvs::CommandLine& cli, bool quiet) {
   scenario.trials = cli.GetInt("trials", scenario.trials, 1);
   scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
   std::cerr << "pbvs_experiment: closed-loop scenario '" << scenario.name << "' from "
@@ -124,7 +124,7 @@ int RunStudy(const pbvs::CommandLine& cli) {
       if (study.trials > 0) scenario.trials = study.trials;
       std::cerr << "pbvs_experiment: study '" << study.name << "' variant " << v + 1 << "/"
                 << study.variants.size() << "\n";
-      const pbvs::ClosedLoopResults results = RunClosedLoop(scenario, cli, quiet);
+      const pbvs::ClosedLoopResults results = RunClosedLoopScenario(scenario, cli, quiet);
       const std::string stem = out_dir + "/" + study.variants[v].name;
       std::ofstream markdown = OpenOutput(stem + ".md");
       pbvs::WriteClosedLoopMarkdown(results, markdown);
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
         return 2;
       }
       const pbvs::ClosedLoopResults results =
-          RunClosedLoop(pbvs::LoadClosedLoopScenario(path), cli, cli.Has("quiet"));
+          RunClosedLoopScenario(pbvs::LoadClosedLoopScenario(path), cli, cli.Has("quiet"));
       pbvs::WriteClosedLoopMarkdown(results, std::cout);
       if (cli.Has("json")) {
         std::ofstream json = OpenOutput(cli.Get("json", ""));

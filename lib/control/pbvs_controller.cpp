@@ -389,7 +389,6 @@ void PbvsController::StartExcitation(int64_t now_utime, ControllerOutput* out) {
       report.feasible = false;
       report.message = std::string("cannot plan the excitation: ") + e.what();
     }
-    excitation_plan_message_ = report.message;
     if (!report.feasible) {
       target_excitation_.reset();
       excitation_refused_utime_ = now_utime;
@@ -453,7 +452,6 @@ void PbvsController::MaybeReplanExcitation(int64_t now_utime, ControllerOutput* 
     // The new estimate says the motion would lose the target: stop, and plan afresh from
     // where the arm stops once the hold clears.
     target_excitation_.reset();
-    excitation_plan_message_ = report.message;
     excitation_refused_utime_ = now_utime;
     out->events.push_back("excitation re-plan on model v" +
                           std::to_string(model_->model_version) + ": " + report.message);
@@ -466,7 +464,6 @@ void PbvsController::MaybeReplanExcitation(int64_t now_utime, ControllerOutput* 
                           std::to_string(model_->model_version) + ": " + report.message);
   }
   planned_scale_ = report.scale;
-  excitation_plan_message_ = report.message;
 }
 
 void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {

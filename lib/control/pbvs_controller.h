@@ -221,7 +221,6 @@ class PbvsController {
   int planned_model_version_ = -1;      // kTarget: the model the plan was made on
   int64_t last_replan_utime_ = 0;       // kTarget: when it was (re-)planned
   Eigen::Vector2d planned_scale_ = Eigen::Vector2d::Zero();  // kTarget: share of the parallax
-  std::string excitation_plan_message_;  // kTarget: what was planned (or shrunk, and why)
   int64_t excitation_refused_utime_ = 0;  // kTarget: last infeasible start, for the retry
   double excitation_time_ = 0.0;        // s of excitation run so far
   int64_t excitation_clock_utime_ = 0;  // when excitation_time_ was last advanced

@@ -90,7 +90,7 @@ struct ClosedLoopTrial {
   double final_pose_rotation_error = -1.0;
   ServoMode final_mode = ServoMode::kWait;
   std::string final_message;
-  std::string final_reason;    // ReasonName of PBVS_STATUS.reason at the end
+  std::string final_reason;    // ToString of PBVS_STATUS.reason at the end ("NONE", ...)
   int holds = 0;               // entries into HOLD
   std::vector<ModeInterval> modes;
   std::vector<ClosedLoopSample> history;
