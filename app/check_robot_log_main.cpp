@@ -8,16 +8,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <lcm/lcm-cpp.hpp>
 #include <limits>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "lcm_bridge/lcm_codec.h"
-#include "lcm_bridge/robot_translators.h"
-#include "lcm_bridge/sim_translators.h"
+#include "evaluation/bus_log.h"
 #include "runtime/process.h"
 
 namespace {
@@ -36,6 +33,8 @@ checks:
   --min-received N          final commands_received >= N
   --min-rejected N          final commands_rejected >= N, and FAULT_COMMAND_REJECTED seen
   --min-stale N             final commands_stale >= N, and FAULT_COMMAND_STALE seen
+  --min-unauthenticated N   final commands_unauthenticated >= N, and its fault flag seen
+  --min-foreign N           final commands_foreign >= N, and FAULT_SECOND_PUBLISHER seen
   --final-mode MODE         idle, holding, tracking or fault
   --final-position LIST     final measured joint angles (rad, comma separated) ...
   --position-tolerance RAD  ... within this, default 1e-3
@@ -98,36 +97,34 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
                                  std::to_string(cli.positional().size()) + " arguments");
   }
   const std::string log_path = cli.positional()[0];
-  lcm::LogFile log(log_path, "r");
-  if (!log.good()) throw std::runtime_error("cannot read the LCM log '" + log_path + "'");
+  // Bounded reading, each message through the bus gate (and its MAC when bus.key is beside
+  // the log): evaluation/bus_log.h.
+  const pbvs::BusLog log = pbvs::ReadBusLog(log_path);
 
   Stream status_stream, truth_stream;
   pbvs::RobotStatus last_status;
   int32_t flags_seen = 0;
-  int64_t undecodable = 0;
   std::map<int64_t, Eigen::VectorXd> truth_by_utime;
-  std::vector<pbvs::RobotStatus> statuses;
-  for (const lcm::LogEvent* event = log.readNextEvent(); event != nullptr;
-       event = log.readNextEvent()) {
-    try {
-      if (event->channel == "ROBOT_STATUS") {
-        const pbvs::RobotStatus status =
-            pbvs::FromLcm(pbvs::DecodeLcm<pbvs::robot_status_t>(event->data, event->datalen));
-        status_stream.Add(status.joints.utime);
-        flags_seen |= status.fault_flags;
-        last_status = status;
-        statuses.push_back(status);
-      } else if (event->channel == "SIM_ROBOT_TRUTH") {
-        const pbvs::SimRobotTruth truth =
-            pbvs::FromLcm(pbvs::DecodeLcm<pbvs::sim_robot_truth_t>(event->data, event->datalen));
-        truth_stream.Add(truth.utime);
-        truth_by_utime[truth.utime] = truth.position;
-      }
-    } catch (const std::invalid_argument& e) {
-      ++undecodable;
-      std::cerr << kName << ": " << event->channel << " event " << event->eventnum << ": "
-                << e.what() << "\n";
-    }
+  const std::vector<pbvs::RobotStatus>& statuses = log.robot_status;
+  for (const pbvs::RobotStatus& status : statuses) {
+    status_stream.Add(status.joints.utime);
+    flags_seen |= status.fault_flags;
+    last_status = status;
+  }
+  for (const pbvs::SimRobotTruth& truth : log.robot_truth) {
+    truth_stream.Add(truth.utime);
+    truth_by_utime[truth.utime] = truth.position;
+  }
+  int64_t undecodable = 0;
+  for (const char* channel : {"ROBOT_STATUS", "SIM_ROBOT_TRUTH"}) {
+    const auto it = log.channels.find(channel);
+    if (it == log.channels.end() || it->second.invalid == 0) continue;
+    undecodable += it->second.invalid;
+    std::cerr << kName << ": " << channel << ": " << it->second.invalid
+              << " messages refused, the first: " << it->second.first_error << "\n";
+  }
+  if (!log.reader_problems.empty()) {
+    std::cerr << kName << ": damaged log: " << log.reader_problems << "\n";
   }
 
   double max_encoder_error = 0.0;
@@ -150,7 +147,9 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     std::cout << "final status: mode " << ModeName(last_status.mode) << ", commands received "
               << last_status.commands_received << ", rejected " << last_status.commands_rejected
               << ", clamped " << last_status.commands_clamped << ", stale "
-              << last_status.commands_stale << ", fault flags seen " << flags_seen
+              << last_status.commands_stale << ", unauthenticated "
+              << last_status.commands_unauthenticated << ", foreign "
+              << last_status.commands_foreign << ", fault flags seen " << flags_seen
               << ", position [";
     for (int i = 0; i < last_status.joints.position.size(); ++i) {
       std::cout << (i == 0 ? "" : ", ") << last_status.joints.position[i];
@@ -196,6 +195,9 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     expect_counter("min-received", last_status.commands_received, 0);
     expect_counter("min-rejected", last_status.commands_rejected, pbvs::kRobotFaultCommandRejected);
     expect_counter("min-stale", last_status.commands_stale, pbvs::kRobotFaultCommandStale);
+    expect_counter("min-unauthenticated", last_status.commands_unauthenticated,
+                   pbvs::kRobotFaultCommandUnauthenticated);
+    expect_counter("min-foreign", last_status.commands_foreign, pbvs::kRobotFaultSecondPublisher);
     if (cli.Has("final-mode")) {
       const std::string mode = cli.Get("final-mode", "");
       expect(mode == ModeName(last_status.mode),
@@ -241,6 +243,7 @@ int main(int argc, char** argv) {
   spec.usage = kUsage;
   spec.value_flags = {"status-rate",        "truth-rate",       "rate-tolerance", "min-received",
                       "min-rejected",       "min-stale",        "final-mode",     "final-position",
+                      "min-unauthenticated", "min-foreign",
                       "position-tolerance", "max-encoder-error"};
   return pbvs::RunProcess(spec, argc, argv, Run);
 }

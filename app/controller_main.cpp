@@ -10,17 +10,18 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <unistd.h>
+
+#include <vector>
+
+#include "bus/bus_endpoint.h"
+#include "bus/channels.h"
+#include "control/controller_bus.h"
 #include "control/controller_config.h"
 #include "control/pbvs_controller.h"
-#include "lcm_bridge/robot_translators.h"
-#include "lcm_bridge/servo_translators.h"
-#include "lcm_bridge/target_translators.h"
-#include "pbvs/robot_command_t.hpp"
-#include "pbvs/robot_status_t.hpp"
-#include "pbvs/servo_status_t.hpp"
-#include "pbvs/target_model_t.hpp"
-#include "pbvs/target_pose_t.hpp"
+#include "lcm_bridge/live_bus.h"
 #include "runtime/process.h"
+#include "runtime/throttled_log.h"
 
 namespace {
 
@@ -29,84 +30,18 @@ constexpr const char* kUsage = R"(usage: pbvs_controller [--config FILE] [--lcm-
 
 Position-based visual servoing of the arm towards the target (default config
 config/controller.yaml). Waits for ROBOT_STATUS and a TRACKING TARGET_POSE, excites the arm
-on the paper's periodic motion until TARGET_MODEL has converged, then servos the estimated
-X_EO to the desired X_EO* and holds once within tolerance. Holds whenever the pose is stale
-or lost. Stops cleanly on SIGINT/SIGTERM.
+around the estimated target until TARGET_MODEL has converged, then servos the estimated
+X_EO to the desired X_EO* and keeps regulating once within tolerance. Holds whenever the
+pose is stale, lost or from too few features, saying why on PBVS_STATUS. Stops cleanly on
+SIGINT/SIGTERM.
 
   subscribes: TARGET_POSE, TARGET_MODEL, ROBOT_STATUS
-  publishes:  ROBOT_COMMAND, PBVS_STATUS
+  publishes:  ROBOT_COMMAND, PBVS_STATUS, PBVS_HEALTH
   LCM URL:    --lcm-url, else $LCM_DEFAULT_URL, else LCM's default
+  bus key:    $PBVS_BUS_KEY_FILE (sim/launch.sh creates one per run); without it every
+              input is refused, so the controller waits and says why
 )";
 
-// Publishes what the controller produced and logs its events; rate-limits repeated
-// complaints about rejected messages so a flood of bad input cannot flood the log.
-class Bus {
- public:
-  Bus(lcm::LCM* lcm, pbvs::PbvsController* controller)
-      : lcm_(lcm), controller_(controller) {}
-
-  void Publish(const pbvs::ControllerOutput& out) {
-    for (const std::string& event : out.events) std::cerr << kName << ": " << event << "\n";
-    if (out.command) {
-      pbvs::RobotCommand command = *out.command;
-      command.utime = pbvs::NowUtime();
-      pbvs::robot_command_t message = pbvs::ToLcm(command);
-      lcm_->publish("ROBOT_COMMAND", &message);
-    }
-    pbvs::ServoStatus status = out.status;
-    status.publish_utime = pbvs::NowUtime();
-    pbvs::servo_status_t message = pbvs::ToLcm(status);
-    lcm_->publish("PBVS_STATUS", &message);
-    last_status_utime_ = pbvs::MonotonicUtime();
-  }
-
-  void Complain(const std::string& what) {
-    const int64_t now = pbvs::MonotonicUtime();
-    if (now - last_complaint_utime_ < 1000000) return;
-    last_complaint_utime_ = now;
-    std::cerr << kName << ": " << what << "\n";
-  }
-
-  void OnRobotStatus(const lcm::ReceiveBuffer*, const std::string&,
-                     const pbvs::robot_status_t* msg) {
-    try {
-      controller_->OnRobotStatus(pbvs::FromLcm(*msg, controller_->arm().num_joints()));
-    } catch (const std::exception& e) {
-      controller_->RejectRobotStatus(std::string("ROBOT_STATUS rejected: ") + e.what());
-      Complain(std::string("ignoring ROBOT_STATUS: ") + e.what());
-    }
-  }
-
-  void OnModel(const lcm::ReceiveBuffer*, const std::string&, const pbvs::target_model_t* msg) {
-    try {
-      controller_->OnModel(pbvs::FromLcm(*msg));
-    } catch (const std::exception& e) {
-      Complain(std::string("ignoring TARGET_MODEL: ") + e.what());
-    }
-  }
-
-  void OnPose(const lcm::ReceiveBuffer*, const std::string&, const pbvs::target_pose_t* msg) {
-    pbvs::PoseEstimate pose;
-    try {
-      pose = pbvs::FromLcm(*msg);
-    } catch (const std::exception& e) {
-      // A malformed pose (NaN, bad status) must stop the arm, not be skipped silently.
-      controller_->RejectPose(std::string("TARGET_POSE rejected: ") + e.what());
-      Complain(std::string("holding on a rejected TARGET_POSE: ") + e.what());
-      Publish(controller_->Tick(pbvs::NowUtime()));
-      return;
-    }
-    Publish(controller_->OnPose(pose, pbvs::NowUtime()));
-  }
-
-  int64_t last_status_utime() const { return last_status_utime_; }
-
- private:
-  lcm::LCM* lcm_;
-  pbvs::PbvsController* controller_;
-  int64_t last_status_utime_ = 0;    // monotonic
-  int64_t last_complaint_utime_ = -1000000000;
-};
 
 }  // namespace
 
@@ -135,10 +70,19 @@ int main(int argc, char** argv) {
                 << "); staying in WAIT, no commands\n";
     }
 
-    Bus bus(&lcm, &controller);
-    lcm.subscribe("ROBOT_STATUS", &Bus::OnRobotStatus, &bus);
-    lcm.subscribe("TARGET_MODEL", &Bus::OnModel, &bus);
-    lcm.subscribe("TARGET_POSE", &Bus::OnPose, &bus);
+    pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+        {kName, static_cast<int>(getpid()),
+         pbvs::ForJoints(config.bus.gate, controller.arm().num_joints()),
+         config.bus.health_period_s, 0},
+        pbvs::NowUtime());
+    std::cerr << kName << ": " << endpoint.Describe() << "\n" << pbvs::BusConfigToYaml(config.bus);
+    pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ", 1000000);
+    pbvs::ControllerBus bus(&controller, &endpoint, &log);
+    pbvs::LiveBus<pbvs::ControllerBus> live(&lcm, &bus);
+    for (const char* channel : {pbvs::kRobotStatusChannel, pbvs::kTargetModelChannel,
+                                pbvs::kTargetPoseChannel}) {
+      lcm.subscribe(channel, &pbvs::LiveBus<pbvs::ControllerBus>::OnMessage, &live);
+    }
 
     const int64_t tick_utime = static_cast<int64_t>(1e6 / config.command_rate_hz);
     const int64_t status_utime = static_cast<int64_t>(1e6 / config.status_rate_hz);
@@ -159,9 +103,7 @@ int main(int argc, char** argv) {
       if (pbvs::MonotonicUtime() - next_tick > tick_utime) {
         next_tick = pbvs::MonotonicUtime() + tick_utime;
       }
-      pbvs::ControllerOutput out = controller.Tick(pbvs::NowUtime());
-      const bool status_due = pbvs::MonotonicUtime() - bus.last_status_utime() >= status_utime;
-      if (out.command || status_due || !out.events.empty()) bus.Publish(out);
+      live.Publish(bus.Tick(pbvs::NowUtime(), status_utime));
     }
     std::cerr << kName << ": stopped in mode " << pbvs::ToString(controller.mode()) << "\n";
     return 0;

@@ -11,13 +11,18 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <filesystem>
+#include <unistd.h>
+
+#include "bus/bus_endpoint.h"
 #include "config/camera_config.h"
 #include "config/estimator_config.h"
 #include "estimator_node/estimator_bus.h"
 #include "estimator_node/estimator_node_config.h"
 #include "estimator_node/node_report.h"
 #include "estimator_node/replay.h"
-#include "estimator_node/throttled_log.h"
+#include "runtime/throttled_log.h"
+#include "lcm_bridge/live_bus.h"
 #include "runtime/process.h"
 
 namespace {
@@ -38,12 +43,17 @@ options:
   --config FILE    node config (default: config/estimator_node.yaml), naming the camera,
                    robot, target and estimator configs
   --lcm-url URL    LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)
+  Bus key: $PBVS_BUS_KEY_FILE (sim/launch.sh creates one per run); without it every input
+  is refused and the outputs are unsigned, and the process says so.
   --replay LOG     instead of the bus, re-run the ROBOT_STATUS and IMAGE_FEATURES of a
                    recorded log, as fast as possible, with the log's timestamps as the clock
   --out OUTLOG     with --replay: the log to write TARGET_POSE / TARGET_MODEL /
                    FEATURE_PREDICTION to (required)
   --copy-input     with --replay: also copy the input log's other events to OUTLOG
   --quiet          with --replay: only the summary
+  --bus-key FILE   with --replay: the run's bus key, so the replay refuses what the live
+                   estimator refused (default: bus.key beside LOG if there, else no
+                   authentication, with a warning)
   --help           this text
 )";
 
@@ -66,6 +76,11 @@ void PrintStart(const pbvs::EstimatorNodeConfig& config, const std::string& conf
             << pbvs::EstimatorNodeOptionsToYaml(config.node) << std::flush;
 }
 
+// The estimator's gate: bus.yaml narrowed to the robot's joint count.
+pbvs::BusGateOptions EstimatorGateOptions(const pbvs::EstimatorNodeConfig& config) {
+  return pbvs::ForJoints(config.bus.gate, static_cast<int>(config.robot.arm.joints.size()));
+}
+
 int Replay(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config,
            const std::string& config_path) {
   if (!cli.Has("out")) throw pbvs::CommandLineError("--replay needs --out OUTLOG");
@@ -75,7 +90,27 @@ int Replay(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config
   if (!quiet) PrintStart(config, config_path, "replaying " + input + " -> " + output);
   pbvs::EstimatorNode node = pbvs::MakeEstimatorNode(config);
   pbvs::ThrottledLog log(quiet ? nullptr : &std::cerr, std::string(kName) + ": ");
-  pbvs::EstimatorBus bus(&node, &log);
+  // The key of the recorded run, so the replay refuses exactly what the live process did.
+  std::string key_path = cli.Get("bus-key", "");
+  if (key_path.empty()) {
+    const std::filesystem::path beside = std::filesystem::path(input).parent_path() / "bus.key";
+    if (std::filesystem::exists(beside)) key_path = beside.string();
+  }
+  pbvs::BusEndpointOptions endpoint_options{kName, 0, EstimatorGateOptions(config), 1.0,
+                                            /*stream_id=*/1};
+  std::optional<pbvs::BusKey> key;
+  if (key_path.empty()) {
+    endpoint_options.gate.require_authentication = false;
+    std::cerr << kName << ": warning: replaying without the run's bus key (no --bus-key, no "
+              << "bus.key beside the log): messages are not authenticated, so any a rogue "
+              << "publisher left in the log are used\n";
+  } else {
+    key = pbvs::LoadBusKey(key_path);
+  }
+  // Log time is the clock: the replay's PBVS_HEALTH schedule starts at the log's first event,
+  // whatever it is; the reports are not written to OUTLOG.
+  pbvs::BusEndpoint endpoint(endpoint_options, key, "no bus key for the replay", 0);
+  pbvs::EstimatorBus bus(&node, &endpoint, &log);
   pbvs::ReplayOptions options;
   options.copy_inputs = cli.Has("copy-input");
   const pbvs::ReplaySummary summary = pbvs::ReplayLog(input, output, &bus, options);
@@ -84,26 +119,6 @@ int Replay(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config
   return 0;
 }
 
-// Receives raw bytes so that the bus layer decodes (and counts what fails), then publishes.
-class LiveNode {
- public:
-  LiveNode(lcm::LCM* lcm, pbvs::EstimatorBus* bus) : lcm_(lcm), bus_(bus) {}
-
-  void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
-    Publish(bus_->OnMessage(channel, buffer->data, static_cast<size_t>(buffer->data_size),
-                            pbvs::NowUtime()));
-  }
-  void Tick() { Publish(bus_->OnTick(pbvs::NowUtime())); }
-
- private:
-  void Publish(const std::vector<pbvs::BusEvent>& events) {
-    for (const pbvs::BusEvent& event : events) {
-      lcm_->publish(event.channel, event.data.data(), static_cast<unsigned>(event.data.size()));
-    }
-  }
-  lcm::LCM* lcm_;
-  pbvs::EstimatorBus* bus_;
-};
 
 int Live(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config,
          const std::string& config_path) {
@@ -117,10 +132,16 @@ int Live(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config,
                  pbvs::kTargetModelChannel + ", " + pbvs::kFeaturePredictionChannel);
   pbvs::EstimatorNode node = pbvs::MakeEstimatorNode(config);
   pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ");
-  pbvs::EstimatorBus bus(&node, &log);
-  LiveNode live(&lcm, &bus);
-  lcm.subscribe(pbvs::kRobotStatusChannel, &LiveNode::OnMessage, &live);
-  lcm.subscribe(pbvs::kImageFeaturesChannel, &LiveNode::OnMessage, &live);
+  pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+      {kName, static_cast<int>(getpid()), EstimatorGateOptions(config),
+       config.bus.health_period_s, 0},
+      pbvs::NowUtime());
+  std::cerr << kName << ": " << endpoint.Describe() << "\n"
+            << pbvs::BusConfigToYaml(config.bus);
+  pbvs::EstimatorBus bus(&node, &endpoint, &log);
+  pbvs::LiveBus<pbvs::EstimatorBus> live(&lcm, &bus);
+  lcm.subscribe(pbvs::kRobotStatusChannel, &pbvs::LiveBus<pbvs::EstimatorBus>::OnMessage, &live);
+  lcm.subscribe(pbvs::kImageFeaturesChannel, &pbvs::LiveBus<pbvs::EstimatorBus>::OnMessage, &live);
 
   int64_t report_utime = pbvs::MonotonicUtime();
   while (!pbvs::ShutdownRequested()) {
@@ -128,7 +149,7 @@ int Live(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config,
     if (lcm.handleTimeout(kReceiveTimeoutMs) < 0 && !pbvs::ShutdownRequested()) {
       throw std::runtime_error("LCM receive failed on " + lcm_name);
     }
-    live.Tick();
+    live.Publish(bus.OnTick(pbvs::NowUtime()));
     const int64_t now_utime = pbvs::MonotonicUtime();
     if (now_utime - report_utime >= kReportIntervalUtime) {
       std::cerr << kName << ": " << pbvs::DescribeEstimatorBus(bus) << std::endl;
@@ -144,7 +165,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
   if (!cli.positional().empty()) {
     throw pbvs::CommandLineError("unexpected argument '" + cli.positional().front() + "'");
   }
-  for (const char* flag : {"out", "copy-input", "quiet"}) {
+  for (const char* flag : {"out", "copy-input", "quiet", "bus-key"}) {
     if (cli.Has(flag) && !cli.Has("replay")) {
       throw pbvs::CommandLineError(std::string("--") + flag + " needs --replay LOG");
     }
@@ -159,7 +180,7 @@ int main(int argc, char** argv) {
   pbvs::ProcessSpec spec;
   spec.name = kName;
   spec.usage = kUsage;
-  spec.value_flags = {"replay", "out"};
+  spec.value_flags = {"replay", "out", "bus-key"};
   spec.switch_flags = {"copy-input", "quiet"};
   spec.default_config = "estimator_node.yaml";
   return pbvs::RunProcess(spec, argc, argv, Run);

@@ -9,12 +9,14 @@
 #include <optional>
 #include <thread>
 
+#include <unistd.h>
+
+#include "bus/bus_endpoint.h"
+#include "config/bus_config.h"
 #include "config/camera_config.h"
 #include "config/motion_config.h"
 #include "config/robot_config.h"
 #include "lcm_bridge/robot_translators.h"
-#include "pbvs/robot_command_t.hpp"
-#include "pbvs/robot_status_t.hpp"
 #include "robot/camera_motion.h"
 #include "runtime/process.h"
 
@@ -27,6 +29,25 @@ waits for ROBOT_STATUS, goes to the ellipse start for approach_time, then publis
 ROBOT_COMMAND at command_rate_hz until SIGINT/SIGTERM or --duration seconds.
 )";
 
+struct StatusReceiver {
+  pbvs::BusEndpoint* endpoint;
+  int num_joints;
+  std::optional<pbvs::RobotStatus> status;
+
+  void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+    const pbvs::Admission<pbvs::robot_status_t> admission =
+        endpoint->gate().Admit<pbvs::robot_status_t>(
+            channel, buffer->data, static_cast<std::size_t>(buffer->data_size), pbvs::NowUtime());
+    try {
+      if (!admission) throw std::invalid_argument(admission.reason);
+      status = pbvs::FromLcm(*admission.message, num_joints);
+    } catch (const std::exception& e) {
+      if (refused_++ % 100 == 0) std::cerr << "pbvs_excite: ignoring ROBOT_STATUS: " << e.what() << "\n";
+    }
+  }
+  int64_t refused_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,7 +55,8 @@ int main(int argc, char** argv) {
   return pbvs::RunProcess(
       spec, argc, argv, [](const pbvs::CommandLine& cli, const std::string& config_path) {
         const pbvs::YamlReader config = pbvs::YamlReader::FromFile(config_path);
-        config.RejectUnknownKeys({"robot", "camera", "command_rate_hz", "approach_time", "motion"});
+        config.RejectUnknownKeys(
+            {"bus", "robot", "camera", "command_rate_hz", "approach_time", "motion"});
         const pbvs::RobotConfig robot = pbvs::LoadRobotConfig(config.GetPath("robot"));
         const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(config.GetPath("camera"));
         const double rate = config.GetDouble("command_rate_hz", 100.0);
@@ -53,18 +75,16 @@ int main(int argc, char** argv) {
         lcm::LCM lcm(pbvs::ResolveLcmUrl(cli));
         if (!lcm.good())
           throw std::runtime_error("cannot open LCM (url '" + pbvs::ResolveLcmUrl(cli) + "')");
-        std::optional<pbvs::RobotStatus> status;
-        lcm.subscribeFunction<pbvs::robot_status_t>(
-            "ROBOT_STATUS",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::robot_status_t* msg,
-                std::optional<pbvs::RobotStatus>* out) {
-              try {
-                *out = pbvs::FromLcm(*msg);
-              } catch (const std::exception& e) {
-                std::cerr << "pbvs_excite: ignoring ROBOT_STATUS: " << e.what() << "\n";
-              }
-            },
-            &status);
+        // Its ROBOT_STATUS passes the bus gate and its commands are signed, as the
+        // controller's (it is a controller, the driver follows one at a time).
+        pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+            {"pbvs_excite", static_cast<int>(getpid()),
+             pbvs::ForJoints(pbvs::BusConfigOf(config).gate, arm.num_joints()), 1.0, 0},
+            pbvs::NowUtime());
+        std::cerr << "pbvs_excite: " << endpoint.Describe() << "\n";
+        StatusReceiver receiver{&endpoint, arm.num_joints(), {}};
+        lcm.subscribe("ROBOT_STATUS", &StatusReceiver::OnMessage, &receiver);
+        std::optional<pbvs::RobotStatus>& status = receiver.status;
         std::cerr << "pbvs_excite: " << config_path << ": ellipse centre ["
                   << motion.center_B.transpose() << "] m, radii [" << motion.radii.transpose()
                   << "] m, period " << motion.period << " s, " << rate
@@ -83,8 +103,8 @@ int main(int argc, char** argv) {
           command.source_utime = status->joints.utime;
           command.position = q;
           command.velocity = pbvs::JointVector::Zero(q.size());
-          pbvs::robot_command_t message = pbvs::ToLcm(command);
-          lcm.publish("ROBOT_COMMAND", &message);
+          const pbvs::BusEvent event = endpoint.Encode("ROBOT_COMMAND", pbvs::ToLcm(command));
+          lcm.publish(event.channel, event.data.data(), static_cast<unsigned>(event.data.size()));
           next += period_us;
           while (pbvs::MonotonicUtime() < next && !pbvs::ShutdownRequested()) {
             lcm.handleTimeout(

@@ -7,6 +7,10 @@
 #include <lcm/lcm-cpp.hpp>
 #include <thread>
 
+#include <unistd.h>
+
+#include "bus/bus_key.h"
+#include "bus/message_auth.h"
 #include "pbvs/image_t.hpp"
 #include "runtime/process.h"
 
@@ -16,7 +20,8 @@ constexpr const char* kUsage =
     R"(usage: pbvs_send_image [--lcm-url URL] [--count N] [--rate HZ] [--bad-size]
 
 Publishes N (default 3) 640x480 GRAY8 CAMERA_IMAGE messages at HZ (default 10); with
---bad-size each carries 100 bytes fewer than width x height.
+--bad-size each carries 100 bytes fewer than width x height. Signed with the run's bus key
+from $PBVS_BUS_KEY_FILE if it is set.
 )";
 
 }  // namespace
@@ -28,6 +33,10 @@ int main(int argc, char** argv) {
     const int rate = cli.GetInt("rate", 10, 1);
     lcm::LCM lcm(pbvs::ResolveLcmUrl(cli));
     if (!lcm.good()) throw std::runtime_error("cannot open LCM");
+    std::string why;
+    pbvs::MessageSigner signer(pbvs::LoadBusKeyFromEnvironment(&why),
+                               "pbvs_send_image pid " + std::to_string(getpid()),
+                               pbvs::RandomStreamId());
     pbvs::image_t image{};
     image.width = 640;
     image.height = 480;
@@ -38,7 +47,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < count && !pbvs::ShutdownRequested(); ++i) {
       image.utime = pbvs::NowUtime();
       image.seq = i;
-      lcm.publish("CAMERA_IMAGE", &image);
+      const std::vector<uint8_t> bytes = signer.Encode("CAMERA_IMAGE", image);
+      lcm.publish("CAMERA_IMAGE", bytes.data(), static_cast<unsigned>(bytes.size()));
       std::this_thread::sleep_for(std::chrono::milliseconds(1000 / rate));
     }
     std::cerr << "pbvs_send_image: sent " << count << (cli.Has("bad-size") ? " malformed" : "")

@@ -12,8 +12,13 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <optional>
 #include <vector>
 
+#include <unistd.h>
+
+#include "bus/bus_key.h"
+#include "bus/message_auth.h"
 #include "lcm_bridge/robot_translators.h"
 #include "runtime/process.h"
 
@@ -33,9 +38,13 @@ options:
   --duration S      seconds to send for (default 1; at least one message is sent)
   --age S           stamp each message S seconds in the past (tests command expiry)
   --nan             bad input: the first joint angle is NaN
+  --unsigned        bad input: no MAC even if a bus key is at hand (a rogue publisher)
   --wrong-count     bad input: the last joint is left out (num_joints one short)
   --lcm-url URL     LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)
   --help            this text
+
+Messages are signed with the run's bus key from $PBVS_BUS_KEY_FILE if it is set (a driver
+refuses unsigned commands).
 )";
 
 double ParseDouble(const std::string& flag, const std::string& text, double min_value) {
@@ -88,6 +97,14 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
   const double age_s = ParseDouble("age", cli.Get("age", "0"), 0.0);
   const bool nan = cli.Has("nan");
   const bool wrong_count = cli.Has("wrong-count");
+  std::string why;
+  std::optional<pbvs::BusKey> key = pbvs::LoadBusKeyFromEnvironment(&why);
+  if (cli.Has("unsigned")) {
+    key.reset();
+    why = "--unsigned";
+  }
+  pbvs::MessageSigner signer(key, std::string(kName) + " pid " + std::to_string(getpid()),
+                             pbvs::RandomStreamId());
   if (wrong_count && joints.size() < 2) {
     throw pbvs::CommandLineError(
         "--wrong-count: expected --joints with at least 2 angles, "
@@ -102,7 +119,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
   if (!lcm.good()) throw std::runtime_error("cannot open LCM at '" + lcm_url + "'");
 
   // Built by hand, not with ToLcm: ToLcm refuses NaN, and sending it is the point of --nan.
-  pbvs::robot_command_t message;
+  pbvs::robot_command_t message{};
   message.num_joints = static_cast<int32_t>(joints.size());
   message.position = joints;
   message.velocity.assign(joints.size(), 0.0);
@@ -114,13 +131,15 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
   std::cerr << kName << ": sending " << count << " x " << kChannel << " (" << joints.size()
             << " joints" << (nan ? ", NaN" : "") << (wrong_count ? ", one joint short" : "");
   if (age_s > 0.0) std::cerr << ", aged " << age_s << " s";
+  std::cerr << (signer.has_key() ? ", signed" : ", unsigned (" + why + ")");
   std::cerr << ") at " << rate_hz << " Hz" << std::endl;
   int64_t sent = 0;
   for (; sent < count && !pbvs::ShutdownRequested(); ++sent) {
     SleepUntilMonotonic(start_utime + sent * period_utime);
     message.utime = std::max<int64_t>(0, pbvs::NowUtime() - age_utime);
     message.source_utime = message.utime;
-    if (lcm.publish(kChannel, &message) != 0) {
+    const std::vector<uint8_t> bytes = signer.Encode(kChannel, message);
+    if (lcm.publish(kChannel, bytes.data(), static_cast<unsigned>(bytes.size())) != 0) {
       throw std::runtime_error(std::string("publishing ") + kChannel + " failed on '" + lcm_url +
                                "'");
     }
@@ -136,6 +155,6 @@ int main(int argc, char** argv) {
   spec.name = kName;
   spec.usage = kUsage;
   spec.value_flags = {"joints", "rate", "duration", "age"};
-  spec.switch_flags = {"nan", "wrong-count"};
+  spec.switch_flags = {"nan", "wrong-count", "unsigned"};
   return pbvs::RunProcess(spec, argc, argv, Run);
 }

@@ -11,12 +11,17 @@
 #include <stdexcept>
 #include <string>
 
-#include "lcm_bridge/feature_translators.h"
-#include "lcm_bridge/image_translators.h"
-#include "lcm_bridge/lcm_codec.h"
+#include <unistd.h>
+
+#include <vector>
+
+#include "bus/bus_endpoint.h"
+#include "lcm_bridge/live_bus.h"
 #include "runtime/process.h"
+#include "runtime/throttled_log.h"
 #include "tracking/feature_tracker.h"
 #include "tracking/frame_timing.h"
+#include "tracking/tracker_bus.h"
 #include "tracking/tracker_config.h"
 
 namespace {
@@ -45,112 +50,27 @@ options:
   --help           this text
 )";
 
-// A problem that may repeat every frame (a broken camera driver) is printed at most once per
-// interval, with the number of occurrences since the last print.
-class RateLimitedLog {
- public:
-  void Report(const std::string& what, int64_t now_utime) {
-    ++pending_;
-    if (last_utime_ >= 0 && now_utime - last_utime_ < kReportIntervalUtime) return;
-    std::cerr << kName << ": " << what;
-    if (pending_ > 1) std::cerr << " (" << pending_ << " such since the last report)";
-    std::cerr << std::endl;
-    pending_ = 0;
-    last_utime_ = now_utime;
-  }
 
- private:
-  int64_t last_utime_ = -1;
-  int64_t pending_ = 0;
-};
-
-class TrackerNode {
- public:
-  TrackerNode(lcm::LCM* lcm, std::unique_ptr<pbvs::FeatureTracker> tracker,
-              double prediction_max_age_s)
-      : lcm_(lcm), tracker_(std::move(tracker)), prediction_max_age_s_(prediction_max_age_s) {}
-
-  // Decodes each message itself (rather than letting LCM decode), so that a malformed one is
-  // counted and reported, never fatal.
-  void OnImage(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
-    const int64_t receive_utime = pbvs::NowUtime();
-    pbvs::GrayImage image;
-    try {
-      image = pbvs::FromLcm(
-          pbvs::DecodeLcm<pbvs::image_t>(buffer->data, static_cast<size_t>(buffer->data_size)));
-    } catch (const std::invalid_argument& e) {
-      ++rejected_images_;
-      rejection_log_.Report(std::string("rejected a CAMERA_IMAGE: ") + e.what(), receive_utime);
-      return;
-    }
-    const pbvs::FeatureFrame* prediction = nullptr;
-    if (prediction_ && pbvs::IsPredictionFresh(*prediction_, image, prediction_max_age_s_)) {
-      prediction = &*prediction_;
-      ++predictions_used_;
-    }
-    const int64_t start_utime = pbvs::MonotonicUtime();
-    std::vector<pbvs::ImageFeature> features;
-    try {
-      features = tracker_->Track(image, prediction);
-    } catch (const std::exception& e) {
-      ++tracker_errors_;
-      error_log_.Report(
-          std::string("tracking failed on image ") + std::to_string(image.seq) + ": " + e.what(),
-          receive_utime);
-      return;
-    }
-    timing_.Add(static_cast<double>(pbvs::MonotonicUtime() - start_utime) * 1e-3);
-    last_found_ = 0;
-    for (const pbvs::ImageFeature& feature : features) last_found_ += feature.found ? 1 : 0;
-    const pbvs::image_features_t message =
-        pbvs::ToLcm(pbvs::MakeFeatureFrame(image, std::move(features), pbvs::NowUtime()));
-    lcm_->publish(kFeaturesChannel, &message);
-  }
-
-  void OnPrediction(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
-    try {
-      prediction_ = pbvs::FromLcm(pbvs::DecodeLcm<pbvs::image_features_t>(
-          buffer->data, static_cast<size_t>(buffer->data_size)));
-    } catch (const std::invalid_argument& e) {
-      ++rejected_predictions_;
-      rejection_log_.Report(std::string("rejected a FEATURE_PREDICTION: ") + e.what(),
-                            pbvs::NowUtime());
-    }
-  }
-
-  // The periodic line: rate, timing over the interval, counters since the start.
-  void Report(double interval_s) {
-    const pbvs::TrackerCounters& c = tracker_->counters();
-    std::ostringstream line;
-    line << std::fixed << std::setprecision(2) << kName << ": " << timing_.count() << " frames in "
-         << interval_s << " s, track mean " << timing_.mean_ms() << " ms max " << timing_.max_ms()
-         << " ms; last frame " << last_found_ << "/" << tracker_->labels().size()
-         << " found; totals: frames " << c.frames << ", found " << c.features_found << ", lost "
-         << c.lost << ", relabelled " << c.relabelled << ", detections " << c.detections
-         << " (refused " << c.detection_refusals << ", conflicts " << c.label_conflicts
-         << "), predictions used " << predictions_used_ << ", rejected images " << rejected_images_
-         << ", rejected predictions " << rejected_predictions_ << ", tracker errors "
-         << tracker_errors_;
-    const std::string diagnostics = tracker_->diagnostics();
-    if (!diagnostics.empty()) line << "; " << diagnostics;
-    std::cerr << line.str() << std::endl;
-    timing_.Clear();
-  }
-
- private:
-  lcm::LCM* lcm_;
-  std::unique_ptr<pbvs::FeatureTracker> tracker_;
-  double prediction_max_age_s_;
-  std::optional<pbvs::FeatureFrame> prediction_;
-  pbvs::FrameTiming timing_;
-  RateLimitedLog rejection_log_;
-  RateLimitedLog error_log_;
-  int last_found_ = 0;
-  int64_t rejected_images_ = 0;
-  int64_t rejected_predictions_ = 0;
-  int64_t tracker_errors_ = 0;
-  int64_t predictions_used_ = 0;
-};
+// The periodic line: rate, timing over the interval, counters since the start.
+void Report(pbvs::TrackerBus* bus, const pbvs::FeatureTracker& tracker, double interval_s) {
+  const pbvs::TrackerCounters& c = tracker.counters();
+  const pbvs::TrackerBusCounters& b = bus->counters();
+  pbvs::FrameTiming& timing = bus->timing();
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(2) << kName << ": " << timing.count() << " frames in "
+       << interval_s << " s, track mean " << timing.mean_ms() << " ms max " << timing.max_ms()
+       << " ms; last frame " << bus->last_found() << "/" << tracker.labels().size()
+       << " found; totals: frames " << c.frames << ", found " << c.features_found << ", lost "
+       << c.lost << ", relabelled " << c.relabelled << ", detections " << c.detections
+       << " (refused " << c.detection_refusals << ", conflicts " << c.label_conflicts
+       << "), predictions used " << b.predictions_used << ", rejected images "
+       << b.rejected_images << ", rejected predictions " << b.rejected_predictions
+       << ", tracker errors " << b.tracker_errors;
+  const std::string diagnostics = tracker.diagnostics();
+  if (!diagnostics.empty()) line << "; " << diagnostics;
+  std::cerr << line.str() << std::endl;
+  timing.Clear();
+}
 
 int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
   pbvs::TrackerConfig config = pbvs::LoadTrackerConfig(config_path);
@@ -176,10 +96,19 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
             << kImageChannel << " + " << kPredictionChannel << " -> " << kFeaturesChannel << "\n"
             << pbvs::TrackerConfigToYaml(config) << std::flush;
 
-  TrackerNode node(&lcm, std::move(tracker), config.prediction_max_age_s);
-  lcm::Subscription* images = lcm.subscribe(kImageChannel, &TrackerNode::OnImage, &node);
+  pbvs::BusGateOptions gate_options = pbvs::ForCamera(config.bus.gate, config.camera_width,
+                                                      config.camera_height);
+  pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+      {kName, static_cast<int>(getpid()), gate_options, config.bus.health_period_s, 0},
+      pbvs::NowUtime());
+  std::cerr << kName << ": " << endpoint.Describe() << "\n" << pbvs::BusConfigToYaml(config.bus);
+  pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ", kReportIntervalUtime);
+  pbvs::TrackerBus bus(tracker.get(), &endpoint, &log, config.prediction_max_age_s,
+                       [] { return pbvs::NowUtime(); });
+  pbvs::LiveBus<pbvs::TrackerBus> live(&lcm, &bus);
+  lcm::Subscription* images = lcm.subscribe(kImageChannel, &pbvs::LiveBus<pbvs::TrackerBus>::OnMessage, &live);
   images->setQueueCapacity(kImageQueueCapacity);
-  lcm.subscribe(kPredictionChannel, &TrackerNode::OnPrediction, &node);
+  lcm.subscribe(kPredictionChannel, &pbvs::LiveBus<pbvs::TrackerBus>::OnMessage, &live);
 
   int64_t report_utime = pbvs::MonotonicUtime();
   while (!pbvs::ShutdownRequested()) {
@@ -187,13 +116,14 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
     if (lcm.handleTimeout(kReceiveTimeoutMs) < 0 && !pbvs::ShutdownRequested()) {
       throw std::runtime_error("LCM receive failed on " + lcm_name);
     }
+    live.Publish(bus.OnTick(pbvs::NowUtime()));
     const int64_t now_utime = pbvs::MonotonicUtime();
     if (now_utime - report_utime >= kReportIntervalUtime) {
-      node.Report(static_cast<double>(now_utime - report_utime) * 1e-6);
+      Report(&bus, *tracker, static_cast<double>(now_utime - report_utime) * 1e-6);
       report_utime = now_utime;
     }
   }
-  node.Report(static_cast<double>(pbvs::MonotonicUtime() - report_utime) * 1e-6);
+  Report(&bus, *tracker, static_cast<double>(pbvs::MonotonicUtime() - report_utime) * 1e-6);
   std::cerr << kName << ": stopping" << std::endl;
   return 0;
 }

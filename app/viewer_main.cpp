@@ -14,16 +14,16 @@
 #include <map>
 #include <memory>
 
+#include <optional>
+
+#include "bus/bus_gate.h"
+#include "bus/bus_key.h"
+#include "config/bus_config.h"
 #include "config/camera_config.h"
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/image_translators.h"
 #include "lcm_bridge/servo_translators.h"
 #include "lcm_bridge/target_translators.h"
-#include "pbvs/image_features_t.hpp"
-#include "pbvs/image_t.hpp"
-#include "pbvs/servo_status_t.hpp"
-#include "pbvs/target_model_t.hpp"
-#include "pbvs/target_pose_t.hpp"
 #include "runtime/process.h"
 #include "viewer/overlay.h"
 
@@ -49,14 +49,66 @@ struct Latest {
   int64_t rejected = 0;
 };
 
-template <typename Message, typename Value>
-void Keep(const Message* message, std::optional<Value>* out, Latest* latest) {
-  try {
-    *out = pbvs::FromLcm(*message);
-  } catch (const std::exception& e) {
-    if (latest->rejected++ % 100 == 0) std::cerr << "pbvs_viewer: rejected: " << e.what() << "\n";
+// Every message passes the bus gate (bounds, stamps; authentication when the run's key is
+// at hand) before the viewer keeps it.
+class Receiver {
+ public:
+  Receiver(pbvs::BusGate* gate, Latest* latest) : gate_(gate), latest_(latest) {}
+
+  void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+    const int64_t now = pbvs::NowUtime();
+    const void* data = buffer->data;
+    const std::size_t size = static_cast<std::size_t>(buffer->data_size);
+    Latest* l = latest_;
+    if (channel == "CAMERA_IMAGE") {
+      if (auto image = Take<pbvs::image_t, pbvs::GrayImage>(channel, data, size, now)) {
+        l->inputs.image = std::move(*image);
+        l->have_image = true;
+      }
+    } else if (channel == "IMAGE_FEATURES") {
+      if (auto frame = Take<pbvs::image_features_t, pbvs::FeatureFrame>(channel, data, size, now)) {
+        l->features_by_utime[frame->utime] = *frame;
+        while (l->features_by_utime.size() > 30) l->features_by_utime.erase(l->features_by_utime.begin());
+      }
+    } else if (channel == "FEATURE_PREDICTION") {
+      if (auto frame = Take<pbvs::image_features_t, pbvs::FeatureFrame>(channel, data, size, now)) {
+        l->inputs.prediction = std::move(*frame);
+      }
+    } else if (channel == "TARGET_POSE") {
+      if (auto pose = Take<pbvs::target_pose_t, pbvs::PoseEstimate>(channel, data, size, now)) {
+        l->inputs.pose = *pose;
+        l->poses_by_utime[pose->utime] = *pose;
+        while (l->poses_by_utime.size() > 30) l->poses_by_utime.erase(l->poses_by_utime.begin());
+      }
+    } else if (channel == "TARGET_MODEL") {
+      if (auto model = Take<pbvs::target_model_t, pbvs::ModelEstimate>(channel, data, size, now)) {
+        l->inputs.model = std::move(*model);
+      }
+    } else if (channel == "PBVS_STATUS") {
+      if (auto servo = Take<pbvs::servo_status_t, pbvs::ServoStatus>(channel, data, size, now)) {
+        l->inputs.servo = std::move(*servo);
+      }
+    }
   }
-}
+
+ private:
+  template <typename Message, typename Value>
+  std::optional<Value> Take(const std::string& channel, const void* data, std::size_t size,
+                            int64_t now) {
+    const pbvs::Admission<Message> admission = gate_->Admit<Message>(channel, data, size, now);
+    try {
+      if (!admission) throw std::invalid_argument(admission.reason);
+      return pbvs::FromLcm(*admission.message);
+    } catch (const std::exception& e) {
+      if (admission) gate_->CountInvalid(channel, e.what());
+      if (latest_->rejected++ % 100 == 0) std::cerr << "pbvs_viewer: rejected: " << e.what() << "\n";
+      return std::nullopt;
+    }
+  }
+
+  pbvs::BusGate* gate_;
+  Latest* latest_;
+};
 
 }  // namespace
 
@@ -66,7 +118,8 @@ int main(int argc, char** argv) {
   return pbvs::RunProcess(
       spec, argc, argv, [](const pbvs::CommandLine& cli, const std::string& config_path) {
         const pbvs::YamlReader config = pbvs::YamlReader::FromFile(config_path);
-        config.RejectUnknownKeys({"camera"});
+        config.RejectUnknownKeys({"bus", "camera"});
+        const pbvs::BusConfig bus = pbvs::BusConfigOf(config);
         const pbvs::CameraConfig camera_config = pbvs::LoadCameraConfig(config.GetPath("camera"));
         const pbvs::PinholeCamera camera(camera_config.intrinsics);
         const std::string snapshot_dir = cli.Get("snapshot", "");
@@ -81,56 +134,20 @@ int main(int argc, char** argv) {
         lcm::LCM lcm(pbvs::ResolveLcmUrl(cli));
         if (!lcm.good()) throw std::runtime_error("cannot open LCM");
         Latest latest;
-        lcm.subscribeFunction<pbvs::image_t>(
-            "CAMERA_IMAGE",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::image_t* m, Latest* l) {
-              try {
-                l->inputs.image = pbvs::FromLcm(*m);
-                l->have_image = true;
-              } catch (const std::exception& e) {
-                if (l->rejected++ % 100 == 0)
-                  std::cerr << "pbvs_viewer: rejected image: " << e.what() << "\n";
-              }
-            },
-            &latest);
-        lcm.subscribeFunction<pbvs::image_features_t>(
-            "IMAGE_FEATURES",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::image_features_t* m,
-                Latest* l) {
-              std::optional<pbvs::FeatureFrame> frame;
-              Keep(m, &frame, l);
-              if (!frame) return;
-              l->features_by_utime[frame->utime] = *frame;
-              while (l->features_by_utime.size() > 30)
-                l->features_by_utime.erase(l->features_by_utime.begin());
-            },
-            &latest);
-        lcm.subscribeFunction<pbvs::image_features_t>(
-            "FEATURE_PREDICTION",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::image_features_t* m,
-                Latest* l) { Keep(m, &l->inputs.prediction, l); },
-            &latest);
-        lcm.subscribeFunction<pbvs::target_pose_t>(
-            "TARGET_POSE",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::target_pose_t* m,
-                Latest* l) {
-              Keep(m, &l->inputs.pose, l);
-              if (!l->inputs.pose) return;
-              l->poses_by_utime[l->inputs.pose->utime] = *l->inputs.pose;
-              while (l->poses_by_utime.size() > 30)
-                l->poses_by_utime.erase(l->poses_by_utime.begin());
-            },
-            &latest);
-        lcm.subscribeFunction<pbvs::target_model_t>(
-            "TARGET_MODEL",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::target_model_t* m,
-                Latest* l) { Keep(m, &l->inputs.model, l); },
-            &latest);
-        lcm.subscribeFunction<pbvs::servo_status_t>(
-            "PBVS_STATUS",
-            +[](const lcm::ReceiveBuffer*, const std::string&, const pbvs::servo_status_t* m,
-                Latest* l) { Keep(m, &l->inputs.servo, l); },
-            &latest);
+        // A display-only tool: it checks authentication when the run's key is at hand, and
+        // otherwise shows what arrives (saying so), bounded and stamp-checked either way.
+        std::string why;
+        const std::optional<pbvs::BusKey> key = pbvs::LoadBusKeyFromEnvironment(&why);
+        pbvs::BusGateOptions gate_options = pbvs::ForCamera(
+            bus.gate, camera_config.intrinsics.width, camera_config.intrinsics.height);
+        gate_options.require_authentication = key.has_value();
+        pbvs::BusGate gate(gate_options, key, why);
+        if (!key) std::cerr << "pbvs_viewer: " << why << ": showing unauthenticated messages\n";
+        Receiver receiver(&gate, &latest);
+        for (const char* channel : {"CAMERA_IMAGE", "IMAGE_FEATURES", "FEATURE_PREDICTION",
+                                    "TARGET_POSE", "TARGET_MODEL", "PBVS_STATUS"}) {
+          lcm.subscribe(channel, &Receiver::OnMessage, &receiver);
+        }
         std::cerr << "pbvs_viewer: camera " << camera_config.intrinsics.width << "x"
                   << camera_config.intrinsics.height << " from " << config_path << ", "
                   << (display ? "X11 display" : "no display")

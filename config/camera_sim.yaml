@@ -3,6 +3,7 @@
 # and SIM_TRUTH. Frames (DESIGN.md): B the robot base (z up, table top at z_B = table_height),
 # O the target. SI units: m, s; degrees only under keys ending in _deg.
 
+bus: bus.yaml                # the bus contract: time window, authentication, limits
 camera: camera.yaml   # intrinsics and hand-eye X_EC (paths relative to this file)
 robot: robot.yaml     # the arm, for X_BE(q)
 target: target.yaml   # the features, their dot sizes and the frame features

@@ -2,6 +2,7 @@
 # estimator configs it uses (paths relative to this file) and how it handles the bus.
 # Units: s, Hz, px as the keys say.
 
+bus: bus.yaml                # the bus contract: time window, authentication, limits
 camera: camera.yaml        # intrinsics and hand-eye calibration X_EC
 robot: robot.yaml          # DH table: X_BE(q) by forward kinematics
 target: target.yaml        # labels in model order, the frame features, dot diameters

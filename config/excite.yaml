@@ -1,4 +1,5 @@
 # pbvs_excite: commands the paper's periodic excitation motion (section V.B) on ROBOT_COMMAND.
+bus: bus.yaml                  # the bus contract (time window, authentication, limits)
 robot: robot.yaml              # the arm (DH, limits, home)
 camera: camera.yaml            # for X_EC: the ellipse is the camera centre's path
 command_rate_hz: 100           # Hz

@@ -3,6 +3,7 @@
 # joint limits, max_velocity, home_position, encoder_resolution) comes from the robot config.
 # Units: rad, rad/s, rad/s^2, s, Hz.
 
+bus: bus.yaml                # the bus contract: time window, authentication, limits
 robot: robot.yaml            # robot config, relative to this file
 
 servo_rate_hz: 1000          # Hz, joint servo tick rate (1000 .. 10000)

@@ -4,6 +4,8 @@
 
 # Front-end: `dots` (dark dots of distinct sizes, vpDot2) or `apriltag` (tag36h11, tag ID =
 # label). --mode on the command line overrides it.
+bus: bus.yaml                # the bus contract: time window, authentication, limits
+camera: camera.yaml          # its image size bounds CAMERA_IMAGE (relative to this file)
 mode: dots
 
 # Labels and dot diameters (the dots are labelled by size), relative to this file.

@@ -3,6 +3,9 @@
 // publishes CAMERA_IMAGE and SIM_TRUTH. All behaviour is in sim/camera/; this file ties it
 // to LCM and the clock.
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <iomanip>
@@ -20,8 +23,9 @@
 #include "camera/frame_writer.h"
 #include "camera/joint_truth_buffer.h"
 #include "camera/lcm_url.h"
+#include "bus/bus_endpoint.h"
+#include "config/command_line.h"
 #include "lcm_bridge/image_translators.h"
-#include "lcm_bridge/lcm_codec.h"
 #include "lcm_bridge/sim_translators.h"
 #include "robot/rate_limited_log.h"
 #include "runtime/process.h"
@@ -51,6 +55,8 @@ options:
                        URL without recv_buf_size, recv_buf_size=8388608 is added
   --mode MODE          markers: dots (default from the config) or apriltag
   --save-frames DIR    also write every published image as DIR/frame_<seq>.png
+  --occlude S:D        fault injection: cover the lens (uniform grey images, no feature
+                       visible) from S s after the first frame for D s
   --help               this text
 
 Images are 307 kB LCM messages, more than Linux's default socket receive buffer, so every
@@ -62,20 +68,30 @@ and use the URL option recv_buf_size, e.g.
 Without it LCM drops whole images (and other messages queued behind them).
 )";
 
-// Decodes SIM_ROBOT_TRUTH itself (rather than letting LCM decode) so that a malformed
-// message is counted and logged, not only printed by LCM.
+// Passes SIM_ROBOT_TRUTH through the bus gate (bounds, authentication, stamps, one
+// publisher) before the joint buffer sees it; refusals are counted and logged.
 class TruthSubscriber {
  public:
-  TruthSubscriber(pbvs::JointTruthBuffer* buffer, pbvs::RateLimitedLog* log)
-      : buffer_(buffer), log_(log) {}
+  TruthSubscriber(pbvs::JointTruthBuffer* buffer, pbvs::BusGate* gate, pbvs::RateLimitedLog* log)
+      : buffer_(buffer), gate_(gate), log_(log) {
+    gate_->Watch(kTruthChannel);
+  }
 
-  void OnMessage(const lcm::ReceiveBuffer* message, const std::string& /*channel*/) {
+  void OnMessage(const lcm::ReceiveBuffer* message, const std::string& channel) {
+    const pbvs::Admission<pbvs::sim_robot_truth_t> admission =
+        gate_->Admit<pbvs::sim_robot_truth_t>(channel, message->data,
+                                              static_cast<std::size_t>(message->data_size),
+                                              pbvs::NowUtime());
+    if (!admission.note.empty()) std::cerr << kName << ": " << admission.note << std::endl;
     try {
-      buffer_->Add(pbvs::FromLcm(pbvs::DecodeLcm<pbvs::sim_robot_truth_t>(
-          message->data, message->data_size)));
+      if (!admission) throw std::invalid_argument(admission.reason);
+      buffer_->Add(pbvs::FromLcm(*admission.message));
     } catch (const std::invalid_argument& e) {
+      if (admission) gate_->CountInvalid(channel, std::string(channel) + ": " + e.what());
       ++rejected_;
-      log_->Log("truth", std::string("rejected a SIM_ROBOT_TRUTH message: ") + e.what(),
+      log_->Log(std::string("truth_") + pbvs::ToString(admission ? pbvs::BusRefusal::kInvalid
+                                                                  : admission.refusal),
+                std::string("rejected a SIM_ROBOT_TRUTH message: ") + e.what(),
                 pbvs::MonotonicUtime());
     }
   }
@@ -83,9 +99,45 @@ class TruthSubscriber {
 
  private:
   pbvs::JointTruthBuffer* buffer_;
+  pbvs::BusGate* gate_;
   pbvs::RateLimitedLog* log_;
   int64_t rejected_ = 0;
 };
+
+// --occlude START:DURATION: seconds after the first frame, for how long the lens is covered.
+struct Occlusion {
+  double start_s = -1.0;
+  double duration_s = 0.0;
+  bool Covers(double since_first_s) const {
+    return start_s >= 0.0 && since_first_s >= start_s && since_first_s < start_s + duration_s;
+  }
+};
+
+Occlusion ParseOcclusion(const std::string& text) {
+  const std::size_t colon = text.find(':');
+  Occlusion occlusion;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t used = 0;
+    occlusion.start_s = std::stod(text.substr(0, colon), &used);
+    if (used != colon) throw std::invalid_argument("start");
+    const std::string rest = text.substr(colon + 1);
+    occlusion.duration_s = std::stod(rest, &used);
+    if (used != rest.size()) throw std::invalid_argument("duration");
+  } catch (const std::exception&) {
+    throw pbvs::CommandLineError("--occlude: expected START:DURATION in seconds (e.g. 12:3), "
+                                 "received '" + text + "'");
+  }
+  if (!(occlusion.start_s >= 0.0) || !(occlusion.duration_s > 0.0)) {
+    throw pbvs::CommandLineError("--occlude: expected START >= 0 and DURATION > 0 s, received '" +
+                                 text + "'");
+  }
+  return occlusion;
+}
+
+void Publish(lcm::LCM* lcm, const pbvs::BusEvent& event, bool* ok) {
+  *ok = lcm->publish(event.channel, event.data.data(), static_cast<unsigned>(event.data.size())) == 0;
+}
 
 // Receives messages until the monotonic deadline (us), or sooner once done() holds.
 void HandleUntil(lcm::LCM* lcm, int64_t deadline_utime, const std::function<bool()>& done) {
@@ -147,8 +199,16 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
       kLogIntervalUtime);
   pbvs::JointTruthBuffer buffer(sim.arm().num_joints(), kTruthHistoryUtime,
                                 std::llround(config.max_truth_gap * 1e6));
-  TruthSubscriber subscriber(&buffer, &log);
+  const pbvs::CameraIntrinsics& size = config.camera.intrinsics;
+  pbvs::BusGateOptions gate_options = pbvs::ForJoints(config.bus.gate, sim.arm().num_joints());
+  gate_options = pbvs::ForCamera(gate_options, size.width, size.height);
+  pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+      {kName, static_cast<int>(getpid()), gate_options, config.bus.health_period_s, 0},
+      pbvs::NowUtime());
+  TruthSubscriber subscriber(&buffer, &endpoint.gate(), &log);
   lcm.subscribe(kTruthChannel, &TruthSubscriber::OnMessage, &subscriber);
+  const Occlusion occlusion =
+      cli.Has("occlude") ? ParseOcclusion(cli.Get("occlude", "")) : Occlusion();
 
   const pbvs::CameraIntrinsics& k = config.camera.intrinsics;
   std::cerr << kName << ": " << pbvs::MarkerModeName(config.scene.mode) << " mode, " << k.width
@@ -158,7 +218,13 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
             << config_path << ", LCM " << lcm_url << ": " << kTruthChannel << " -> "
             << kImageChannel << ", " << kSimTruthChannel
             << (writer ? ", saving frames to " + writer->directory() : std::string()) << "\n"
-            << pbvs::CameraSimConfigToYaml(config) << std::flush;
+            << pbvs::CameraSimConfigToYaml(config) << kName << ": " << endpoint.Describe() << "\n"
+            << pbvs::BusConfigToYaml(config.bus) << std::flush;
+  if (occlusion.start_s >= 0.0) {
+    std::cerr << kName << ": --occlude: the lens is covered (uniform grey images, no feature "
+              << "visible) from " << occlusion.start_s << " s after the first frame for "
+              << occlusion.duration_s << " s" << std::endl;
+  }
 
   const int64_t period_utime = std::llround(1e6 / config.frame_rate);
   const int64_t delay_utime = std::llround(config.exposure_delay * 1e6);
@@ -167,6 +233,8 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
   int64_t report_utime = pbvs::MonotonicUtime();
   int64_t tick_utime = pbvs::MonotonicUtime();
   int64_t seq = 0;
+  int64_t first_frame_utime = -1;
+  bool covered = false;
   while (!pbvs::ShutdownRequested()) {
     HandleUntil(&lcm, tick_utime, nullptr);  // receive truth until the frame is due
     if (pbvs::ShutdownRequested()) break;
@@ -180,12 +248,23 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
               pbvs::MonotonicUtime());
     } else {
       const int64_t start_utime = pbvs::MonotonicUtime();
-      const pbvs::CameraFrame frame = sim.Capture(*q, exposure_utime, seq++);
+      pbvs::CameraFrame frame = sim.Capture(*q, exposure_utime, seq++);
       counters.render_seconds += 1e-6 * static_cast<double>(pbvs::MonotonicUtime() - start_utime);
-      const pbvs::image_t image = pbvs::ToLcm(frame.image);
-      const pbvs::sim_truth_t truth = pbvs::ToLcm(frame.truth);
-      const bool image_ok = lcm.publish(kImageChannel, &image) == 0;
-      const bool truth_ok = lcm.publish(kSimTruthChannel, &truth) == 0;
+      if (first_frame_utime < 0) first_frame_utime = exposure_utime;
+      const bool cover = occlusion.Covers(1e-6 * static_cast<double>(exposure_utime - first_frame_utime));
+      if (cover != covered) {
+        std::cerr << kName << ": --occlude: lens " << (cover ? "covered" : "uncovered")
+                  << " at frame " << frame.image.seq << std::endl;
+        covered = cover;
+      }
+      if (cover) {
+        std::fill(frame.image.pixels.begin(), frame.image.pixels.end(), uint8_t{128});
+        std::fill(frame.truth.visible.begin(), frame.truth.visible.end(), false);
+      }
+      bool image_ok = false;
+      bool truth_ok = false;
+      Publish(&lcm, endpoint.Encode(kImageChannel, pbvs::ToLcm(frame.image)), &image_ok);
+      Publish(&lcm, endpoint.Encode(kSimTruthChannel, pbvs::ToLcm(frame.truth)), &truth_ok);
       if (image_ok && truth_ok) {
         ++counters.published;
       } else {
@@ -204,6 +283,11 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
       }
     }
 
+    if (auto health = endpoint.HealthIfDue(covered ? "lens covered (--occlude)" : "",
+                                           pbvs::NowUtime())) {
+      bool ok = false;
+      Publish(&lcm, *health, &ok);
+    }
     tick_utime += period_utime;
     const int64_t now_utime = pbvs::MonotonicUtime();
     if (now_utime >= tick_utime + period_utime) {
@@ -236,7 +320,7 @@ int main(int argc, char** argv) {
   pbvs::ProcessSpec spec;
   spec.name = kName;
   spec.usage = kUsage;
-  spec.value_flags = {"mode", "save-frames"};
+  spec.value_flags = {"mode", "save-frames", "occlude"};
   spec.default_config = "camera_sim.yaml";
   return pbvs::RunProcess(spec, argc, argv, Run);
 }

@@ -64,7 +64,7 @@ done
 
 bin="$build_dir/bin"
 [ -d "$config_dir" ] || die "--config: expected a directory, received '$config_dir' (not found)"
-for tool in pbvs_launch_plan pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
+for tool in pbvs_launch_plan pbvs_bus_key pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
   [ -x "$bin/$tool" ] || die "expected $bin/$tool: build first (scripts/build.sh) or pass --build-dir"
 done
 command -v lcm-logger >/dev/null || die "expected lcm-logger on PATH (Debian package liblcm-bin)"
@@ -77,6 +77,11 @@ if [ -z "$duration" ] && [ "$headless" = 1 ]; then duration="$PBVS_DURATION"; fi
 run_dir="${run_dir:-$root/runs/$(date +%Y%m%d-%H%M%S)}"
 mkdir -p "$run_dir" || die "--run-dir: cannot create '$run_dir'"
 export LCM_DEFAULT_URL="$lcm_url"
+# A fresh key per run (mode 0600): every process signs what it publishes and refuses what
+# the key did not sign, so nothing outside this run can command the arm (docs/DESIGN.md,
+# "Authentication"). Offline tools find it beside run.lcmlog.
+"$bin/pbvs_bus_key" "$run_dir/bus.key" || die "cannot create the run's bus key $run_dir/bus.key"
+export PBVS_BUS_KEY_FILE="$run_dir/bus.key"
 echo "launch: scenario '$scenario' ($PBVS_SCENARIO_FILE), run directory $run_dir"
 echo "launch: LCM_DEFAULT_URL=$LCM_DEFAULT_URL"
 

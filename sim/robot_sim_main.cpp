@@ -10,10 +10,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "lcm_bridge/lcm_codec.h"
-#include "lcm_bridge/robot_translators.h"
-#include "lcm_bridge/sim_translators.h"
+#include <unistd.h>
+
+#include "bus/bus_endpoint.h"
 #include "robot/robot_sim.h"
+#include "robot/robot_sim_bus.h"
 #include "robot/robot_sim_config.h"
 #include "runtime/process.h"
 
@@ -32,9 +33,13 @@ constexpr int64_t kMaxLagUtime = 100000;
 
 constexpr const char* kUsage = R"(usage: pbvs_robot_sim [options]
 
-The simulated 5-DOF arm and its controller, in real time: tracks ROBOT_COMMAND joint
+The simulated arm (the robot config's joints) and its controller, in real time: tracks ROBOT_COMMAND joint
 setpoints with velocity and acceleration limits and publishes ROBOT_STATUS (encoders) and
 SIM_ROBOT_TRUTH (true joint angles). Stops with SIGINT / SIGTERM.
+
+Every ROBOT_COMMAND must be signed with the run's bus key ($PBVS_BUS_KEY_FILE; sim/launch.sh
+creates one per run) and come from one controller at a time: without the key the sim refuses
+every command and says so on ROBOT_STATUS.last_refusal.
 
 options:
   --config FILE    robot sim config (default: config/robot_sim.yaml)
@@ -42,28 +47,23 @@ options:
   --help           this text
 )";
 
-// Decodes every ROBOT_COMMAND itself (rather than letting LCM decode), so a malformed one is
-// counted and reported on ROBOT_STATUS instead of only printed by LCM.
+// Hands LCM's raw ROBOT_COMMAND bytes to the bus adapter (sim/robot/robot_sim_bus.h), which
+// checks and counts them before the sim sees them.
 class CommandSubscriber {
  public:
-  explicit CommandSubscriber(pbvs::RobotSim* sim) : sim_(sim) {}
-
-  void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& /*channel*/) {
-    const int64_t now_utime = pbvs::NowUtime();
-    pbvs::RobotCommand command;
-    try {
-      command =
-          pbvs::FromLcm(pbvs::DecodeLcm<pbvs::robot_command_t>(buffer->data, buffer->data_size));
-    } catch (const std::invalid_argument& e) {
-      sim_->RejectMalformedCommand(e.what(), now_utime);
-      return;
-    }
-    sim_->HandleCommand(command, now_utime);
+  explicit CommandSubscriber(pbvs::RobotSimBus* bus) : bus_(bus) {}
+  void OnMessage(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+    bus_->OnMessage(channel, buffer->data, static_cast<std::size_t>(buffer->data_size),
+                    pbvs::NowUtime());
   }
 
  private:
-  pbvs::RobotSim* sim_;
+  pbvs::RobotSimBus* bus_;
 };
+
+void Publish(lcm::LCM* lcm, const pbvs::BusEvent& event) {
+  lcm->publish(event.channel, event.data.data(), static_cast<unsigned>(event.data.size()));
+}
 
 void SleepUntilMonotonic(double deadline_utime) {
   const int64_t deadline_ns = static_cast<int64_t>(deadline_utime * 1000.0);
@@ -94,11 +94,20 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
     throw std::runtime_error("cannot open LCM at '" +
                              (lcm_url.empty() ? std::string("(LCM default)") : lcm_url) + "'");
   }
-  pbvs::RobotSim sim(config.options, [](const std::string& line) {
-    std::cerr << kName << ": " << line << std::endl;
-  });
-  CommandSubscriber subscriber(&sim);
+  auto log_line = [](const std::string& line) { std::cerr << kName << ": " << line << std::endl; };
+  pbvs::RobotSim sim(config.options, log_line);
+  pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
+      {kName, static_cast<int>(getpid()), pbvs::ForJoints(config.bus.gate, sim.num_joints()),
+       config.bus.health_period_s, 0},
+      pbvs::NowUtime());
+  pbvs::RobotSimBus bus(&sim, &endpoint, log_line);
+  CommandSubscriber subscriber(&bus);
   lcm.subscribe(kCommandChannel, &CommandSubscriber::OnMessage, &subscriber);
+  std::cerr << kName << ": " << endpoint.Describe() << "\n" << pbvs::BusConfigToYaml(config.bus);
+  if (!endpoint.has_key()) {
+    std::cerr << kName << ": REFUSING EVERY ROBOT_COMMAND: " << endpoint.gate().no_key_reason()
+              << " (reported on ROBOT_STATUS.last_refusal)" << std::endl;
+  }
 
   std::cerr << kName << ": " << pbvs::DescribeRobotSimConfig(config) << ", LCM "
             << (lcm_url.empty() ? std::string("(LCM default)") : lcm_url) << ": " << kCommandChannel
@@ -124,15 +133,10 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
       // The encoder read time; status and truth due on the same tick share it, so the two
       // can be compared sample by sample.
       const int64_t read_utime = pbvs::NowUtime();
-      if (status_due) {
-        const pbvs::robot_status_t status = pbvs::ToLcm(sim.Status(read_utime));
-        lcm.publish(kStatusChannel, &status);
-      }
-      if (truth_due) {
-        const pbvs::sim_robot_truth_t truth = pbvs::ToLcm(sim.Truth(read_utime));
-        lcm.publish(kTruthChannel, &truth);
-      }
+      if (status_due) Publish(&lcm, bus.Status(read_utime));
+      if (truth_due) Publish(&lcm, bus.Truth(read_utime));
     }
+    if (auto health = bus.HealthIfDue(pbvs::NowUtime())) Publish(&lcm, *health);
 
     deadline_utime += tick_utime;
     const double lag_utime = static_cast<double>(pbvs::MonotonicUtime()) - deadline_utime;
@@ -145,7 +149,8 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
   const pbvs::RobotStatus last = sim.Status(pbvs::NowUtime());
   std::cerr << kName << ": stopping; commands received " << last.commands_received << ", rejected "
             << last.commands_rejected << ", clamped " << last.commands_clamped << ", stale "
-            << last.commands_stale << std::endl;
+            << last.commands_stale << ", unauthenticated " << last.commands_unauthenticated
+            << ", from a second controller " << last.commands_foreign << std::endl;
   return 0;
 }
 

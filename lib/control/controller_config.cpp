@@ -35,11 +35,12 @@ ControllerConfig LoadControllerConfig(const std::string& path) {
 }
 
 ControllerConfig LoadControllerConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"robot", "camera", "target", "command_rate_hz", "status_rate_hz",
+  reader.RejectUnknownKeys({"bus", "robot", "camera", "target", "command_rate_hz", "status_rate_hz",
                             "desired", "gain", "task_priority", "align_before_approach_deg",
                             "convergence", "timeouts",
                             "pose_period", "limits", "excite", "reachability"});
   ControllerConfig config;
+  config.bus = BusConfigOf(reader);
   config.robot_path = reader.GetPath("robot");
   config.camera_path = reader.GetPath("camera");
   config.robot = LoadRobotConfig(config.robot_path);

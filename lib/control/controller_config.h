@@ -11,10 +11,12 @@
 #include "config/target_config.h"
 #include "config/yaml_reader.h"
 #include "control/pbvs_controller.h"
+#include "config/bus_config.h"
 
 namespace pbvs {
 
 struct ControllerConfig {
+  BusConfig bus;  // `bus:` (config/bus.yaml), the defaults if not named
   std::string robot_path;   // as resolved relative to the controller file
   std::string camera_path;
   std::string target_path;  // "" if the config names no target (no dot sizes known)

@@ -40,12 +40,13 @@ EstimatorNodeConfig LoadEstimatorNodeConfig(const std::string& path) {
 }
 
 EstimatorNodeConfig LoadEstimatorNodeConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"camera", "robot", "target", "estimator", "joint_history_s",
+  reader.RejectUnknownKeys({"bus", "camera", "robot", "target", "estimator", "joint_history_s",
                             "max_wait_s", "max_extrapolation_s", "max_buffered_frames",
                             "reinit_after_lost_s", "nominal_frame_rate_hz",
                             "model_republish_interval_s", "publish_predictions",
                             "joint_velocity_window_s", "prediction"});
   EstimatorNodeConfig config;
+  config.bus = BusConfigOf(reader);
   config.camera_file = PathOr(reader, "camera", "camera.yaml");
   config.robot_file = PathOr(reader, "robot", "robot.yaml");
   config.target_file = PathOr(reader, "target", "target.yaml");

@@ -12,10 +12,12 @@
 #include "config/yaml_reader.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimator_node/estimator_node.h"
+#include "config/bus_config.h"
 
 namespace pbvs {
 
 struct EstimatorNodeConfig {
+  BusConfig bus;  // `bus:` (config/bus.yaml), the defaults if not named
   std::string camera_file, robot_file, target_file, estimator_file;  // as resolved
   CameraConfig camera;
   RobotConfig robot;

@@ -29,9 +29,12 @@ struct ReplaySummary {
   int64_t events_written = 0;   // estimator outputs
   int64_t first_timestamp = 0;  // us, log time of the first and last event read
   int64_t last_timestamp = 0;
+  std::string log_problems;  // what the bounded reader skipped (bus/log_reader.h), "" if none
 };
 
-// Replays `input_path` through `bus` into a new log at `output_path` (overwritten). Throws
+// Replays `input_path` through `bus` into a new log at `output_path` (overwritten). The
+// input is read with every length bounded (bus/log_reader.h): damaged events are skipped and
+// reported in the summary. The bus's PBVS_HEALTH reports are not written. Throws
 // std::runtime_error if a file cannot be opened or written.
 ReplaySummary ReplayLog(const std::string& input_path, const std::string& output_path,
                         EstimatorBus* bus, const ReplayOptions& options = {});

@@ -1,12 +1,13 @@
 #include "evaluation/bus_log.h"
 
+#include <filesystem>
 #include <functional>
-#include <lcm/lcm-cpp.hpp>
 #include <stdexcept>
 
+#include "bus/bus_gate.h"
+#include "bus/log_reader.h"
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/image_translators.h"
-#include "lcm_bridge/lcm_codec.h"
 #include "lcm_bridge/robot_translators.h"
 #include "lcm_bridge/servo_translators.h"
 #include "lcm_bridge/sim_translators.h"
@@ -24,17 +25,39 @@
 namespace pbvs {
 namespace {
 
+// Why an event was refused, with its kind, for the channel's counts.
+struct Refused : std::invalid_argument {
+  Refused(BusRefusal kind, const std::string& what) : std::invalid_argument(what), kind(kind) {}
+  BusRefusal kind;
+};
+
+template <typename Message>
+Message Admit(BusGate* gate, const LogRecord& event) {
+  Admission<Message> admission =
+      gate->Admit<Message>(event.channel, event.data.data(), event.data.size(), event.timestamp);
+  if (!admission) throw Refused(admission.refusal, admission.reason);
+  return std::move(*admission.message);
+}
+
 // Decodes one event into `out`, returning the message utime.
 template <typename Message, typename Value>
-int64_t DecodeInto(const lcm::LogEvent& event, std::vector<Value>* out) {
-  const Message message = DecodeLcm<Message>(event.data, static_cast<size_t>(event.datalen));
-  out->push_back(FromLcm(message));
+int64_t DecodeInto(BusGate* gate, const LogRecord& event, std::vector<Value>* out) {
+  const Message message = Admit<Message>(gate, event);
+  try {
+    out->push_back(FromLcm(message));
+  } catch (const std::invalid_argument& e) {
+    throw Refused(BusRefusal::kInvalid, e.what());
+  }
   return message.utime;
 }
 
-int64_t DecodeImageHeader(const lcm::LogEvent& event, std::vector<ImageHeader>* out) {
-  const image_t message = DecodeLcm<image_t>(event.data, static_cast<size_t>(event.datalen));
-  FromLcm(message);  // validates size against width x height
+int64_t DecodeImageHeader(BusGate* gate, const LogRecord& event, std::vector<ImageHeader>* out) {
+  const image_t message = Admit<image_t>(gate, event);
+  try {
+    FromLcm(message);  // validates size against width x height
+  } catch (const std::invalid_argument& e) {
+    throw Refused(BusRefusal::kInvalid, e.what());
+  }
   out->push_back({message.utime, message.seq, message.width, message.height});
   return message.utime;
 }
@@ -49,50 +72,58 @@ double ChannelRecord::Rate() const {
   return span > 0.0 ? static_cast<double>(receive_utime.size() - 1) / span : 0.0;
 }
 
-BusLog ReadBusLog(const std::string& path) {
-  lcm::LogFile file(path, "r");
-  if (!file.good()) {
-    throw std::runtime_error("cannot open LCM log '" + path +
-                             "': expected a file written by "
-                             "lcm-logger");
-  }
+BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
+  LogReader file(path);
   BusLog log;
-  using Decoder = std::function<int64_t(const lcm::LogEvent&)>;
+  std::optional<BusKey> key = options.key;
+  if (!key && options.look_for_key_beside_log) {
+    const std::filesystem::path beside = std::filesystem::path(path).parent_path() / "bus.key";
+    if (std::filesystem::exists(beside)) key = LoadBusKey(beside.string());
+  }
+  BusGateOptions gate_options;
+  gate_options.require_authentication = key.has_value();
+  log.authenticated = key.has_value();
+  BusGate gate(gate_options, key);
+  BusGate* g = &gate;
+  using Decoder = std::function<int64_t(const LogRecord&)>;
   const std::map<std::string, Decoder> decoders = {
       {"ROBOT_STATUS",
-       [&](const lcm::LogEvent& e) { return DecodeInto<robot_status_t>(e, &log.robot_status); }},
+       [&](const LogRecord& e) { return DecodeInto<robot_status_t>(g, e, &log.robot_status); }},
       {"ROBOT_COMMAND",
-       [&](const lcm::LogEvent& e) { return DecodeInto<robot_command_t>(e, &log.robot_command); }},
+       [&](const LogRecord& e) { return DecodeInto<robot_command_t>(g, e, &log.robot_command); }},
       {"SIM_ROBOT_TRUTH",
-       [&](const lcm::LogEvent& e) { return DecodeInto<sim_robot_truth_t>(e, &log.robot_truth); }},
-      {"CAMERA_IMAGE", [&](const lcm::LogEvent& e) { return DecodeImageHeader(e, &log.images); }},
+       [&](const LogRecord& e) { return DecodeInto<sim_robot_truth_t>(g, e, &log.robot_truth); }},
+      {"CAMERA_IMAGE", [&](const LogRecord& e) { return DecodeImageHeader(g, e, &log.images); }},
       {"IMAGE_FEATURES",
-       [&](const lcm::LogEvent& e) { return DecodeInto<image_features_t>(e, &log.features); }},
+       [&](const LogRecord& e) { return DecodeInto<image_features_t>(g, e, &log.features); }},
       {"FEATURE_PREDICTION",
-       [&](const lcm::LogEvent& e) { return DecodeInto<image_features_t>(e, &log.predictions); }},
+       [&](const LogRecord& e) { return DecodeInto<image_features_t>(g, e, &log.predictions); }},
       {"SIM_TRUTH",
-       [&](const lcm::LogEvent& e) { return DecodeInto<sim_truth_t>(e, &log.sim_truth); }},
+       [&](const LogRecord& e) { return DecodeInto<sim_truth_t>(g, e, &log.sim_truth); }},
       {"TARGET_POSE",
-       [&](const lcm::LogEvent& e) { return DecodeInto<target_pose_t>(e, &log.target_pose); }},
+       [&](const LogRecord& e) { return DecodeInto<target_pose_t>(g, e, &log.target_pose); }},
       {"TARGET_MODEL",
-       [&](const lcm::LogEvent& e) { return DecodeInto<target_model_t>(e, &log.target_model); }},
+       [&](const LogRecord& e) { return DecodeInto<target_model_t>(g, e, &log.target_model); }},
       {"PBVS_STATUS",
-       [&](const lcm::LogEvent& e) { return DecodeInto<servo_status_t>(e, &log.servo_status); }},
+       [&](const LogRecord& e) { return DecodeInto<servo_status_t>(g, e, &log.servo_status); }},
   };
-  while (const lcm::LogEvent* event = file.readNextEvent()) {
-    ChannelRecord& record = log.channels[event->channel];
+  LogRecord event;
+  while (file.Next(&event)) {
+    ChannelRecord& record = log.channels[event.channel];
     ++record.count;
-    const auto decoder = decoders.find(event->channel);
+    const auto decoder = decoders.find(event.channel);
     if (decoder == decoders.end()) continue;
     try {
-      const int64_t utime = decoder->second(*event);
-      record.receive_utime.push_back(event->timestamp);
+      const int64_t utime = decoder->second(event);
+      record.receive_utime.push_back(event.timestamp);
       record.message_utime.push_back(utime);
-    } catch (const std::exception& e) {
+    } catch (const Refused& e) {
       if (record.invalid == 0) record.first_error = e.what();
       ++record.invalid;
+      ++record.refusals[ToString(e.kind)];
     }
   }
+  log.reader_problems = file.Problems();
   return log;
 }
 

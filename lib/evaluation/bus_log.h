@@ -1,13 +1,18 @@
 #pragma once
 // A recorded LCM log (lcm-logger) decoded into library types, channel by channel, with the
-// receive times and counts needed for rates, drops and latencies. Messages that fail to
-// decode or validate are counted per channel, never dropped silently.
+// receive times and counts needed for rates, drops and latencies. The file is read with every
+// length bounded (bus/log_reader.h) and every message passes a bus gate (bus/bus_gate.h:
+// bounds, stamps against the logger's receive time, one publisher per channel; its MAC too
+// when the run's key is at hand) and the translator's checks. Messages that fail are counted
+// per channel, never dropped silently.
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bus/bus_key.h"
 #include "lcm_bridge/bus_types.h"
 
 namespace pbvs {
@@ -18,6 +23,7 @@ struct ChannelRecord {
   std::vector<int64_t> receive_utime;  // logger receive time of each valid event
   std::vector<int64_t> message_utime;  // the message's own utime
   std::string first_error;             // why the first invalid event was refused
+  std::map<std::string, int64_t> refusals;  // invalid events by kind (BusRefusal names)
   // Events per second over the span of the valid events' receive times.
   double Rate() const;
 };
@@ -42,10 +48,19 @@ struct BusLog {
   std::vector<PoseEstimate> target_pose;    // TARGET_POSE
   std::vector<ModelEstimate> target_model;  // TARGET_MODEL
   std::vector<ServoStatus> servo_status;    // PBVS_STATUS
+  std::string reader_problems;  // damaged parts of the file the reader skipped, "" if none
+  bool authenticated = false;   // MACs were checked (the run's key was at hand)
+};
+
+struct BusLogOptions {
+  // The run's bus key: MACs are checked. Default: bus.key beside the log if it exists, else
+  // no MAC check (bounds, stamps and streams are checked all the same).
+  std::optional<BusKey> key;
+  bool look_for_key_beside_log = true;
 };
 
 // Reads the whole log. Throws std::runtime_error if the file cannot be opened. Unknown
 // channels are counted in `channels` but not decoded.
-BusLog ReadBusLog(const std::string& path);
+BusLog ReadBusLog(const std::string& path, const BusLogOptions& options = {});
 
 }  // namespace pbvs

@@ -33,8 +33,11 @@ inline constexpr int32_t kRobotFaultNone = 0;
 inline constexpr int32_t kRobotFaultJointLimitClamped = 1;
 inline constexpr int32_t kRobotFaultCommandStale = 2;
 inline constexpr int32_t kRobotFaultCommandRejected = 4;
+inline constexpr int32_t kRobotFaultCommandUnauthenticated = 8;
+inline constexpr int32_t kRobotFaultSecondPublisher = 16;
 inline constexpr int32_t kRobotFaultAllFlags =
-    kRobotFaultJointLimitClamped | kRobotFaultCommandStale | kRobotFaultCommandRejected;
+    kRobotFaultJointLimitClamped | kRobotFaultCommandStale | kRobotFaultCommandRejected |
+    kRobotFaultCommandUnauthenticated | kRobotFaultSecondPublisher;
 
 struct RobotStatus {
   JointState joints;                   // joints.utime is the message utime
@@ -46,6 +49,10 @@ struct RobotStatus {
   int64_t commands_clamped = 0;
   int64_t commands_stale = 0;
   int64_t last_command_utime = 0;  // us; 0 if no command accepted yet
+  int64_t commands_unauthenticated = 0;  // refused: no key, bad MAC, replayed
+  int64_t commands_foreign = 0;          // refused: a second controller's
+  std::string command_source;  // the controller followed (auth_t.source), "" if none yet
+  std::string last_refusal;    // why the latest refused command was refused, "" if none
 };
 
 struct RobotCommand {

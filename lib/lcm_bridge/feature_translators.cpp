@@ -95,7 +95,7 @@ FeatureFrame FromLcm(const image_features_t& message) {
 }
 
 image_features_t ToLcm(const FeatureFrame& frame) {
-  image_features_t message;
+  image_features_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = frame.utime;
   message.publish_utime = frame.publish_utime;
   message.image_seq = frame.image_seq;

@@ -88,7 +88,7 @@ image_t ToLcm(const GrayImage& image) {
     ThrowExpected("GrayImage.pixels", "at most " + std::to_string(kMaxImageBytes) + " bytes",
                   std::to_string(expected_size));
   }
-  image_t message;
+  image_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = image.utime;
   message.seq = image.seq;
   message.width = image.width;

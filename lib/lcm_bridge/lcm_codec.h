@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "lcm_bridge/wire_check.h"
+
 namespace pbvs {
 
 // The message's wire bytes (fingerprint included). The message's arrays must match their
@@ -29,13 +31,21 @@ std::vector<uint8_t> EncodeLcm(const Message& message) {
 }
 
 // Decodes exactly `size` bytes as a Message. Throws std::invalid_argument if they are not
-// one whole Message (wrong type fingerprint, truncated, trailing bytes, absurd array size).
+// one whole Message within `limits` (wrong type fingerprint, truncated, trailing bytes, an
+// array count or string length the bytes do not hold or the limits refuse): CheckWire
+// (wire_check.h) walks the bytes first, so the generated decoder never allocates more than
+// the buffer holds.
 template <typename Message>
-Message DecodeLcm(const void* data, std::size_t size) {
+Message DecodeLcm(const void* data, std::size_t size, const WireLimits& limits = WireLimits()) {
   const std::string where = std::string("DecodeLcm<") + Message::getTypeName() + ">";
   if (size > static_cast<std::size_t>(INT32_MAX)) {
     throw std::invalid_argument(where + ": expected at most 2^31 - 1 bytes, received " +
                                 std::to_string(size));
+  }
+  try {
+    CheckWire<Message>(data, size, limits);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
   }
   Message message;
   int decoded = -1;
@@ -60,8 +70,8 @@ Message DecodeLcm(const void* data, std::size_t size) {
 }
 
 template <typename Message>
-Message DecodeLcm(const std::vector<uint8_t>& bytes) {
-  return DecodeLcm<Message>(bytes.data(), bytes.size());
+Message DecodeLcm(const std::vector<uint8_t>& bytes, const WireLimits& limits = WireLimits()) {
+  return DecodeLcm<Message>(bytes.data(), bytes.size(), limits);
 }
 
 }  // namespace pbvs

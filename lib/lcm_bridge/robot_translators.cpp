@@ -22,6 +22,9 @@ static_assert(kRobotFaultNone == robot_status_t::FAULT_NONE);
 static_assert(kRobotFaultJointLimitClamped == robot_status_t::FAULT_JOINT_LIMIT_CLAMPED);
 static_assert(kRobotFaultCommandStale == robot_status_t::FAULT_COMMAND_STALE);
 static_assert(kRobotFaultCommandRejected == robot_status_t::FAULT_COMMAND_REJECTED);
+static_assert(kRobotFaultCommandUnauthenticated ==
+              robot_status_t::FAULT_COMMAND_UNAUTHENTICATED);
+static_assert(kRobotFaultSecondPublisher == robot_status_t::FAULT_SECOND_PUBLISHER);
 
 void CheckNumJoints(const std::string& where, int32_t num_joints, int expected_num_joints) {
   CheckNonNegative(where, num_joints);
@@ -66,6 +69,8 @@ void CheckStatus(const robot_status_t& message, int expected_num_joints) {
   CheckNonNegative("robot_status_t.commands_clamped", message.commands_clamped);
   CheckNonNegative("robot_status_t.commands_stale", message.commands_stale);
   CheckNonNegative("robot_status_t.last_command_utime", message.last_command_utime);
+  CheckNonNegative("robot_status_t.commands_unauthenticated", message.commands_unauthenticated);
+  CheckNonNegative("robot_status_t.commands_foreign", message.commands_foreign);
 }
 
 void CheckCommand(const robot_command_t& message, int expected_num_joints) {
@@ -102,6 +107,10 @@ RobotStatus FromLcm(const robot_status_t& message, int expected_num_joints) {
   status.commands_clamped = message.commands_clamped;
   status.commands_stale = message.commands_stale;
   status.last_command_utime = message.last_command_utime;
+  status.commands_unauthenticated = message.commands_unauthenticated;
+  status.commands_foreign = message.commands_foreign;
+  status.command_source = message.command_source;
+  status.last_refusal = message.last_refusal;
   return status;
 }
 
@@ -110,7 +119,7 @@ robot_status_t ToLcm(const RobotStatus& status) {
                 "joints.position");
   CheckSameSize("RobotStatus.commanded_position", status.commanded_position,
                 status.joints.position, "joints.position");
-  robot_status_t message;
+  robot_status_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = status.joints.utime;
   message.num_joints = static_cast<int32_t>(status.joints.position.size());
   message.position = ToStd(status.joints.position);
@@ -123,6 +132,10 @@ robot_status_t ToLcm(const RobotStatus& status) {
   message.commands_clamped = status.commands_clamped;
   message.commands_stale = status.commands_stale;
   message.last_command_utime = status.last_command_utime;
+  message.commands_unauthenticated = status.commands_unauthenticated;
+  message.commands_foreign = status.commands_foreign;
+  message.command_source = status.command_source;
+  message.last_refusal = status.last_refusal;
   CheckStatus(message, kAnyNumJoints);
   return message;
 }
@@ -139,7 +152,7 @@ RobotCommand FromLcm(const robot_command_t& message, int expected_num_joints) {
 
 robot_command_t ToLcm(const RobotCommand& command) {
   CheckSameSize("RobotCommand.velocity", command.velocity, command.position, "position");
-  robot_command_t message;
+  robot_command_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = command.utime;
   message.source_utime = command.source_utime;
   message.num_joints = static_cast<int32_t>(command.position.size());

@@ -66,7 +66,7 @@ ServoStatus FromLcm(const servo_status_t& message) {
 }
 
 servo_status_t ToLcm(const ServoStatus& status) {
-  servo_status_t message;
+  servo_status_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = status.utime;
   message.publish_utime = status.publish_utime;
   message.mode = static_cast<int8_t>(status.mode);

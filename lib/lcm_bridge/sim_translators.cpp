@@ -56,7 +56,7 @@ SimRobotTruth FromLcm(const sim_robot_truth_t& message) {
 }
 
 sim_robot_truth_t ToLcm(const SimRobotTruth& truth) {
-  sim_robot_truth_t message;
+  sim_robot_truth_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = truth.utime;
   message.num_joints = static_cast<int32_t>(truth.position.size());
   message.position.assign(truth.position.data(), truth.position.data() + truth.position.size());
@@ -96,7 +96,7 @@ sim_truth_t ToLcm(const SimTruth& truth) {
                   std::to_string(truth.points_O.cols()) + "/" + std::to_string(truth.uv.cols()) +
                       "/" + std::to_string(truth.visible.size()));
   }
-  sim_truth_t message;
+  sim_truth_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = truth.utime;
   message.image_seq = truth.image_seq;
   PoseToFields("SimTruth.X_EO", truth.X_EO, message.p_EO, message.rpy_EO);

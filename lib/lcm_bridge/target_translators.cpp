@@ -116,7 +116,7 @@ PoseEstimate FromLcm(const target_pose_t& message) {
 }
 
 target_pose_t ToLcm(const PoseEstimate& estimate) {
-  target_pose_t message;
+  target_pose_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = estimate.utime;
   message.publish_utime = estimate.publish_utime;
   message.status = static_cast<int8_t>(estimate.status);
@@ -159,7 +159,7 @@ target_model_t ToLcm(const ModelEstimate& estimate) {
                   std::to_string(estimate.points_O.cols()) + "/" +
                       std::to_string(estimate.std_O.cols()));
   }
-  target_model_t message;
+  target_model_t message{};  // value-initialised: auth (set by the signer) starts zero
   message.utime = estimate.utime;
   message.publish_utime = estimate.publish_utime;
   message.num_features = static_cast<int32_t>(num_features);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/camera_config.h"
 #include "config/target_config.h"
 #include "config/yaml_format.h"
 
@@ -90,13 +91,21 @@ TrackerConfig LoadTrackerConfig(const std::string& path) {
 }
 
 TrackerConfig LoadTrackerConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"mode", "target", "prediction_max_age_s", "dots", "apriltag"});
+  reader.RejectUnknownKeys(
+      {"bus", "camera", "mode", "target", "prediction_max_age_s", "dots", "apriltag"});
   TrackerConfig config;
+  config.bus = BusConfigOf(reader);
   const std::string mode = reader.GetString("mode", ToString(config.mode));
   try {
     config.mode = ParseTrackerMode(mode);
   } catch (const std::invalid_argument&) {
     reader.Fail("mode", "'dots' or 'apriltag'", "'" + mode + "'");
+  }
+  if (reader.Has("camera")) {
+    config.camera_file = reader.GetPath("camera");
+    const CameraConfig camera = LoadCameraConfig(config.camera_file);
+    config.camera_width = camera.intrinsics.width;
+    config.camera_height = camera.intrinsics.height;
   }
   config.target_file = reader.GetPath("target");
   const TargetConfig target = LoadTargetConfig(config.target_file);
@@ -120,6 +129,10 @@ std::string TrackerConfigToYaml(const TrackerConfig& c) {
   std::ostringstream out;
   const DotTrackerOptions& d = c.dots;
   const AprilTagTrackerOptions& a = c.apriltag;
+  if (!c.camera_file.empty()) {
+    out << "camera: " << c.camera_file << "  # " << c.camera_width << "x" << c.camera_height
+        << " images\n";
+  }
   out << "mode: " << ToString(c.mode) << "\n"
       << "target: " << c.target_file << "\n"
       << "prediction_max_age_s: " << FormatYamlNumber(c.prediction_max_age_s) << "\n"

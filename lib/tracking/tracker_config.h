@@ -12,6 +12,7 @@
 #include "tracking/apriltag_tracker.h"
 #include "tracking/dot_tracker.h"
 #include "tracking/feature_tracker.h"
+#include "config/bus_config.h"
 
 namespace pbvs {
 
@@ -23,10 +24,16 @@ std::string ToString(TrackerMode mode);
 TrackerMode ParseTrackerMode(const std::string& text);
 
 struct TrackerConfig {
+  BusConfig bus;  // `bus:` (config/bus.yaml), the defaults if not named
   TrackerMode mode = TrackerMode::kDots;
   std::string target_file;            // as resolved against the config file's directory
   std::vector<int> labels;            // from the target file
   std::vector<double> dot_diameters;  // m, parallel to labels
+  // `camera:` (optional): the camera config whose image size bounds CAMERA_IMAGE; 0 if not
+  // named (then only bus.yaml's limits apply).
+  std::string camera_file;
+  int camera_width = 0;   // pixels
+  int camera_height = 0;  // pixels
   // A FEATURE_PREDICTION older (or newer) than this relative to the image is ignored (s).
   double prediction_max_age_s = 0.1;
   DotTrackerOptions dots;

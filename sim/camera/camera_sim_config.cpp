@@ -81,12 +81,13 @@ CameraSimConfig LoadCameraSimConfig(const std::string& path) {
 }
 
 CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"camera", "robot", "target", "X_BO", "table_height", "mode",
+  reader.RejectUnknownKeys({"bus", "camera", "robot", "target", "X_BO", "table_height", "mode",
                             "tag_size", "frame_rate", "supersampling", "noise_std",
                             "blur_sigma", "seed", "exposure_delay", "truth_timeout",
                             "max_truth_gap", "appearance"});
   CameraSimConfig config;
   config.file = reader.file();
+  config.bus = BusConfigOf(reader);
   config.camera_file = reader.GetPath("camera");
   config.robot_file = reader.GetPath("robot");
   config.target_file = reader.GetPath("target");

@@ -10,10 +10,12 @@
 #include "camera/sensor_model.h"
 #include "config/camera_config.h"
 #include "config/robot_config.h"
+#include "config/bus_config.h"
 
 namespace pbvs {
 
 struct CameraSimConfig {
+  BusConfig bus;  // `bus:` (config/bus.yaml), the defaults if not named
   std::string file;         // the YAML file it came from ("" if built in code)
   std::string camera_file;  // resolved paths of the files it names
   std::string robot_file;

@@ -139,6 +139,7 @@ CommandResult RobotSim::Reject(const std::string& key, const std::string& reason
                                int64_t now_utime) {
   ++commands_rejected_;
   fault_flags_ |= kRobotFaultCommandRejected;
+  last_refusal_ = "rejected: " + reason;
   log_.Log(key, "rejected ROBOT_COMMAND, arm not moved: " + reason, now_utime);
   return {CommandOutcome::kRejected, reason};
 }
@@ -147,6 +148,7 @@ CommandResult RobotSim::RefuseStale(const std::string& key, const std::string& r
                                     int64_t now_utime) {
   ++commands_stale_;
   fault_flags_ |= kRobotFaultCommandStale;
+  last_refusal_ = "stale: " + reason;
   if (stop) Hold();
   log_.Log(key, std::string("stale ROBOT_COMMAND ignored") + (stop ? ", holding: " : ": ") + reason,
            now_utime);
@@ -164,9 +166,37 @@ void RobotSim::Hold() {
   mode_ = RobotMode::kHolding;
 }
 
-CommandResult RobotSim::RejectMalformedCommand(const std::string& reason, int64_t now_utime) {
+CommandResult RobotSim::RefuseCommand(CommandRefusal kind, const std::string& reason,
+                                      int64_t now_utime) {
   ++commands_received_;
-  return Reject("malformed", reason, now_utime);
+  switch (kind) {
+    case CommandRefusal::kMalformed:
+      return Reject("malformed", reason, now_utime);
+    case CommandRefusal::kStale:
+      // Out of the bus's time window: not acted on; the command timeout holds the arm if no
+      // acceptable command follows.
+      return RefuseStale("out_of_window", reason, /*stop=*/false, now_utime);
+    case CommandRefusal::kUnauthenticated:
+      ++commands_unauthenticated_;
+      fault_flags_ |= kRobotFaultCommandUnauthenticated;
+      last_refusal_ = "unauthenticated: " + reason;
+      log_.Log("unauthenticated", "refused ROBOT_COMMAND, arm not moved: " + reason, now_utime);
+      return {CommandOutcome::kRejected, reason};
+    case CommandRefusal::kForeign:
+      ++commands_foreign_;
+      fault_flags_ |= kRobotFaultSecondPublisher;
+      last_refusal_ = "second publisher: " + reason;
+      log_.Log("foreign", "refused ROBOT_COMMAND, arm not moved: " + reason, now_utime);
+      return {CommandOutcome::kRejected, reason};
+  }
+  return {CommandOutcome::kRejected, reason};
+}
+
+void RobotSim::SetCommandSource(const std::string& source) {
+  command_source_ = source;
+  // The new stream's stamps are ordered among themselves (the gate checks its sequence);
+  // the old stream's last stamp must not lock them out.
+  if (mode_ != RobotMode::kIdle) last_command_utime_ = 0;
 }
 
 CommandResult RobotSim::HandleCommand(const RobotCommand& command, int64_t now_utime) {
@@ -207,7 +237,8 @@ CommandResult RobotSim::HandleCommand(const RobotCommand& command, int64_t now_u
                   Milliseconds(expiry_utime);
     return RefuseStale("expired", reason, /*stop=*/true, now_utime);
   }
-  if (mode_ != RobotMode::kIdle && command.utime < last_command_utime_) {
+  if (mode_ != RobotMode::kIdle && last_command_utime_ > 0 &&
+      command.utime < last_command_utime_) {
     return RefuseStale("superseded",
                        "utime " + Milliseconds(last_command_utime_ - command.utime) +
                            " older than the last accepted command (reordered?)",
@@ -276,6 +307,10 @@ RobotStatus RobotSim::Status(int64_t now_utime) {
   status.commands_clamped = commands_clamped_;
   status.commands_stale = commands_stale_;
   status.last_command_utime = last_command_utime_;
+  status.commands_unauthenticated = commands_unauthenticated_;
+  status.commands_foreign = commands_foreign_;
+  status.command_source = command_source_;
+  status.last_refusal = last_refusal_;
   fault_flags_ = kRobotFaultNone;
   return status;
 }

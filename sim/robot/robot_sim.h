@@ -7,6 +7,10 @@
 // - MODE_IDLE until the first command is accepted, holding the start position (home).
 // - A command is *rejected* (never acted on, FAULT_COMMAND_REJECTED, commands_rejected) if
 //   it has the wrong joint count or a NaN / inf entry, or could not be decoded at all.
+// - A command the bus gate refused as unauthenticated or replayed (no key, bad MAC, an old
+//   sequence number; FAULT_COMMAND_UNAUTHENTICATED, commands_unauthenticated) or as a second
+//   controller's (FAULT_SECOND_PUBLISHER, commands_foreign) is never acted on and changes
+//   nothing but those counters and last_refusal: such a message cannot move or stop the arm.
 // - A command is *stale* (not acted on, FAULT_COMMAND_STALE, commands_stale) if its age
 //   now - utime exceeds command_expiry_s (either way: a command from the future means the
 //   clocks disagree), or if it is older than the last accepted command (superseded, e.g.
@@ -55,6 +59,8 @@ struct RobotSimOptions {
 };
 
 enum class CommandOutcome { kAccepted, kClamped, kRejected, kStale };
+// Why a command that never reached HandleCommand was refused (by the bus gate).
+enum class CommandRefusal { kMalformed, kUnauthenticated, kForeign, kStale };
 const char* ToString(CommandOutcome outcome);
 
 struct CommandResult {
@@ -72,9 +78,14 @@ class RobotSim {
   // Applies (or refuses) one ROBOT_COMMAND received at now_utime. Never throws on bad
   // content: that is counted and reported in the result and on ROBOT_STATUS.
   CommandResult HandleCommand(const RobotCommand& command, int64_t now_utime);
-  // Counts a ROBOT_COMMAND that could not be decoded or failed the translator's checks
-  // (reason: the translator's message) as received and rejected.
-  CommandResult RejectMalformedCommand(const std::string& reason, int64_t now_utime);
+  // Counts a ROBOT_COMMAND the bus refused before HandleCommand (reason: the gate's or the
+  // translator's message) as received and refused by kind. Never moves or stops the arm.
+  CommandResult RefuseCommand(CommandRefusal kind, const std::string& reason, int64_t now_utime);
+  // The controller whose commands are followed changed (its auth_t.source): reported on
+  // ROBOT_STATUS, and the previous stream's stamps no longer order the new one's.
+  void SetCommandSource(const std::string& source);
+  // A refusal that stands before any command arrives (no bus key), for last_refusal.
+  void SetStandingRefusal(const std::string& reason) { last_refusal_ = reason; }
 
   // Advances the servo by dt >= 0 s in whole servo ticks (the remainder carries over), then
   // checks the command timeout against now_utime, the bus time at the end of the step.
@@ -113,6 +124,10 @@ class RobotSim {
   int64_t commands_clamped_ = 0;
   int64_t commands_stale_ = 0;
   int64_t last_command_utime_ = 0;  // us; 0 until a command is accepted
+  int64_t commands_unauthenticated_ = 0;
+  int64_t commands_foreign_ = 0;
+  std::string command_source_;
+  std::string last_refusal_;
 };
 
 }  // namespace pbvs

@@ -54,11 +54,12 @@ RobotSimConfig LoadRobotSimConfig(const std::string& path) {
 }
 
 RobotSimConfig LoadRobotSimConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"robot", "servo_rate_hz", "status_rate_hz", "truth_rate_hz",
+  reader.RejectUnknownKeys({"bus", "robot", "servo_rate_hz", "status_rate_hz", "truth_rate_hz",
                             "max_acceleration", "command_expiry_s", "limit_margin",
                             "encoder_noise_std", "seed", "velocity_filter_s", "start"});
   RobotSimConfig config;
   config.file = reader.file();
+  config.bus = BusConfigOf(reader);
   config.robot_file = reader.GetPath("robot");
   RobotSimOptions& o = config.options;
   o.robot = LoadRobotConfig(config.robot_file);

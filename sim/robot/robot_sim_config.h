@@ -7,10 +7,12 @@
 
 #include "config/yaml_reader.h"
 #include "robot/robot_sim.h"
+#include "config/bus_config.h"
 
 namespace pbvs {
 
 struct RobotSimConfig {
+  BusConfig bus;  // `bus:` (config/bus.yaml), the defaults if not named
   std::string file;           // the sim config it was loaded from
   std::string robot_file;     // the robot config, resolved against file's directory
   bool start_at_home = true;  // false: options.start_position came from the file

@@ -31,6 +31,7 @@ std::string ShippedTextWithAbsolutePaths() {
                      "camera: " + SourceConfigDir() + "/camera.yaml");
   text = ReplaceOnce(text, "target: target.yaml",
                      "target: " + SourceConfigDir() + "/target.yaml");
+  text = ReplaceOnce(text, "bus: bus.yaml", "bus: " + SourceConfigDir() + "/bus.yaml");
   return text;
 }
 

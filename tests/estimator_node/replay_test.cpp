@@ -14,6 +14,7 @@
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/lcm_codec.h"
 #include "lcm_bridge/robot_translators.h"
+#include "test_support/bus_test_support.h"
 #include "test_support/config_test_support.h"
 
 namespace pbvs {
@@ -57,11 +58,13 @@ void WriteInputLog(const std::string& path) {
     event.data = const_cast<uint8_t*>(data.data());
     ASSERT_EQ(log.writeEvent(&event), 0);
   };
+  test::TestPublisher robot("robot", 1), tracker("tracker", 2);
   for (const StreamEvent& e : Stream().events) {
     if (e.kind == StreamEvent::kStatus) {
-      write(kRobotStatusChannel, EncodeLcm(ToLcm(e.status)), e.receive_utime);
+      write(kRobotStatusChannel, robot.Bytes(kRobotStatusChannel, ToLcm(e.status)), e.receive_utime);
     } else {
-      write(kImageFeaturesChannel, EncodeLcm(ToLcm(e.features)), e.receive_utime);
+      write(kImageFeaturesChannel, tracker.Bytes(kImageFeaturesChannel, ToLcm(e.features)),
+            e.receive_utime);
     }
     if (e.frame_index == 10) {
       write("CAMERA_IMAGE_OTHER", {1, 2, 3}, e.receive_utime);
@@ -95,7 +98,8 @@ TEST(ReplayTest, TwoReplaysAreByteIdenticalAndEqualTheNodeRunDirectly) {
   std::vector<ReplaySummary> summaries;
   for (const char* name : {"out1.lcmlog", "out2.lcmlog"}) {
     EstimatorNode node = MakeNode();
-    EstimatorBus bus(&node, nullptr);
+    BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
+    EstimatorBus bus(&node, &endpoint, nullptr);
     summaries.push_back(ReplayLog(input, (dir.path() / name).string(), &bus));
     EXPECT_EQ(bus.counters().image_features_invalid, 1);
     EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
@@ -112,10 +116,11 @@ TEST(ReplayTest, TwoReplaysAreByteIdenticalAndEqualTheNodeRunDirectly) {
 
   // The node driven directly with the same messages and the log's timestamps as its clock.
   EstimatorNode node = MakeNode();
-  EstimatorBus bus(&node, nullptr);
+  BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
+  EstimatorBus bus(&node, &endpoint, nullptr);
   std::vector<RecordedEvent> direct;
   auto add = [&](const std::vector<BusEvent>& events, int64_t t) {
-    for (const BusEvent& e : events) direct.push_back({t, e.channel, e.data});
+    for (const BusEvent& e : test::WithoutHealth(events)) direct.push_back({t, e.channel, e.data});
   };
   int64_t last = 0;
   for (const RecordedEvent& e : ReadLog(input)) {
@@ -129,8 +134,13 @@ TEST(ReplayTest, TwoReplaysAreByteIdenticalAndEqualTheNodeRunDirectly) {
   EXPECT_TRUE(replayed == direct);
   EXPECT_EQ(static_cast<int64_t>(replayed.size()), s.events_written);
 
-  // The output reads back as a bus log; publish_utime is the triggering event's timestamp.
-  const BusLog log = ReadBusLog((dir.path() / "out1.lcmlog").string());
+  // The output reads back as a bus log (its MACs checked with the run's key); publish_utime
+  // is the triggering event's timestamp.
+  BusLogOptions read_options;
+  read_options.key = test::TestBusKey();
+  const BusLog log = ReadBusLog((dir.path() / "out1.lcmlog").string(), read_options);
+  EXPECT_TRUE(log.authenticated);
+  EXPECT_EQ(log.channels.at("TARGET_POSE").invalid, 0);
   EXPECT_EQ(log.target_pose.size(), Stream().frames.size());
   EXPECT_GE(log.target_model.size(), 2u);
   EXPECT_GT(log.predictions.size(), 100u);
@@ -144,7 +154,8 @@ TEST(ReplayTest, CopyInputsMakesACompleteLog) {
   const std::string input = (dir.path() / "input.lcmlog").string();
   WriteInputLog(input);
   EstimatorNode node = MakeNode();
-  EstimatorBus bus(&node, nullptr);
+  BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
+  EstimatorBus bus(&node, &endpoint, nullptr);
   ReplayOptions options;
   options.copy_inputs = true;
   const std::string output = (dir.path() / "out.lcmlog").string();
@@ -161,7 +172,8 @@ TEST(ReplayTest, CopyInputsMakesACompleteLog) {
 TEST(ReplayTest, MissingFilesThrow) {
   test::TempDir dir;
   EstimatorNode node = MakeNode();
-  EstimatorBus bus(&node, nullptr);
+  BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
+  EstimatorBus bus(&node, &endpoint, nullptr);
   EXPECT_THROW(
       ReplayLog((dir.path() / "none.lcmlog").string(), (dir.path() / "out.lcmlog").string(), &bus),
       std::runtime_error);

@@ -14,6 +14,8 @@ if [ "${PBVS_IN_NETNS:-}" != 1 ]; then
   exec "$root/scripts/netns_run.sh" "$0" "$@"
 fi
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+"$bin/pbvs_bus_key" "$out/bus.key" 2>/dev/null  # this run's key; the tools find it beside the log
+export PBVS_BUS_KEY_FILE="$out/bus.key"
 cd "$root"
 
 pids=()

@@ -33,7 +33,7 @@ TEST(LcmCodecTest, RejectsTruncatedTrailingAndForeignBytes) {
   std::vector<uint8_t> bytes = EncodeLcm(MakeCommand());
   std::vector<uint8_t> truncated(bytes.begin(), bytes.end() - 1);
   EXPECT_REJECTED(DecodeLcm<robot_command_t>(truncated),
-                  "DecodeLcm<robot_command_t>: expected the bytes of one encoded");
+                  "the message is truncated");
   std::vector<uint8_t> trailing = bytes;
   trailing.push_back(0);
   EXPECT_REJECTED(DecodeLcm<robot_command_t>(trailing), "trailing bytes");
@@ -48,11 +48,12 @@ TEST(LcmCodecTest, RejectsACorruptNegativeArraySize) {
   message.position.clear();
   message.velocity.clear();
   std::vector<uint8_t> bytes = EncodeLcm(message);
-  // Layout: 8-byte fingerprint, utime, source_utime, then num_joints (big-endian int32).
+  // Layout: 8-byte fingerprint, utime, source_utime, then num_joints (big-endian int32),
+  // then the (empty) arrays and the auth trailer.
   const std::size_t num_joints_offset = 8 + 8 + 8;
-  ASSERT_EQ(bytes.size(), num_joints_offset + 4);
+  ASSERT_GT(bytes.size(), num_joints_offset + 4);
   std::memset(bytes.data() + num_joints_offset, 0xFF, 4);  // -1
-  EXPECT_REJECTED(DecodeLcm<robot_command_t>(bytes), "do not decode");
+  EXPECT_REJECTED(DecodeLcm<robot_command_t>(bytes), "robot_command_t.num_joints: expected 0..16");
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ TEST(RobotTranslatorsTest, StatusFromLcmRejectsUnknownModesFlagsAndNegativeCount
   message.mode = -1;
   EXPECT_REJECTED(FromLcm(message), "robot_status_t.mode");
   message = good;
-  message.fault_flags = 8;
+  message.fault_flags = 32;  // above every defined flag
   EXPECT_REJECTED(FromLcm(message), "robot_status_t.fault_flags");
   message = good;
   message.commands_rejected = -1;

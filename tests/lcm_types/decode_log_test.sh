@@ -7,5 +7,5 @@ writer="$1"; jar="$2"; types_dir="$3"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 "$writer" "$work/all.lcmlog"
 javac -nowarn -cp /usr/share/java/lcm.jar:"$jar" -d "$work" "$(dirname "$0")/DecodeLog.java"
-types=$(for f in "$types_dir"/*.lcm; do basename "$f" .lcm; done | grep -v '^image_feature_t$')
+types=$(for f in "$types_dir"/*.lcm; do basename "$f" .lcm; done | grep -v -x -e image_feature_t -e auth_t -e bus_input_t)  # nested types
 java -cp /usr/share/java/lcm.jar:"$jar":"$work" DecodeLog "$work/all.lcmlog" $types

@@ -8,6 +8,7 @@
 #include "lcm_bridge/lcm_codec.h"
 #include "pbvs/image_features_t.hpp"
 #include "pbvs/image_t.hpp"
+#include "pbvs/process_health_t.hpp"
 #include "pbvs/robot_command_t.hpp"
 #include "pbvs/robot_status_t.hpp"
 #include "pbvs/servo_status_t.hpp"
@@ -63,6 +64,11 @@ int main(int argc, char** argv) {
   features.features[0].label = 7;
   Write(&log, features);
   Write(&log, pbvs::target_pose_t{});
+  pbvs::process_health_t health{};
+  health.num_inputs = 1;
+  health.inputs.resize(1);
+  health.inputs[0].channel = "ROBOT_STATUS";
+  Write(&log, health);
   pbvs::target_model_t model{};
   model.num_features = 1;
   model.labels = {1};

@@ -28,6 +28,8 @@ if [ -z "$out" ]; then
   keep_out=0  # a temp dir is removed on success, kept for a look on failure
 fi
 mkdir -p "$out"
+"$bin/pbvs_bus_key" "$out/bus.key" 2>/dev/null  # this run's key; the tools find it beside the log
+export PBVS_BUS_KEY_FILE="$out/bus.key"
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0"
 
 logger_pid=""
@@ -59,10 +61,23 @@ sleep 0.2
 
 target="0.3,-0.3,0.3,0.2,0.5"  # rad; reached in < 0.7 s at 2-3 rad/s and 5 rad/s^2
 send() { "$bin/pbvs_send_robot_command" --joints "$target" "$@" >> "$out/sender.log" 2>&1; }
+# Each sender is a new stream: the sim follows one at a time and lets another take over only
+# after 1.5 s (bus.yaml stream_takeover_s) of silence, hence the pauses.
+pause() { sleep 1.7; }
 send --rate 50 --duration 1.2            # 60 good commands: track to the target
-send --rate 10 --duration 0.5 --nan      # 5 rejected (NaN); the timeout expires meanwhile
-send --rate 10 --duration 0.3 --wrong-count  # 3 rejected (4 joints)
-send --rate 10 --duration 0.3 --age 1    # 3 stale (1 s old)
+pause; send --rate 10 --duration 0.5 --nan      # 5 rejected (NaN); the timeout expires meanwhile
+pause; send --rate 10 --duration 0.3 --wrong-count  # 3 rejected (4 joints)
+pause; send --rate 10 --duration 0.3 --age 1    # 3 stale (1 s old)
+pause
+# A second controller while the first one commands: refused and counted, the arm not moved
+# by it; then unsigned commands: refused as unauthenticated.
+send --rate 50 --duration 1.0 &
+first=$!
+sleep 0.3
+"$bin/pbvs_send_robot_command" --joints "0.6,-0.3,0.3,0.2,0.5" --rate 10 --duration 0.3 \
+  >> "$out/sender.log" 2>&1
+wait "$first"
+pause; send --rate 10 --duration 0.3 --unsigned
 sleep 0.3
 
 kill -TERM "$sim_pid"
@@ -75,10 +90,12 @@ wait "$logger_pid" || true
 logger_pid=""
 
 grep -q "rejected ROBOT_COMMAND" "$out/robot_sim.log" || fail "no rejection logged"
-# 60 + 5 + 3 + 3 commands; rejected 5 + 3; stale: the timeout once and the 3 expired ones.
+grep -q "second publisher" "$out/robot_sim.log" || fail "the second publisher was not reported"
+# 60 + 5 + 3 + 3 + ~50 commands; rejected 5 + 3; stale: the timeouts and the 3 expired ones;
+# the second controller's ~3 and the 3 unsigned ones refused.
 "$bin/pbvs_check_robot_log" "$out/robot_sim.lcmlog" \
   --status-rate 100 --truth-rate 100 --rate-tolerance 0.1 \
-  --min-received 71 --min-rejected 8 --min-stale 4 \
+  --min-received 110 --min-rejected 8 --min-stale 4 --min-foreign 2 --min-unauthenticated 3 \
   --final-mode holding --final-position "$target" --position-tolerance 1e-4 \
   --max-encoder-error 5.01e-5 || fail "the recording failed its checks (above)"
 if [ "$keep_out" -eq 1 ]; then

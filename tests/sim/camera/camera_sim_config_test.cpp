@@ -23,7 +23,7 @@ class EditedConfig {
  public:
   explicit EditedConfig(const std::vector<std::pair<std::string, std::string>>& edits) {
     std::string text = test::ReadText(test::ShippedCameraSimConfig());
-    for (const char* key : {"camera", "robot", "target"}) {
+    for (const char* key : {"camera", "robot", "target", "bus"}) {
       const std::string name = std::string(key) + ".yaml";
       text = ReplaceOnce(text, std::string(key) + ": " + name,
                          std::string(key) + ": " + test::SourceConfigDir() + "/" + name);

@@ -17,8 +17,9 @@ std::string ShippedConfig() { return test::SourceConfigDir() + "/robot_sim.yaml"
 
 // The shipped file, with its robot path made absolute so the copy loads from a temp dir.
 std::string ShippedText() {
-  return ReplaceOnce(test::ReadText(ShippedConfig()), "robot: robot.yaml",
-                     "robot: " + test::SourceConfigDir() + "/robot.yaml");
+  const std::string text = ReplaceOnce(test::ReadText(ShippedConfig()), "robot: robot.yaml",
+                                       "robot: " + test::SourceConfigDir() + "/robot.yaml");
+  return ReplaceOnce(text, "bus: bus.yaml", "bus: " + test::SourceConfigDir() + "/bus.yaml");
 }
 
 class RobotSimConfigTest : public ::testing::Test {

@@ -150,15 +150,47 @@ TEST_F(RobotSimTest, ANanCommandFromIdleNeverMovesTheArm) {
 }
 
 TEST_F(RobotSimTest, MalformedMessagesAreCountedAsReceivedAndRejected) {
-  const CommandResult result =
-      sim_.RejectMalformedCommand("robot_command_t.position[0]: expected ...", now_);
+  const CommandResult result = sim_.RefuseCommand(
+      CommandRefusal::kMalformed, "robot_command_t.position[0]: expected ...", now_);
   EXPECT_EQ(result.outcome, CommandOutcome::kRejected);
   const RobotStatus status = sim_.Status(now_);
   EXPECT_EQ(status.commands_received, 1);
   EXPECT_EQ(status.commands_rejected, 1);
   EXPECT_EQ(status.fault_flags, kRobotFaultCommandRejected);
+  EXPECT_TRUE(Contains(status.last_refusal, "robot_command_t.position[0]"));
   ASSERT_EQ(log_.size(), 1u);
   EXPECT_TRUE(Contains(log_[0], "robot_command_t.position[0]"));
+}
+
+TEST_F(RobotSimTest, UnauthenticatedAndForeignCommandsNeverMoveOrStopTheArm) {
+  // Tracking a command first, so that a stop would show.
+  sim_.HandleCommand(Command(Target(), now_), now_);
+  for (int k = 0; k < 50; ++k) {
+    now_ += 10 * kMs;
+    sim_.HandleCommand(Command(Target(), now_), now_);
+    sim_.Step(0.01, now_);
+  }
+  const Eigen::VectorXd setpoint = sim_.commanded_position();
+  ASSERT_EQ(sim_.mode(), RobotMode::kTracking);
+  sim_.RefuseCommand(CommandRefusal::kUnauthenticated, "bad MAC", now_);
+  sim_.RefuseCommand(CommandRefusal::kForeign, "second publisher 'x'", now_);
+  EXPECT_EQ(sim_.mode(), RobotMode::kTracking);
+  EXPECT_EQ(sim_.commanded_position(), setpoint);
+  const RobotStatus status = sim_.Status(now_);
+  EXPECT_EQ(status.commands_unauthenticated, 1);
+  EXPECT_EQ(status.commands_foreign, 1);
+  EXPECT_EQ(status.commands_rejected, 0);
+  EXPECT_EQ(status.fault_flags, kRobotFaultCommandUnauthenticated | kRobotFaultSecondPublisher);
+  EXPECT_TRUE(Contains(status.last_refusal, "second publisher"));
+}
+
+TEST_F(RobotSimTest, ANewCommandStreamIsNotLockedOutByTheOldOnesStamps) {
+  sim_.HandleCommand(Command(Target(), now_ + 50 * kMs), now_);  // stamped 50 ms ahead
+  now_ += 10 * kMs;
+  EXPECT_EQ(sim_.HandleCommand(Command(Target(), now_), now_).outcome, CommandOutcome::kStale);
+  sim_.SetCommandSource("pbvs_controller pid 2");
+  EXPECT_EQ(sim_.HandleCommand(Command(Target(), now_), now_).outcome, CommandOutcome::kAccepted);
+  EXPECT_EQ(sim_.Status(now_).command_source, "pbvs_controller pid 2");
 }
 
 TEST_F(RobotSimTest, RejectionLogLinesAreRateLimited) {

@@ -1,4 +1,4 @@
-#include "estimator_node/throttled_log.h"
+#include "runtime/throttled_log.h"
 
 #include <utility>
 
