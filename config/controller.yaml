@@ -52,6 +52,13 @@ align_before_approach_deg: 10.0
 # says the goal is, not anywhere within these tolerances.
 convergence: {translation: 0.0005, rotation_deg: 0.5, samples: 3}
 
+# SERVO and CONVERGED hold while a TRACKING pose was updated from fewer features than this:
+# three points leave up to four poses (P3P), four in general position one; with fewer the
+# pose is the filter's prediction, and servoing on it can drive the target out of view.
+# After a re-initialisation (a new model version whose TARGET_MODEL is not converged) the
+# controller excites again before it servoes.
+min_pose_features: 4
+
 # HOLD when the TARGET_POSE is older than `pose` (its image utime against the newer of now
 # and the latest ROBOT_STATUS utime), or the ROBOT_STATUS older than `robot_status`. While
 # servoing, a pause in the poses longer than `command_keepalive` repeats the last command,

@@ -37,7 +37,7 @@ ControllerConfig LoadControllerConfig(const std::string& path) {
 ControllerConfig LoadControllerConfig(const YamlReader& reader) {
   reader.RejectUnknownKeys({"bus", "robot", "camera", "target", "command_rate_hz", "status_rate_hz",
                             "desired", "gain", "task_priority", "align_before_approach_deg",
-                            "convergence", "timeouts",
+                            "convergence", "min_pose_features", "timeouts",
                             "pose_period", "limits", "excite", "reachability"});
   ControllerConfig config;
   config.bus = BusConfigOf(reader);
@@ -100,6 +100,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
         kRadiansPerDegree * c.GetDouble("rotation_deg", o.converged_rotation / kRadiansPerDegree);
     o.converged_samples = c.GetInt("samples", o.converged_samples);
   }
+  o.min_pose_features = reader.GetInt("min_pose_features", o.min_pose_features);
   if (reader.Has("timeouts")) {
     const YamlReader t = reader.Child("timeouts");
     t.RejectUnknownKeys({"pose", "robot_status", "command_keepalive"});
@@ -207,6 +208,7 @@ std::string ControllerConfigToYaml(const ControllerConfig& config) {
   out << "convergence: {translation: " << FormatYamlNumber(o.converged_translation)
       << ", rotation_deg: " << degrees(o.converged_rotation) << ", samples: " << o.converged_samples
       << "}\n"
+      << "min_pose_features: " << o.min_pose_features << "\n"
       << "timeouts: {pose: " << FormatYamlNumber(o.pose_timeout)
       << ", robot_status: " << FormatYamlNumber(o.robot_status_timeout)
       << ", command_keepalive: " << FormatYamlNumber(o.command_keepalive) << "}\n"

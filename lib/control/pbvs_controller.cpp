@@ -70,6 +70,8 @@ void PbvsControllerOptions::Validate() const {
   Require(positive(converged_rotation), "converged_rotation", "a number > 0 rad",
           converged_rotation);
   Require(converged_samples >= 1, "converged_samples", "an integer >= 1", converged_samples);
+  Require(min_pose_features >= 3, "min_pose_features",
+          "an integer >= 3 (a pose needs three points, four to be unique)", min_pose_features);
   Require(positive(pose_timeout), "pose_timeout", "a number > 0 s", pose_timeout);
   Require(positive(robot_status_timeout), "robot_status_timeout", "a number > 0 s",
           robot_status_timeout);
@@ -254,23 +256,45 @@ PbvsController::Health PbvsController::Assess(int64_t now_utime,
     // The pose's utime is its image's exposure; compare it with the freshest clock we have.
     const int64_t reference = std::max(now_utime, robot_status_->joints.utime);
     const double age = Seconds(reference - pose_->utime);
-    if (std::abs(age) <= options_.pose_timeout) {
+    if (std::abs(age) > options_.pose_timeout) {
+      why << "TARGET_POSE stale: age " << Fixed(age, 3) << " s, expected at most "
+          << options_.pose_timeout << " s";
+    } else if (pose_->status == PoseEstimateStatus::kTracking &&
+               pose_->num_features_used < options_.min_pose_features) {
+      // Tracking on a prediction: the pose is the filter's guess, not a measurement.
+      why << "TARGET_POSE updated from " << pose_->num_features_used
+          << " features, expected at least " << options_.min_pose_features;
+      const std::string out_of_view = FeaturesOutOfView();
+      if (!out_of_view.empty()) why << " (" << out_of_view << ")";
+      health.code = ServoReason::kOutOfView;
+    } else {
       health.ok = true;
       health.code = ServoReason::kNone;
       return health;
     }
-    why << "TARGET_POSE stale: age " << Fixed(age, 3) << " s, expected at most "
-        << options_.pose_timeout << " s";
   }
   health.reason = why.str();
   return health;
 }
 
+namespace {
+
+bool MeetsConvergence(const ModelEstimate& model, const ModelConvergenceOptions& c) {
+  return (c.use_converged_flag && model.converged) ||
+         (c.min_updates > 0 && model.update_count >= c.min_updates);
+}
+
+}  // namespace
+
 bool PbvsController::ModelConverged() const {
   if (!model_) return false;
-  const ModelConvergenceOptions& c = options_.model_convergence;
-  return (c.use_converged_flag && model_->converged) ||
-         (c.min_updates > 0 && model_->update_count >= c.min_updates);
+  if (pose_ && pose_->model_version != model_->model_version) return false;
+  return MeetsConvergence(*model_, options_.model_convergence);
+}
+
+bool PbvsController::PoseModelUnconverged() const {
+  return model_ && pose_ && pose_->model_version == model_->model_version &&
+         !MeetsConvergence(*model_, options_.model_convergence);
 }
 
 std::string PbvsController::ModelSummary() const {
@@ -511,6 +535,25 @@ void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   EnterMode(ServoMode::kServo, ModelSummary() + "; " + reach.message, out);
 }
 
+void PbvsController::ReExcite(int64_t now_utime, ControllerOutput* out) {
+  out->events.push_back("not servoing on TARGET_MODEL v" + std::to_string(model_->model_version) +
+                        ", not converged (" + ModelSummary() +
+                        "): the estimate was re-initialised; exciting again");
+  servo_verified_ = false;  // the goal is re-checked on the new estimate
+  reach_checked_ = false;
+  target_excitation_.reset();
+  excitation_.reset();
+  excitation_refused_utime_ = 0;
+  if (mode_ == ServoMode::kHold) resume_mode_ = ServoMode::kExcite;
+  StartExcitation(now_utime, out);
+  if (mode_ != ServoMode::kExcite && mode_ != ServoMode::kHold) {
+    // No plan yet (no model to plan around): hold, and excite once there is one.
+    EnterHold(ServoReason::kModel, "re-initialised estimate: waiting to plan the excitation",
+              out);
+    resume_mode_ = ServoMode::kExcite;
+  }
+}
+
 void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
   if (!startup_check_.reachable) return;  // refused for good: WAIT, no commands
   // Servoing needs a TRACKING estimate; the excitation does not use the pose, and may run on
@@ -539,6 +582,10 @@ void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
       const bool excitation_planned =
           options_.excitation_plan == ExcitationPlanKind::kTarget ? target_excitation_.has_value()
                                                                   : excitation_.has_value();
+      if (resume_mode_ != ServoMode::kExcite && options_.excite && PoseModelUnconverged()) {
+        ReExcite(now_utime, out);  // re-initialised while holding: not on this estimate
+        return;
+      }
       if (resume_mode_ == ServoMode::kExcite && !wants_excitation) {
         TryStartServo(now_utime, out);  // the model converged meanwhile
       } else if (resume_mode_ == ServoMode::kServo && !servo_verified_) {
@@ -564,7 +611,11 @@ void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
       return;
     case ServoMode::kServo:
     case ServoMode::kConverged:
-      if (!tracking.ok) EnterHold(tracking.code, tracking.reason, out);
+      if (!tracking.ok) {
+        EnterHold(tracking.code, tracking.reason, out);
+      } else if (options_.excite && PoseModelUnconverged()) {
+        ReExcite(now_utime, out);
+      }
       return;
   }
 }

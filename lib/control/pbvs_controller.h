@@ -100,6 +100,10 @@ struct PbvsControllerOptions {
   double converged_translation = 0.0005;             // m, |p_E*E| at most this...
   double converged_rotation = 0.008726646259971648;  // rad (0.5 deg), ...and |theta u|
   int converged_samples = 3;                         // for this many poses in a row, >= 1
+  // SERVO and CONVERGED hold while the TRACKING pose was updated from fewer features than
+  // this: three points leave up to four poses (P3P), four in general position one; a pose
+  // updated from fewer is the filter's prediction, not a measurement. >= 3.
+  int min_pose_features = 4;
   double pose_timeout = 0.2;                         // s, > 0
   double robot_status_timeout = 0.2;                 // s, > 0
   double command_keepalive = 0.05;                   // s, > 0, see SERVO above
@@ -169,7 +173,13 @@ class PbvsController {
   };
   Health Assess(int64_t now_utime, bool allow_initialising) const;
   bool RobotFresh(int64_t now_utime, std::string* reason) const;
+  // The model is taken as converged (model_convergence) and is the one the latest pose was
+  // made with (same model_version): after a re-initialisation the pose moves on to a new
+  // model version, and the converged flag of the old one says nothing about it.
   bool ModelConverged() const;
+  // Positive evidence that the estimate servoed on is not converged: the model of the pose's
+  // own version says so (the estimator re-initialised, or its covariance grew).
+  bool PoseModelUnconverged() const;
   std::string ModelSummary() const;
   // "features 1, 4 predicted out of view" from the latest model and pose, or "".
   std::string FeaturesOutOfView() const;
@@ -183,6 +193,9 @@ class PbvsController {
   void EnterHold(ServoReason code, const std::string& reason, ControllerOutput* out);
   void StartExcitation(int64_t now_utime, ControllerOutput* out);
   void TryStartServo(int64_t now_utime, ControllerOutput* out);
+  // Leaves SERVO / CONVERGED / a HOLD that would resume them for EXCITE, re-planned on the
+  // new estimate: PoseModelUnconverged() (docs/closed_loop.md, "Safe recovery").
+  void ReExcite(int64_t now_utime, ControllerOutput* out);
 
   std::optional<RobotCommand> ServoCommand(int64_t now_utime, ControllerOutput* out);
   std::optional<RobotCommand> ExciteCommand(int64_t now_utime, ControllerOutput* out);

@@ -58,6 +58,7 @@ class ClosedLoop {
   double encoder_resolution = 1e-4;  // rad, 0 = ideal
   bool send_poses = true;
   PoseEstimateStatus pose_status = PoseEstimateStatus::kTracking;
+  int features_used = 5;  // each pose's num_features_used
   std::function<void(PoseEstimate*)> corrupt_pose;      // applied to each delivered pose
   std::function<void(RobotStatus*)> corrupt_status;     // applied to each status
   std::function<ModelEstimate(double t)> model_at = [](double) { return ModelEstimate(); };
@@ -144,7 +145,11 @@ class ClosedLoop {
       controller_.OnRobotStatus(status);
       last_measured_ = status.joints.position;
     }
-    if (elapsed % 2000000 == 0) controller_.OnModel(model_at(t()));
+    if (elapsed % 2000000 == 0) {
+      const ModelEstimate model = model_at(t());
+      model_version_ = model.model_version;  // poses carry the version of the latest model
+      controller_.OnModel(model);
+    }
     // Exposures at 30 Hz, delivered 20 ms later.
     if (elapsed >= next_exposure_) {
       next_exposure_ += 33333;
@@ -152,6 +157,8 @@ class ClosedLoop {
         PoseEstimate pose;
         pose.utime = now_;
         pose.status = pose_status;
+        pose.model_version = model_version_;
+        pose.num_features_used = features_used;
         pose.X_EO = test::TrueX_EO(arm_, q_, X_BO_);
         pending_.push_back(pose);
       }
@@ -174,6 +181,7 @@ class ClosedLoop {
   std::optional<JointVector> q_command_;
   int64_t now_ = kStartUtime;
   int64_t next_exposure_ = 0;
+  int model_version_ = 0;
   std::deque<PoseEstimate> pending_;
   std::vector<ServoMode> modes_;
   std::vector<std::string> events_;
@@ -472,6 +480,59 @@ TEST(PbvsControllerTest, HoldsOnAStalePoseAndResumesTheInterruptedMode) {
   ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 0.1));
   ASSERT_TRUE(loop.RunUntilMode(ServoMode::kConverged, 60.0));
   EXPECT_LT(loop.TrueError().translation_norm(), 0.0005);
+  EXPECT_EQ(loop.nan_outputs(), 0);
+}
+
+TEST(PbvsControllerTest, HoldsWhileThePoseIsUpdatedFromTooFewFeatures) {
+  ClosedLoop loop(ShippedLikeOptions());
+  loop.model_at = [](double t) { return ModelWith(0, t >= 4.0); };
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 10.0));
+  loop.Run(0.5);
+  // Three features: the pose is not unique (P3P), the estimator's is mostly its prediction.
+  loop.features_used = 3;
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kHold, 0.1));
+  EXPECT_EQ(loop.last_status().reason, ServoReason::kOutOfView);
+  EXPECT_TRUE(Contains(loop.last_status().message,
+                       "TARGET_POSE updated from 3 features, expected at least 4"))
+      << loop.last_status().message;
+  const JointVector held = loop.commands().back().position;
+  const size_t held_from = loop.commands().size();
+  loop.Run(1.0);
+  ASSERT_GT(loop.commands().size(), held_from);
+  for (size_t k = held_from; k < loop.commands().size(); ++k) {
+    EXPECT_EQ(loop.commands()[k].position, held) << "command " << k;
+  }
+  loop.features_used = 4;
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 0.1));
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kConverged, 60.0));
+  EXPECT_LT(loop.TrueError().translation_norm(), 0.0005);
+}
+
+TEST(PbvsControllerTest, AfterAReinitialisationExcitesAgainAndServosOnlyOnceConverged) {
+  ClosedLoop loop(TargetPlanOptions());
+  // Converged from 4 s; at 10 s the estimator re-initialises (model version 50, its std
+  // far above the threshold), converging again at 16 s (version 51).
+  loop.model_at = [](double t) {
+    if (t < 10.0) return PaperModel(t >= 4.0 ? 0.0003 : 0.0009, static_cast<int>(t));
+    ModelEstimate model = PaperModel(t >= 16.0 ? 0.0003 : 0.003, 0);
+    model.model_version = t >= 16.0 ? 51 : 50;
+    return model;
+  };
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 10.0)) << loop.last_status().message;
+  loop.RunUntil([&] { return loop.t() >= 10.0; }, 10.0);
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kExcite, 0.1)) << loop.last_status().message;
+  bool said = false;
+  for (const std::string& e : loop.events()) said |= Contains(e, "re-initialised; exciting again");
+  EXPECT_TRUE(said);
+  // No SERVO (nor CONVERGED) on the re-initialised estimate before it converges.
+  const bool servoed =
+      loop.RunUntil([&] { return loop.controller().mode() == ServoMode::kServo ||
+                                 loop.controller().mode() == ServoMode::kConverged; },
+                    15.9 - loop.t());
+  EXPECT_FALSE(servoed) << "at t " << loop.t();
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kServo, 1.0)) << loop.last_status().message;
+  EXPECT_GE(loop.t(), 16.0);
+  ASSERT_TRUE(loop.RunUntilMode(ServoMode::kConverged, 30.0)) << loop.last_status().message;
   EXPECT_EQ(loop.nan_outputs(), 0);
 }
 
