@@ -62,6 +62,16 @@ StreamFollower& BusGate::FollowerOf(const std::string& channel) {
 }
 
 void BusGate::CountInvalid(const std::string& channel, const std::string& reason) {
+  // The message Admit just let through: it moves from accepted to invalid, and its stream
+  // decision is undone (stream_follower.h), so invalid messages never make a stream followed.
+  BusInputCounters& c = inputs_[channel];
+  if (c.accepted > 0) --c.accepted;
+  const auto follower = followers_.find(channel);
+  if (follower != followers_.end()) {
+    follower->second.RevertLast();
+    c.stream_source = follower->second.followed_source().substr(
+        0, static_cast<std::size_t>(options_.limits.max_string_bytes));
+  }
   Count(channel, BusRefusal::kInvalid, reason);
 }
 

@@ -100,7 +100,9 @@ class BusGate {
   Admission<Message> Admit(const std::string& channel, const void* data, std::size_t size,
                            int64_t now_utime);
 
-  // The translator or the logic refused a message Admit let through.
+  // The translator or the logic refused the message Admit just let through (call it before
+  // the next Admit on the channel): counted invalid instead of accepted, and its stream
+  // decision undone.
   void CountInvalid(const std::string& channel, const std::string& reason);
   // Lists a channel (zero counts) before its first message, for PBVS_HEALTH.
   void Watch(const std::string& channel);

@@ -29,6 +29,7 @@ std::string StreamFollower::followed_source() const {
 StreamDecision StreamFollower::Decide(uint64_t stream_id, int64_t sequence,
                                       const std::string& source, int64_t now_utime) {
   StreamDecision decision;
+  undo_.reset();
   if (followed_ && followed_->id == stream_id) {
     if (sequence <= followed_->last_sequence) {
       decision.verdict = StreamVerdict::kReplayed;
@@ -37,6 +38,7 @@ StreamDecision StreamFollower::Decide(uint64_t stream_id, int64_t sequence,
                         std::to_string(followed_->last_sequence) + " (replayed or reordered)";
       return decision;
     }
+    undo_ = Undo{followed_, false, {}};  // retired_ unchanged on this path
     followed_->last_sequence = sequence;
     followed_->last_utime = now_utime;
     return decision;
@@ -51,6 +53,7 @@ StreamDecision StreamFollower::Decide(uint64_t stream_id, int64_t sequence,
       return decision;
     }
   }
+  Undo undo{followed_, true, retired_};
   if (followed_) {
     const int64_t silent = now_utime - followed_->last_utime;
     if (silent < takeover_utime_) {
@@ -77,7 +80,15 @@ StreamDecision StreamFollower::Decide(uint64_t stream_id, int64_t sequence,
     }
   }
   followed_ = Stream{stream_id, sequence, now_utime, source};
+  undo_ = std::move(undo);
   return decision;
+}
+
+void StreamFollower::RevertLast() {
+  if (!undo_) return;
+  followed_ = std::move(undo_->followed);
+  if (undo_->adopted) retired_ = std::move(undo_->retired);
+  undo_.reset();
 }
 
 std::string FormatUtimeSeconds(int64_t utime) {

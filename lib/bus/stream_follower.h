@@ -7,6 +7,9 @@
 // not after the last accepted one is a replay (or reordered) and is refused, also for streams
 // followed earlier, so captured messages of a publisher that stopped stay refused. Call it
 // only for messages whose MAC verified: the stream id and sequence are then authentic.
+// A message whose values the receiver then refuses is undone (RevertLast): an authentic but
+// invalid message neither makes its stream the followed one nor keeps it live, so no stream
+// of invalid messages can lock out the real publisher.
 
 #include <cstdint>
 #include <deque>
@@ -31,6 +34,9 @@ class StreamFollower {
   StreamDecision Decide(uint64_t stream_id, int64_t sequence, const std::string& source,
                         int64_t now_utime);
 
+  // Undoes the last kAccept decision (once): the receiver refused that message's values.
+  void RevertLast();
+
   // The followed stream's source ("" before the first).
   std::string followed_source() const;
 
@@ -41,12 +47,19 @@ class StreamFollower {
     int64_t last_utime = 0;  // receiver clock of its last accepted message
     std::string source;
   };
+  // The state before the last accepted decision.
+  struct Undo {
+    std::optional<Stream> followed;
+    bool adopted = false;         // the decision followed a new stream; then also:
+    std::deque<Stream> retired;
+  };
   // Streams followed earlier, newest first, at most kMaxRetired.
   static constexpr std::size_t kMaxRetired = 16;
 
   int64_t takeover_utime_;
   std::optional<Stream> followed_;
   std::deque<Stream> retired_;
+  std::optional<Undo> undo_;
 };
 
 std::string DescribeStream(uint64_t stream_id, const std::string& source);

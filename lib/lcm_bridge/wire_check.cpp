@@ -33,8 +33,8 @@ constexpr std::size_t kImageFeatureBytes = kInt32 + 2 * kDouble + kInt8 + 4 * kD
 // hold in full and any count outside its limit, before the caller allocates anything.
 class WireCursor {
  public:
-  WireCursor(const void* data, std::size_t size, const char* type)
-      : data_(static_cast<const uint8_t*>(data)), size_(size), type_(type) {
+  WireCursor(const void* data, std::size_t size, const char* type, WireLayout* layout)
+      : data_(static_cast<const uint8_t*>(data)), size_(size), type_(type), layout_(layout) {
     if (data_ == nullptr && size_ != 0) Refuse(type_, "a buffer", "a null pointer");
   }
 
@@ -49,6 +49,22 @@ class WireCursor {
   }
 
   void Skip(const char* field, std::size_t bytes) { Need(field, bytes); pos_ += bytes; }
+  // The buffer holds `bytes` more (an array about to be walked element by element).
+  void Expect(const char* field, std::size_t bytes) const { Need(field, bytes); }
+
+  // An int64 time stamp (us).
+  void Stamp(const char* field) {
+    Need(field, kInt64);
+    Record(WireField::kStamp, field, 1);
+    pos_ += kInt64;
+  }
+
+  // count doubles.
+  void Doubles(const char* field, int64_t count) {
+    Need(field, static_cast<std::size_t>(count) * kDouble);
+    if (count > 0) Record(WireField::kDoubles, field, static_cast<std::size_t>(count));
+    pos_ += static_cast<std::size_t>(count) * kDouble;
+  }
 
   int32_t Int32(const char* field) {
     Need(field, kInt32);
@@ -57,6 +73,7 @@ class WireCursor {
 
   // A count field: read, then 0 <= count <= max (`what` names the limit).
   int32_t Count(const char* field, int32_t max, const std::string& what) {
+    if (size_ - pos_ >= kInt32) Record(WireField::kCount, field, 1);
     const int32_t count = Int32(field);
     if (count < 0 || count > max) {
       Refuse(Name(field), "0.." + std::to_string(max) + " (" + what + ")", std::to_string(count));
@@ -71,6 +88,7 @@ class WireCursor {
   }
 
   void String(const char* field, int max_bytes) {
+    if (size_ - pos_ >= kInt32) Record(WireField::kStringLength, field, 1);
     const int32_t length = Int32(field);  // includes the terminating zero
     if (length < 1 || length - 1 > max_bytes) {
       Refuse(Name(field), "a string length of 1.." + std::to_string(max_bytes + 1) +
@@ -87,7 +105,7 @@ class WireCursor {
   // auth_t: source, stream_id, sequence, mac[32].
   void Auth(const WireLimits& limits) {
     String("auth.source", limits.max_string_bytes);
-    Skip("auth.stream_id", kInt64);
+    Skip("auth.stream_id", kInt64);  // not a stamp: the fuzzer leaves the trailer alone
     Skip("auth.sequence", kInt64);
     Skip("auth.mac", kAuthMacBytes);
   }
@@ -103,6 +121,10 @@ class WireCursor {
   std::string Name(const char* field) const { return type_ + "." + field; }
 
  private:
+  void Record(WireField::Kind kind, const char* field, std::size_t count) {
+    if (layout_ != nullptr) layout_->push_back({kind, Name(field), pos_, count});
+  }
+
   void Need(const char* field, std::size_t bytes) const {
     if (bytes > size_ - pos_) {
       Refuse(Name(field), std::to_string(bytes) + " more bytes",
@@ -128,6 +150,7 @@ class WireCursor {
   std::size_t size_;
   std::size_t pos_ = 0;
   std::string type_;
+  WireLayout* layout_;
 };
 
 std::string Joints(const WireLimits& limits) {
@@ -153,27 +176,29 @@ void WireLimits::Validate() const {
 }
 
 template <>
-void CheckWire<robot_command_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "robot_command_t");
+void CheckWire<robot_command_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "robot_command_t", layout);
   wire.Fingerprint(robot_command_t::getHash());
-  wire.Skip("utime", kInt64);
-  wire.Skip("source_utime", kInt64);
+  wire.Stamp("utime");
+  wire.Stamp("source_utime");
   const int32_t n = wire.Count("num_joints", limits.max_joints, Joints(limits));
-  wire.Array("position", n, kDouble);
-  wire.Array("velocity", n, kDouble);
+  wire.Doubles("position", n);
+  wire.Doubles("velocity", n);
   wire.Auth(limits);
   wire.End();
 }
 
 template <>
-void CheckWire<robot_status_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "robot_status_t");
+void CheckWire<robot_status_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "robot_status_t", layout);
   wire.Fingerprint(robot_status_t::getHash());
-  wire.Skip("utime", kInt64);
+  wire.Stamp("utime");
   const int32_t n = wire.Count("num_joints", limits.max_joints, Joints(limits));
-  wire.Array("position", n, kDouble);
-  wire.Array("velocity", n, kDouble);
-  wire.Array("commanded_position", n, kDouble);
+  wire.Doubles("position", n);
+  wire.Doubles("velocity", n);
+  wire.Doubles("commanded_position", n);
   wire.Skip("mode", kInt8);
   wire.Skip("fault_flags", kInt32);
   // commands_received, _rejected, _clamped, _stale, last_command_utime,
@@ -186,21 +211,23 @@ void CheckWire<robot_status_t>(const void* data, std::size_t size, const WireLim
 }
 
 template <>
-void CheckWire<sim_robot_truth_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "sim_robot_truth_t");
+void CheckWire<sim_robot_truth_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "sim_robot_truth_t", layout);
   wire.Fingerprint(sim_robot_truth_t::getHash());
-  wire.Skip("utime", kInt64);
+  wire.Stamp("utime");
   const int32_t n = wire.Count("num_joints", limits.max_joints, Joints(limits));
-  wire.Array("position", n, kDouble);
+  wire.Doubles("position", n);
   wire.Auth(limits);
   wire.End();
 }
 
 template <>
-void CheckWire<image_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "image_t");
+void CheckWire<image_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "image_t", layout);
   wire.Fingerprint(image_t::getHash());
-  wire.Skip("utime", kInt64);
+  wire.Stamp("utime");
   wire.Skip("seq", kInt64);
   const int32_t width = wire.Count("width", limits.max_image_width, "the camera's width at most");
   const int32_t height =
@@ -224,54 +251,64 @@ void CheckWire<image_t>(const void* data, std::size_t size, const WireLimits& li
 }
 
 template <>
-void CheckWire<image_feature_t>(const void* data, std::size_t size, const WireLimits& /*limits*/) {
-  WireCursor wire(data, size, "image_feature_t");  // one feature encoded on its own
+void CheckWire<image_feature_t>(const void* data, std::size_t size, const WireLimits& /*limits*/,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "image_feature_t", layout);  // one feature encoded on its own
   wire.Fingerprint(image_feature_t::getHash());
   wire.Skip("fields", kImageFeatureBytes);
   wire.End();
 }
 
 template <>
-void CheckWire<image_features_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "image_features_t");
+void CheckWire<image_features_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "image_features_t", layout);
   wire.Fingerprint(image_features_t::getHash());
-  wire.Skip("utime", kInt64);
-  wire.Skip("publish_utime", kInt64);
+  wire.Stamp("utime");
+  wire.Stamp("publish_utime");
   wire.Skip("image_seq", kInt64);
   const int32_t n = wire.Count("num_features", limits.max_features, Features(limits));
-  wire.Array("features", n, kImageFeatureBytes);
+  wire.Expect("features", static_cast<std::size_t>(n) * kImageFeatureBytes);
+  for (int32_t i = 0; i < n; ++i) {
+    wire.Skip("features.label", kInt32);
+    wire.Doubles("features.u, v", 2);
+    wire.Skip("features.found", kInt8);
+    wire.Doubles("features.window_*, std_*", 4);
+  }
   wire.Auth(limits);
   wire.End();
 }
 
 template <>
-void CheckWire<target_pose_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "target_pose_t");
+void CheckWire<target_pose_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "target_pose_t", layout);
   wire.Fingerprint(target_pose_t::getHash());
-  wire.Skip("utime", kInt64);
-  wire.Skip("publish_utime", kInt64);
+  wire.Stamp("utime");
+  wire.Stamp("publish_utime");
   wire.Skip("status", kInt8);
   wire.Skip("model_version", kInt32);
-  wire.Skip("p_EO, rpy_EO, velocity, std", 18 * kDouble);
+  wire.Doubles("p_EO, rpy_EO, velocity, std", 18);
   wire.Skip("num_features_used", kInt32);
   wire.Auth(limits);
   wire.End();
 }
 
 template <>
-void CheckWire<target_model_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "target_model_t");
+void CheckWire<target_model_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "target_model_t", layout);
   wire.Fingerprint(target_model_t::getHash());
-  wire.Skip("utime", kInt64);
-  wire.Skip("publish_utime", kInt64);
+  wire.Stamp("utime");
+  wire.Stamp("publish_utime");
   const int32_t n = wire.Count("num_features", limits.max_features, Features(limits));
   wire.Array("labels", n, kInt32);
-  wire.Array("points_O", n, 3 * kDouble);
-  wire.Array("std_O", n, 3 * kDouble);
+  wire.Doubles("points_O", 3 * static_cast<int64_t>(n));
+  wire.Doubles("std_O", 3 * static_cast<int64_t>(n));
   wire.Skip("update_count", kInt32);
   wire.Skip("model_version", kInt32);
   wire.Skip("converged", kInt8);
-  wire.Skip("converged_std", kDouble);
+  wire.Doubles("converged_std", 1);
   wire.Skip("skips_*", 3 * kInt32);
   wire.String("last_skip_reason", limits.max_string_bytes);
   wire.Skip("origin_label, axis_label, plane_label", 3 * kInt32);
@@ -280,14 +317,15 @@ void CheckWire<target_model_t>(const void* data, std::size_t size, const WireLim
 }
 
 template <>
-void CheckWire<servo_status_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "servo_status_t");
+void CheckWire<servo_status_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "servo_status_t", layout);
   wire.Fingerprint(servo_status_t::getHash());
-  wire.Skip("utime", kInt64);
-  wire.Skip("publish_utime", kInt64);
+  wire.Stamp("utime");
+  wire.Stamp("publish_utime");
   wire.Skip("mode", kInt8);
   // error_translation[3], error_theta_u[3], two norms, desired_p_EO[3], desired_rpy_EO[3].
-  wire.Skip("error_*, desired_*", 14 * kDouble);
+  wire.Doubles("error_*, desired_*", 14);
   wire.Skip("reason", kInt8);
   wire.String("message", limits.max_string_bytes);
   wire.Auth(limits);
@@ -295,30 +333,32 @@ void CheckWire<servo_status_t>(const void* data, std::size_t size, const WireLim
 }
 
 template <>
-void CheckWire<sim_truth_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "sim_truth_t");
+void CheckWire<sim_truth_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "sim_truth_t", layout);
   wire.Fingerprint(sim_truth_t::getHash());
-  wire.Skip("utime", kInt64);
+  wire.Stamp("utime");
   wire.Skip("image_seq", kInt64);
-  wire.Skip("p_EO, rpy_EO, p_BC, rpy_BC", 12 * kDouble);
+  wire.Doubles("p_EO, rpy_EO, p_BC, rpy_BC", 12);
   const int32_t n = wire.Count("num_features", limits.max_features, Features(limits));
   wire.Array("labels", n, kInt32);
-  wire.Array("points_O", n, 3 * kDouble);
-  wire.Array("u", n, kDouble);
-  wire.Array("v", n, kDouble);
+  wire.Doubles("points_O", 3 * static_cast<int64_t>(n));
+  wire.Doubles("u", n);
+  wire.Doubles("v", n);
   wire.Array("visible", n, kInt8);
   wire.Auth(limits);
   wire.End();
 }
 
 template <>
-void CheckWire<process_health_t>(const void* data, std::size_t size, const WireLimits& limits) {
-  WireCursor wire(data, size, "process_health_t");
+void CheckWire<process_health_t>(const void* data, std::size_t size, const WireLimits& limits,
+                            WireLayout* layout) {
+  WireCursor wire(data, size, "process_health_t", layout);
   wire.Fingerprint(process_health_t::getHash());
-  wire.Skip("utime", kInt64);
+  wire.Stamp("utime");
   wire.String("process", limits.max_string_bytes);
   wire.Skip("pid", kInt32);
-  wire.Skip("uptime", kDouble);
+  wire.Doubles("uptime", 1);
   wire.String("note", limits.max_string_bytes);
   const int32_t n = wire.Count("num_inputs", limits.max_health_inputs, "max_health_inputs");
   for (int32_t i = 0; i < n; ++i) {

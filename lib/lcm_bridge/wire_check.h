@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace pbvs {
 
@@ -47,11 +48,23 @@ struct WireLimits {
   void Validate() const;
 };
 
+// Where the variable parts of an encoded message are, as CheckWire walked them: what the
+// fuzzer (bus/message_fuzzer.h) aims at.
+struct WireField {
+  enum Kind { kCount, kStringLength, kStamp, kDoubles };
+  Kind kind = kCount;
+  std::string name;        // e.g. "robot_command_t.num_joints"
+  std::size_t offset = 0;  // of the field's first byte (a big-endian int32, int64 or doubles)
+  std::size_t count = 1;   // kDoubles: how many
+};
+using WireLayout = std::vector<WireField>;
+
 // Throws std::invalid_argument("<type>.<field>: expected ..., received ...") unless
 // data[0, size) is exactly one encoded Message within limits. Specialised for every project
-// message type (wire_check.cpp).
+// message type (wire_check.cpp). If layout is given, the fields walked are appended to it.
 template <typename Message>
-void CheckWire(const void* data, std::size_t size, const WireLimits& limits);
+void CheckWire(const void* data, std::size_t size, const WireLimits& limits,
+               WireLayout* layout = nullptr);
 
 // The byte offset of auth.mac in a buffer that passed CheckWire: always size - 32.
 inline constexpr std::size_t kAuthMacBytes = 32;

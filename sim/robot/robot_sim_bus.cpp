@@ -45,10 +45,6 @@ void RobotSimBus::OnMessage(const std::string& channel, const void* data, std::s
     sim_->RefuseCommand(RefusalOf(admission.refusal), admission.reason, now_utime);
     return;
   }
-  if (!admission.note.empty()) {
-    sim_->SetCommandSource(admission.message->auth.source);
-    if (note_) note_(admission.note);
-  }
   RobotCommand command;
   try {
     command = FromLcm(*admission.message);
@@ -57,7 +53,16 @@ void RobotSimBus::OnMessage(const std::string& channel, const void* data, std::s
     sim_->RefuseCommand(CommandRefusal::kMalformed, e.what(), now_utime);
     return;
   }
-  sim_->HandleCommand(command, now_utime);
+  const CommandResult result = sim_->HandleCommand(command, now_utime);
+  if (result.outcome == CommandOutcome::kRejected || result.outcome == CommandOutcome::kStale) {
+    // Not acted on: its stream does not become (or stay) the followed one for it.
+    gate.CountInvalid(channel, std::string(channel) + ": " + result.reason);
+    return;
+  }
+  if (!admission.note.empty()) {
+    sim_->SetCommandSource(admission.message->auth.source);
+    if (note_) note_(admission.note);
+  }
 }
 
 BusEvent RobotSimBus::Status(int64_t now_utime) {

@@ -142,7 +142,10 @@ TEST(EstimatorBusTest, MalformedMessagesAreCountedAndLoggedRateLimited) {
   const BusInputCounters& features_in = endpoint.gate().inputs().at(kImageFeaturesChannel);
   EXPECT_EQ(features_in.malformed, 10);
   EXPECT_EQ(features_in.invalid, 1);
-  EXPECT_EQ(features_in.accepted, 1);  // accepted by the gate, refused by the translator
+  // Let through by the gate, refused by the translator: counted invalid, not accepted, and
+  // its stream is not followed for it.
+  EXPECT_EQ(features_in.accepted, 0);
+  EXPECT_EQ(features_in.stream_source, "");
   // After the interval the next one is printed with the count held back.
   bus.OnMessage(kImageFeaturesChannel, garbage.data(), garbage.size(), 6000000);
   EXPECT_TRUE(Contains(out.str(), "(10 such since the last report)"));
