@@ -62,6 +62,17 @@ int main(int argc, char** argv) {
         truths == log.channels.end()) {
       throw std::runtime_error("expected TARGET_POSE, PBVS_STATUS and SIM_ROBOT_TRUTH in the log");
     }
+    // receive_utime holds the valid messages only, in step with the decoded vectors.
+    if (poses->second.receive_utime.empty() || log.servo_status.empty() ||
+        log.robot_truth.empty() ||
+        statuses->second.receive_utime.size() != log.servo_status.size() ||
+        truths->second.receive_utime.size() != log.robot_truth.size()) {
+      throw std::runtime_error(
+          "expected valid TARGET_POSE, PBVS_STATUS and SIM_ROBOT_TRUTH messages in the log, "
+          "received " + std::to_string(poses->second.receive_utime.size()) + ", " +
+          std::to_string(log.servo_status.size()) + " and " +
+          std::to_string(log.robot_truth.size()));
+    }
     const int64_t last_pose = poses->second.receive_utime.back();
     int64_t hold = -1;
     for (size_t i = 0; i < log.servo_status.size(); ++i) {

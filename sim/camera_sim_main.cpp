@@ -55,7 +55,7 @@ options:
                        URL without recv_buf_size, recv_buf_size=8388608 is added
   --mode MODE          markers: dots (default from the config) or apriltag
   --save-frames DIR    also write every published image as DIR/frame_<seq>.png
-  --occlude S:D        fault injection: cover the lens (uniform grey images, no feature
+  --occlude S:D[,S:D]  fault injection: cover the lens (uniform grey images, no feature
                        visible) from S s after the first frame for D s
   --help               this text
 
@@ -104,33 +104,53 @@ class TruthSubscriber {
   int64_t rejected_ = 0;
 };
 
-// --occlude START:DURATION: seconds after the first frame, for how long the lens is covered.
+// --occlude START:DURATION[,START:DURATION...]: seconds after the first frame, for how long
+// the lens is covered.
 struct Occlusion {
-  double start_s = -1.0;
-  double duration_s = 0.0;
+  std::vector<std::pair<double, double>> spans;  // start, duration (s)
   bool Covers(double since_first_s) const {
-    return start_s >= 0.0 && since_first_s >= start_s && since_first_s < start_s + duration_s;
+    for (const auto& [start, duration] : spans) {
+      if (since_first_s >= start && since_first_s < start + duration) return true;
+    }
+    return false;
+  }
+  std::string Describe() const {
+    std::ostringstream out;
+    for (const auto& [start, duration] : spans) {
+      out << (out.tellp() > 0 ? ", " : "") << "from " << start << " s for " << duration << " s";
+    }
+    return out.str();
   }
 };
 
 Occlusion ParseOcclusion(const std::string& text) {
-  const std::size_t colon = text.find(':');
   Occlusion occlusion;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    std::size_t used = 0;
-    occlusion.start_s = std::stod(text.substr(0, colon), &used);
-    if (used != colon) throw std::invalid_argument("start");
-    const std::string rest = text.substr(colon + 1);
-    occlusion.duration_s = std::stod(rest, &used);
-    if (used != rest.size()) throw std::invalid_argument("duration");
-  } catch (const std::exception&) {
-    throw pbvs::CommandLineError("--occlude: expected START:DURATION in seconds (e.g. 12:3), "
-                                 "received '" + text + "'");
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const std::size_t colon = item.find(':');
+    double start = 0.0, duration = 0.0;
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      std::size_t used = 0;
+      start = std::stod(item.substr(0, colon), &used);
+      if (used != colon) throw std::invalid_argument("start");
+      const std::string rest = item.substr(colon + 1);
+      duration = std::stod(rest, &used);
+      if (used != rest.size()) throw std::invalid_argument("duration");
+    } catch (const std::exception&) {
+      throw pbvs::CommandLineError(
+          "--occlude: expected START:DURATION[,START:DURATION...] in seconds (e.g. 12:3), "
+          "received '" + text + "'");
+    }
+    if (!(start >= 0.0) || !(duration > 0.0)) {
+      throw pbvs::CommandLineError(
+          "--occlude: expected START >= 0 and DURATION > 0 s, received '" + item + "'");
+    }
+    occlusion.spans.emplace_back(start, duration);
   }
-  if (!(occlusion.start_s >= 0.0) || !(occlusion.duration_s > 0.0)) {
-    throw pbvs::CommandLineError("--occlude: expected START >= 0 and DURATION > 0 s, received '" +
-                                 text + "'");
+  if (occlusion.spans.empty()) {
+    throw pbvs::CommandLineError("--occlude: expected START:DURATION, received ''");
   }
   return occlusion;
 }
@@ -220,10 +240,9 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
             << (writer ? ", saving frames to " + writer->directory() : std::string()) << "\n"
             << pbvs::CameraSimConfigToYaml(config) << kName << ": " << endpoint.Describe() << "\n"
             << pbvs::BusConfigToYaml(config.bus) << std::flush;
-  if (occlusion.start_s >= 0.0) {
+  if (!occlusion.spans.empty()) {
     std::cerr << kName << ": --occlude: the lens is covered (uniform grey images, no feature "
-              << "visible) from " << occlusion.start_s << " s after the first frame for "
-              << occlusion.duration_s << " s" << std::endl;
+              << "visible) " << occlusion.Describe() << " after the first frame" << std::endl;
   }
 
   const int64_t period_utime = std::llround(1e6 / config.frame_rate);

@@ -26,6 +26,11 @@ usage: sim/launch.sh [options]
   --fault-grace S       keep recording S seconds after a process dies (default 1)
   --grace S             SIGINT-to-SIGKILL grace when stopping (default 3)
   --no-evaluate         do not run pbvs_evaluate at the end
+  --priority MODE       auto (default): SCHED_FIFO for the real-time path (robot, camera,
+                        tracker, estimator, controller, logger) where permitted, else nice,
+                        else normal priority, saying which; or fifo, nice, none
+  --no-watchdog         do not stop the run when a process stops producing its output
+  --camera-sim-args A   extra arguments for pbvs_camera_sim (e.g. "--occlude 12:3")
   --build-dir DIR       where the binaries are (default: build/)
   -h, --help            this text
 TXT
@@ -36,6 +41,7 @@ duration=""; headless=0; scenario="closed_loop"; config_dir="$root/config"; run_
 lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608}"
 robot_driver=""; camera_driver=""; viewer=0; spy=0; fault_grace=1; grace=3; evaluate=1
 build_dir="$root/build"
+priority="auto"; watchdog=1; camera_sim_args=""
 
 die() { echo "launch: $*" >&2; exit 2; }
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1: expected a value, received nothing"; }
@@ -57,6 +63,9 @@ while [ $# -gt 0 ]; do
     --grace) need_value "$@"; is_number "$2" || die "--grace: expected seconds, received '$2'"; grace="$2"; shift 2 ;;
     --no-evaluate) evaluate=0; shift ;;
     --build-dir) need_value "$@"; build_dir="$2"; shift 2 ;;
+    --priority) need_value "$@"; case "$2" in auto|fifo|nice|none) priority="$2" ;; *) die "--priority: expected auto, fifo, nice or none, received '$2'" ;; esac; shift 2 ;;
+    --no-watchdog) watchdog=0; shift ;;
+    --camera-sim-args) need_value "$@"; camera_sim_args="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown option '$1'" ;;
   esac
@@ -64,7 +73,7 @@ done
 
 bin="$build_dir/bin"
 [ -d "$config_dir" ] || die "--config: expected a directory, received '$config_dir' (not found)"
-for tool in pbvs_launch_plan pbvs_bus_key pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
+for tool in pbvs_launch_plan pbvs_bus_key pbvs_watchdog pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
   [ -x "$bin/$tool" ] || die "expected $bin/$tool: build first (scripts/build.sh) or pass --build-dir"
 done
 command -v lcm-logger >/dev/null || die "expected lcm-logger on PATH (Debian package liblcm-bin)"
@@ -85,20 +94,80 @@ export PBVS_BUS_KEY_FILE="$run_dir/bus.key"
 echo "launch: scenario '$scenario' ($PBVS_SCENARIO_FILE), run directory $run_dir"
 echo "launch: LCM_DEFAULT_URL=$LCM_DEFAULT_URL"
 
+# The real-time path gets the CPU first, so a loaded machine delays other work, not the loop
+# (docs/DESIGN.md, "Load"). SCHED_FIFO where permitted (root or CAP_SYS_NICE; the kernel's RT
+# throttling still leaves 5 % to everything else), else a lower nice value, else nothing.
+# The order follows the loop's deadlines: the robot's 1 kHz servo first, then the controller,
+# the estimator and tracker, the camera, the logger.
+priority_mode="none"
+case "$priority" in
+  auto|fifo)
+    if command -v chrt >/dev/null && chrt -f 1 true 2>/dev/null; then priority_mode="fifo"
+    elif [ "$priority" = fifo ]; then die "--priority fifo: SCHED_FIFO is not permitted here (needs root or CAP_SYS_NICE)"
+    elif nice -n -1 true 2>/dev/null; then priority_mode="nice"
+    fi ;;
+  nice)
+    nice -n -1 true 2>/dev/null || die "--priority nice: a negative nice value is not permitted here (needs root or CAP_SYS_NICE)"
+    priority_mode="nice" ;;
+esac
+case "$priority_mode" in
+  fifo) echo "launch: real-time path at SCHED_FIFO (robot 30, controller 25, estimator 20, tracker 20, camera 15, logger 10)" ;;
+  nice) echo "launch: SCHED_FIFO not permitted: real-time path at nice -10 (logger -5)" ;;
+  none) [ "$priority" = none ] && echo "launch: --priority none: every process at normal priority" \
+          || echo "launch: cannot raise priorities (needs root or CAP_SYS_NICE): the loop runs at normal priority and may miss deadlines on a loaded machine" ;;
+esac
+with_priority() {  # fifo priority, command...: becomes the command under the chosen policy
+  local rt="$1"; shift
+  case "$priority_mode" in  # exec: the launcher's pid for it is the process itself
+    fifo) exec chrt -f "$rt" "$@" ;;
+    nice) exec nice -n "$([ "$rt" -le 10 ] && echo -5 || echo -10)" "$@" ;;
+    *) exec "$@" ;;
+  esac
+}
+
+# Camera images are ~300 kB: a receive buffer smaller than a few of them drops images when a
+# receiver is briefly late. LCM asks for recv_buf_size; the kernel caps it at rmem_max.
+requested_buf=$(sed -n 's/.*recv_buf_size=\([0-9]*\).*/\1/p' <<< "$LCM_DEFAULT_URL")
+rmem_max=$(cat /proc/sys/net/core/rmem_max 2>/dev/null || echo 0)
+if [ -n "$requested_buf" ] && [ "$rmem_max" -lt "$requested_buf" ]; then
+  if sysctl -q -w net.core.rmem_max="$requested_buf" 2>/dev/null; then
+    echo "launch: raised net.core.rmem_max from $rmem_max to $requested_buf for the receive buffers"
+  else
+    echo "launch: net.core.rmem_max is $rmem_max bytes, below the $requested_buf the LCM URL asks for (raising it needs root): images may be dropped under load"
+  fi
+fi
+
 names=(); pids=()
-start() {  # name, command...
-  local name="$1"; shift
-  "$@" > "$run_dir/$name.log" 2>&1 &
+start() {  # name, fifo priority (0: none), command...
+  local name="$1" rt="$2"; shift 2
+  if [ "$rt" -gt 0 ]; then
+    with_priority "$rt" "$@" > "$run_dir/$name.log" 2>&1 &
+  else
+    "$@" > "$run_dir/$name.log" 2>&1 &
+  fi
   names+=("$name"); pids+=($!)
   echo "launch: started $name (pid $!): $*"
+}
+
+# Peak resident memory (VmHWM) of every process still running, for the run's record.
+record_memory() {
+  local i
+  : > "$run_dir/memory.txt"
+  for i in "${!names[@]}"; do
+    local hwm
+    hwm=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/${pids[$i]}/status" 2>/dev/null)
+    [ -n "$hwm" ] && echo "${names[$i]} $hwm" >> "$run_dir/memory.txt"
+  done
+  echo "launch: peak memory (kB): $(tr '\n' ' ' < "$run_dir/memory.txt")"
 }
 
 stop_all() {
   # Controller first, so no command follows the others' shutdown; the logger last.
   local order=() i
+  for i in "${!names[@]}"; do [ "${names[$i]}" = watchdog ] && order+=("$i"); done
   for i in "${!names[@]}"; do [ "${names[$i]}" = controller ] && order+=("$i"); done
   for i in "${!names[@]}"; do
-    case "${names[$i]}" in controller|logger) ;; *) order+=("$i") ;; esac
+    case "${names[$i]}" in watchdog|controller|logger) ;; *) order+=("$i") ;; esac
   done
   for i in "${!names[@]}"; do [ "${names[$i]}" = logger ] && order+=("$i"); done
   for i in "${order[@]}"; do
@@ -120,25 +189,32 @@ stop_all() {
 interrupted=0
 trap 'interrupted=1' INT TERM
 
-start logger lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
+start logger 10 lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
 if [ -n "$robot_driver" ]; then
-  start robot bash -c "$robot_driver"
+  start robot 30 bash -c "$robot_driver"
 else
-  start robot_sim "$bin/pbvs_robot_sim" --config "$PBVS_ROBOT_SIM_CONFIG"
+  start robot_sim 30 "$bin/pbvs_robot_sim" --config "$PBVS_ROBOT_SIM_CONFIG"
 fi
 if [ -n "$camera_driver" ]; then
-  start camera bash -c "$camera_driver"
+  start camera 15 bash -c "$camera_driver"
 else
-  start camera_sim "$bin/pbvs_camera_sim" --config "$PBVS_CAMERA_SIM_CONFIG"
+  # shellcheck disable=SC2086  # the extra arguments are words
+  start camera_sim 15 "$bin/pbvs_camera_sim" --config "$PBVS_CAMERA_SIM_CONFIG" $camera_sim_args
 fi
-start tracker "$bin/pbvs_tracker" --config "$PBVS_TRACKER_CONFIG"
-start estimator "$bin/pbvs_estimator" --config "$PBVS_ESTIMATOR_CONFIG"
-start controller "$bin/pbvs_controller" --config "$PBVS_CONTROLLER_CONFIG"
-[ "$viewer" = 1 ] && start viewer "$bin/pbvs_viewer"
-[ "$spy" = 1 ] && start spy "$root/sim/spy.sh" --build-dir "$build_dir"
+start tracker 20 "$bin/pbvs_tracker" --config "$PBVS_TRACKER_CONFIG"
+start estimator 20 "$bin/pbvs_estimator" --config "$PBVS_ESTIMATOR_CONFIG"
+start controller 25 "$bin/pbvs_controller" --config "$PBVS_CONTROLLER_CONFIG"
+[ "$viewer" = 1 ] && start viewer 0 "$bin/pbvs_viewer"
+[ "$spy" = 1 ] && start spy 0 "$root/sim/spy.sh" --build-dir "$build_dir"
+if [ "$watchdog" = 1 ]; then
+  robot_name=$([ -n "$robot_driver" ] && echo robot || echo robot_sim)
+  camera_name=$([ -n "$camera_driver" ] && echo camera || echo camera_sim)
+  start watchdog 0 "$bin/pbvs_watchdog" \
+    --watch "$robot_name=ROBOT_STATUS,$camera_name=CAMERA_IMAGE,tracker=IMAGE_FEATURES,estimator=TARGET_POSE,controller=PBVS_STATUS"
+fi
 
 start_time=$(date +%s.%N)
-dead=""; dead_code=0
+dead=""; dead_code=0; dead_reason="died"
 while [ "$interrupted" = 0 ]; do
   for i in "${!names[@]}"; do
     if ! kill -0 "${pids[$i]}" 2>/dev/null; then
@@ -155,7 +231,14 @@ while [ "$interrupted" = 0 ]; do
 done
 
 status=0
-if [ -n "$dead" ]; then
+if [ "$dead" = watchdog ] && [ "$dead_code" = 3 ]; then
+  # Alive but silent: name the process the watchdog found, not the watchdog.
+  fault=$(sed -n 's/^pbvs_watchdog: FAULT: //p' "$run_dir/watchdog.log" | tail -n 1)
+  echo "launch: FAULT: $fault" >&2
+  dead="${fault%% *}"; dead_reason="stopped producing"
+  sleep "$fault_grace"
+  status=1
+elif [ -n "$dead" ]; then
   echo "launch: $dead died (exit code $dead_code); see $run_dir/$dead.log" >&2
   tail -n 5 "$run_dir/$dead.log" >&2
   sleep "$fault_grace"
@@ -163,11 +246,12 @@ if [ -n "$dead" ]; then
 elif [ "$interrupted" = 1 ]; then
   echo "launch: stopping on request"
 fi
+record_memory
 stop_all
 echo "launch: all processes stopped; recording $run_dir/run.lcmlog"
 if [ "$evaluate" = 1 ] && [ -z "$camera_driver" ] && [ -s "$run_dir/run.lcmlog" ]; then
   "$bin/pbvs_evaluate" "$run_dir/run.lcmlog" --out "$run_dir" --json "$run_dir/evaluation.json" \
     | tee "$run_dir/evaluation.md"
 fi
-[ -n "$dead" ] && echo "launch: FAILED: $dead died" >&2
+[ -n "$dead" ] && echo "launch: FAILED: $dead $dead_reason" >&2
 exit "$status"

@@ -54,8 +54,20 @@ set_tests_properties(tracker_bad_image PROPERTIES TIMEOUT 60)
 # test, and the launcher's refusals of bad input.
 add_test(NAME closed_loop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/closed_loop_test.sh ${PROJECT_BINARY_DIR} 60)
-add_test(NAME fault_kill_estimator
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/fault_test.sh ${PROJECT_BINARY_DIR} 12)
 add_test(NAME launch_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_bad_input_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(closed_loop fault_kill_estimator PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(closed_loop PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+
+# The fault suite (integration/fault_suite.sh): the loop under a hostile bus, killed and
+# stopped processes, feature loss and CPU load. Each case is a whole loop, so they run alone.
+set(PBVS_FAULT_CASES fuzz one_packet rogue stop watchdog occlusion load)
+foreach(case ${PBVS_FAULT_CASES})
+  add_test(NAME fault_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/fault_suite.sh ${PROJECT_BINARY_DIR} ${case})
+  set_tests_properties(fault_${case} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+foreach(process robot_sim camera_sim tracker estimator controller)
+  add_test(NAME fault_kill_${process}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/fault_suite.sh ${PROJECT_BINARY_DIR} kill ${process})
+  set_tests_properties(fault_kill_${process} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+endforeach()

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "bus/message_auth.h"
@@ -10,6 +11,18 @@ namespace pbvs {
 namespace {
 
 int64_t Utime(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e6)); }
+
+// a - b, saturated at the int64 limits: a stamp is the sender's and may be any int64, and a
+// signed overflow would turn a stamp far behind into one far ahead (and is undefined).
+int64_t Difference(int64_t a, int64_t b) {
+  if (b > 0 && a < std::numeric_limits<int64_t>::min() + b) {
+    return std::numeric_limits<int64_t>::min();
+  }
+  if (b < 0 && a > std::numeric_limits<int64_t>::max() + b) {
+    return std::numeric_limits<int64_t>::max();
+  }
+  return a - b;
+}
 
 void CheckSeconds(const char* name, double value, double min, double max) {
   if (!(value > min && value <= max)) {
@@ -111,18 +124,18 @@ BusRefusal BusGate::Check(const std::string& channel, const uint8_t* data, std::
   const int64_t future = Utime(options_.window.max_future_s);
   const int64_t age = Utime(options_.window.max_age_s);
   const char* sent_name = publish_utime ? "publish_utime" : "utime";
-  if (sent - now_utime > future) {
-    *reason = std::string(sent_name) + " " + FormatUtimeSeconds(sent - now_utime) +
+  if (Difference(sent, now_utime) > future) {
+    *reason = std::string(sent_name) + " " + FormatUtimeSeconds(Difference(sent, now_utime)) +
               " ahead of this receiver's clock (window +" + FormatUtimeSeconds(future) + ")";
     return BusRefusal::kOutOfWindow;
   }
-  if (now_utime - sent > age) {
-    *reason = std::string(sent_name) + " " + FormatUtimeSeconds(now_utime - sent) +
+  if (Difference(now_utime, sent) > age) {
+    *reason = std::string(sent_name) + " " + FormatUtimeSeconds(Difference(now_utime, sent)) +
               " behind this receiver's clock (window -" + FormatUtimeSeconds(age) + ")";
     return BusRefusal::kOutOfWindow;
   }
-  if (publish_utime && utime - now_utime > future) {
-    *reason = "utime " + FormatUtimeSeconds(utime - now_utime) +
+  if (publish_utime && Difference(utime, now_utime) > future) {
+    *reason = "utime " + FormatUtimeSeconds(Difference(utime, now_utime)) +
               " ahead of this receiver's clock (window +" + FormatUtimeSeconds(future) + ")";
     return BusRefusal::kOutOfWindow;
   }

@@ -7,6 +7,19 @@
 #include "config/yaml_format.h"
 
 namespace pbvs {
+namespace {
+
+// Validates the defaults with only `field` taken from `loaded`: that key's own check, so an
+// error names the key holding the bad value (the options' Validate() checks every field).
+template <typename Options, typename T>
+void CheckKey(const YamlReader& reader, const std::string& key, const std::string& expected,
+              T Options::*field, const Options& loaded) {
+  Options options;
+  options.*field = loaded.*field;
+  reader.Check(key, expected, [&] { options.Validate(); });
+}
+
+}  // namespace
 
 void BusConfig::Validate() const {
   gate.Validate();
@@ -32,20 +45,28 @@ BusConfig LoadBusConfig(const YamlReader& reader) {
     window.RejectUnknownKeys({"max_future_s", "max_age_s"});
     g.window.max_future_s = window.GetDouble("max_future_s", g.window.max_future_s);
     g.window.max_age_s = window.GetDouble("max_age_s", g.window.max_age_s);
-    window.Check("max_future_s", "a valid time window", [&] { g.window.Validate(); });
+    CheckKey(window, "max_future_s", "a valid time window", &StampWindow::max_future_s, g.window);
+    CheckKey(window, "max_age_s", "a valid time window", &StampWindow::max_age_s, g.window);
   }
   g.require_authentication = reader.GetBool("require_authentication", g.require_authentication);
   g.stream_takeover_s = reader.GetDouble("stream_takeover_s", g.stream_takeover_s);
+  CheckKey(reader, "stream_takeover_s", "a valid takeover time",
+           &BusGateOptions::stream_takeover_s, g);
   if (reader.Has("limits")) {
     const YamlReader limits = reader.Child("limits");
     limits.RejectUnknownKeys({"max_joints", "max_features", "max_string_bytes"});
     g.limits.max_joints = limits.GetInt("max_joints", g.limits.max_joints);
     g.limits.max_features = limits.GetInt("max_features", g.limits.max_features);
     g.limits.max_string_bytes = limits.GetInt("max_string_bytes", g.limits.max_string_bytes);
-    limits.Check("max_joints", "positive limits", [&] { g.limits.Validate(); });
+    CheckKey(limits, "max_joints", "a positive limit", &WireLimits::max_joints, g.limits);
+    CheckKey(limits, "max_features", "a positive limit", &WireLimits::max_features, g.limits);
+    CheckKey(limits, "max_string_bytes", "a positive limit", &WireLimits::max_string_bytes,
+             g.limits);
   }
   config.health_period_s = reader.GetDouble("health_period_s", config.health_period_s);
-  reader.Check("stream_takeover_s", "a valid bus config", [&] { config.Validate(); });
+  CheckKey(reader, "health_period_s", "a valid health period", &BusConfig::health_period_s,
+           config);
+  reader.Check("", "a valid bus config", [&] { config.Validate(); });
   return config;
 }
 

@@ -46,6 +46,7 @@ int64_t DecodeInto(BusGate* gate, const LogRecord& event, std::vector<Value>* ou
   try {
     out->push_back(FromLcm(message));
   } catch (const std::invalid_argument& e) {
+    gate->CountInvalid(event.channel, e.what());  // nor does its stream become the followed one
     throw Refused(BusRefusal::kInvalid, e.what());
   }
   return message.utime;
@@ -56,6 +57,7 @@ int64_t DecodeImageHeader(BusGate* gate, const LogRecord& event, std::vector<Ima
   try {
     FromLcm(message);  // validates size against width x height
   } catch (const std::invalid_argument& e) {
+    gate->CountInvalid(event.channel, e.what());
     throw Refused(BusRefusal::kInvalid, e.what());
   }
   out->push_back({message.utime, message.seq, message.width, message.height});

@@ -524,6 +524,37 @@ TYPED_TEST(WireCheckEveryTypeTest, LayoutMatchesTheGeneratedEncoder) {
             0);
 }
 
+// CheckWire reports where it found the counts and string lengths (the fuzzer aims at them):
+// the same places, in the same order, as the layout above.
+TYPED_TEST(WireCheckEveryTypeTest, CheckWiresReportedLayoutMatches) {
+  const std::vector<uint8_t> bytes = this->Bytes();
+  const Layout expected = this->Describe();
+  const std::string type = TypeParam::getTypeName();
+  WireLayout reported;
+  CheckWire<TypeParam>(bytes.data(), bytes.size(), WireLimits(), &reported);
+  std::vector<std::pair<std::string, std::size_t>> counts, strings;
+  for (const WireField& field : reported) {
+    if (field.kind == WireField::kCount) counts.emplace_back(field.name, field.offset);
+    if (field.kind == WireField::kStringLength) strings.emplace_back(field.name, field.offset);
+    ASSERT_LE(field.offset + (field.kind == WireField::kDoubles ? 8 * field.count : 4),
+              bytes.size())
+        << field.name;
+    if (field.name == type + ".utime") {
+      ASSERT_EQ(field.kind, WireField::kStamp);
+      int64_t utime = 0;
+      for (int i = 0; i < 8; ++i) utime = (utime << 8) | bytes[field.offset + i];
+      EXPECT_EQ(utime, this->Make().utime);
+    }
+  }
+  std::vector<std::pair<std::string, std::size_t>> expected_counts, expected_strings;
+  for (const CountField& c : expected.counts()) expected_counts.emplace_back(type + "." + c.name, c.offset);
+  for (const StringField& f : expected.strings()) {
+    expected_strings.emplace_back(type + "." + f.name, f.offset);
+  }
+  EXPECT_EQ(counts, expected_counts);
+  EXPECT_EQ(strings, expected_strings);
+}
+
 TYPED_TEST(WireCheckEveryTypeTest, WellFormedMessagePassesAndDecodesIdentically) {
   const std::vector<uint8_t> bytes = this->Bytes();
   AllocationGuard guard(kAllocationCap);
