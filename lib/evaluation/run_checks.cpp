@@ -52,36 +52,49 @@ ServoSafety CheckServoSafety(const BusLog& log, int min_features) {
   const std::vector<int64_t>& pose_t = ReceiveTimes(log, "TARGET_POSE");
   const std::vector<int64_t>& model_t = ReceiveTimes(log, "TARGET_MODEL");
   const int64_t origin = status_t.empty() ? 0 : status_t.front();
-  std::size_t pose = 0, model = 0;
-  std::map<int, bool> converged_by_version;  // the latest TARGET_MODEL of each version so far
-  std::optional<PoseEstimate> latest_pose;
-  for (std::size_t i = 0; i < status_t.size() && i < log.servo_status.size(); ++i) {
-    while (pose < pose_t.size() && pose < log.target_pose.size() && pose_t[pose] <= status_t[i]) {
-      latest_pose = log.target_pose[pose++];
-    }
-    while (model < model_t.size() && model < log.target_model.size() &&
-           model_t[model] <= status_t[i]) {
+  // Each pose with what was known of its model version when it arrived: the estimator
+  // publishes a new version's TARGET_MODEL before the first pose made with it.
+  struct Judged {
+    int features = 0;
+    int version = 0;
+    std::optional<bool> converged;  // nullopt: that version's TARGET_MODEL not seen yet
+  };
+  std::map<int64_t, Judged> poses;  // by pose utime (the exposure), which PBVS_STATUS cites
+  std::map<int, bool> converged_by_version;
+  std::size_t model = 0;
+  for (std::size_t p = 0; p < pose_t.size() && p < log.target_pose.size(); ++p) {
+    while (model < model_t.size() && model < log.target_model.size() && model_t[model] <= pose_t[p]) {
       const ModelEstimate& m = log.target_model[model++];
       converged_by_version[m.model_version] = m.converged;
     }
-    const ServoMode mode = log.servo_status[i].mode;
-    if (mode != ServoMode::kServo && mode != ServoMode::kConverged) continue;
+    const PoseEstimate& pose = log.target_pose[p];
+    Judged judged{pose.num_features_used, pose.model_version, std::nullopt};
+    const auto version = converged_by_version.find(pose.model_version);
+    if (version != converged_by_version.end()) judged.converged = version->second;
+    poses[pose.utime] = judged;
+  }
+  for (std::size_t i = 0; i < status_t.size() && i < log.servo_status.size(); ++i) {
+    const ServoStatus& status = log.servo_status[i];
+    if (status.mode != ServoMode::kServo && status.mode != ServoMode::kConverged) continue;
     ++safety.servo_statuses;
-    if (!latest_pose) continue;
+    // The pose the controller acted on (ServoStatus.utime is its utime).
+    const auto acted_on = poses.find(status.utime);
+    if (acted_on == poses.end()) continue;  // a pose the log lost: nothing to judge
+    const Judged& pose = acted_on->second;
     std::string violation;
-    if (latest_pose->num_features_used < min_features) {
+    if (pose.features < min_features) {
       ++safety.on_too_few_features;
-      violation = "pose from " + std::to_string(latest_pose->num_features_used) + " features";
+      violation = "pose from " + std::to_string(pose.features) + " features";
     }
-    const auto version = converged_by_version.find(latest_pose->model_version);
-    if (version == converged_by_version.end() || !version->second) {
+    if (!pose.converged.value_or(false)) {
       ++safety.on_unconverged_model;
       violation += (violation.empty() ? "" : ", ") + std::string("model v") +
-                   std::to_string(latest_pose->model_version) +
-                   (version == converged_by_version.end() ? " never published" : " not converged");
+                   std::to_string(pose.version) +
+                   (pose.converged ? " not converged" : " never published before it");
     }
     if (!violation.empty() && safety.first_violation.empty()) {
-      safety.first_violation = At(status_t[i], origin) + ": " + ToString(mode) + " on a " + violation;
+      safety.first_violation =
+          At(status_t[i], origin) + ": " + ToString(status.mode) + " on a " + violation;
     }
   }
   return safety;

@@ -21,9 +21,9 @@ std::optional<double> MaxJointMotion(const BusLog& log, int64_t from_utime, int6
 std::optional<int64_t> FirstFaultFlag(const BusLog& log, int flags, int64_t from_utime);
 
 // Whether the controller servoed only on estimates it could trust: for every PBVS_STATUS in
-// SERVO or CONVERGED, the latest TARGET_POSE before it was updated from at least
-// min_features features and made with a model version whose TARGET_MODEL (the latest of that
-// version before it) was converged.
+// SERVO or CONVERGED, the TARGET_POSE it acted on (its utime) was updated from at least
+// min_features features and made with a model version whose TARGET_MODEL, the latest of that
+// version received before the pose, was converged.
 struct ServoSafety {
   int servo_statuses = 0;          // PBVS_STATUS in SERVO or CONVERGED
   int on_too_few_features = 0;
