@@ -63,6 +63,11 @@ min_pose_features: 4
 # and the latest ROBOT_STATUS utime), or the ROBOT_STATUS older than `robot_status`. While
 # servoing, a pause in the poses longer than `command_keepalive` repeats the last command,
 # so the robot's own command timeout (robot_sim.yaml: 0.1 s) does not fire first.
+# `pose` is the delay the servo tolerates: e' = -lambda e(t - tau) keeps a phase margin of
+# pi/2 - lambda tau, at least 45 deg at the gain's largest lambda (at_zero, 4 1/s) while
+# tau <= (pi / 4) / 4 = 0.196 s; an older pose is not servoed on. `robot_status`: 20 periods
+# of the 100 Hz ROBOT_STATUS. Both hold under load because the launcher gives the loop
+# priority (docs/DESIGN.md, "Load"), not because they are loose.
 timeouts: {pose: 0.2, robot_status: 0.2, command_keepalive: 0.05}   # s
 
 # q_cmd = q_measured + q_dot * dt with dt the interval between poses; the nominal is used

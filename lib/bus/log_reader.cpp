@@ -34,6 +34,9 @@ LogReader::LogReader(const std::string& path, int64_t max_event_bytes)
     throw std::runtime_error("cannot open LCM log '" + path + "' (" + std::strerror(errno) +
                              "): expected a file written by lcm-logger");
   }
+  // The size at open: a log still being written is read as far as it was then.
+  if (std::fseek(file_, 0, SEEK_END) == 0) file_bytes_ = std::ftell(file_);
+  std::fseek(file_, 0, SEEK_SET);
 }
 
 LogReader::~LogReader() {
@@ -87,7 +90,13 @@ bool LogReader::Next(LogRecord* record) {
       counters_.truncated = true;
       return false;
     }
-    // Bounded by max_event_bytes; a data length beyond the file's end fails the read.
+    // Bounded by max_event_bytes, and never more than the file still holds: a data length
+    // beyond the end is a truncated last event, found without allocating it.
+    const long here = std::ftell(file_);
+    if (file_bytes_ >= 0 && here >= 0 && data_bytes > file_bytes_ - here) {
+      counters_.truncated = true;
+      return false;
+    }
     record->data.resize(static_cast<std::size_t>(data_bytes));
     if (data_bytes > 0 && !ReadExactly(record->data.data(), record->data.size())) {
       counters_.truncated = true;

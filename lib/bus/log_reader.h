@@ -56,6 +56,7 @@ class LogReader {
   std::string path_;
   int64_t max_event_bytes_;
   std::FILE* file_ = nullptr;
+  long file_bytes_ = -1;  // at open; -1 if unknown
   LogReaderCounters counters_;
 };
 

@@ -1,5 +1,7 @@
 #include "bus/process_health.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -27,8 +29,12 @@ process_health_t ToLcm(const ProcessHealth& health, int max_string_bytes) {
   message.pid = health.pid;
   message.uptime = std::isfinite(health.uptime_s) ? health.uptime_s : 0.0;
   message.note = Bounded(health.note, max_string_bytes);
-  message.num_inputs = static_cast<int32_t>(health.inputs.size());
-  for (const auto& [channel, c] : health.inputs) {
+  // At most the receivers' limit of inputs, so the message always passes CheckWire.
+  const std::size_t inputs =
+      std::min(health.inputs.size(), static_cast<std::size_t>(WireLimits().max_health_inputs));
+  message.num_inputs = static_cast<int32_t>(inputs);
+  for (std::size_t i = 0; i < inputs; ++i) {
+    const auto& [channel, c] = health.inputs[i];
     bus_input_t input{};
     input.channel = Bounded(channel, max_string_bytes);
     input.accepted = c.accepted;

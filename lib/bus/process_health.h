@@ -23,7 +23,8 @@ struct ProcessHealth {
   std::vector<std::pair<std::string, BusInputCounters>> inputs;  // by channel
 };
 
-// ToLcm truncates strings to max_string_bytes so the message always passes CheckWire.
+// ToLcm truncates strings to max_string_bytes and the inputs to WireLimits().max_health_inputs
+// so the message always passes CheckWire.
 process_health_t ToLcm(const ProcessHealth& health, int max_string_bytes);
 // Checks counts >= 0 and utime >= 0; throws std::invalid_argument naming the field.
 ProcessHealth FromLcm(const process_health_t& message);

@@ -144,6 +144,62 @@ TEST(StreamFollowerTest, SequenceOfANewStreamIsItsFirstReference) {
   EXPECT_EQ(follower.Decide(kFirst, 1001, "late", 2).verdict, StreamVerdict::kAccept);
 }
 
+// RevertLast: the receiver refused the values of the message just accepted.
+TEST(StreamFollowerTest, RevertingTheFirstMessageFollowsNothing) {
+  StreamFollower follower(kTakeover);
+  ASSERT_EQ(follower.Decide(kFirst, 1, "buggy", 0).verdict, StreamVerdict::kAccept);
+  follower.RevertLast();
+  EXPECT_EQ(follower.followed_source(), "");
+  // Another stream is followed at once, not refused as a second publisher.
+  const StreamDecision decision = follower.Decide(kSecond, 1, "robot", 1);
+  EXPECT_EQ(decision.verdict, StreamVerdict::kAccept);
+  EXPECT_EQ(decision.note, "following 'robot' (stream 000000000000000b)");
+}
+
+TEST(StreamFollowerTest, RevertingAMessageOfTheFollowedStreamUndoesItsSequenceAndTime) {
+  StreamFollower follower(kTakeover);
+  ASSERT_EQ(follower.Decide(kFirst, 1, "robot", 0).verdict, StreamVerdict::kAccept);
+  ASSERT_EQ(follower.Decide(kFirst, 2, "robot", 1'000'000).verdict, StreamVerdict::kAccept);
+  follower.RevertLast();
+  EXPECT_EQ(follower.followed_source(), "robot");
+  // Its sequence is not consumed...
+  EXPECT_EQ(follower.Decide(kFirst, 2, "robot", 1'000'000).verdict, StreamVerdict::kAccept);
+  follower.RevertLast();
+  // ...and it did not keep the stream live: silent since 0, so another takes over at 1.5 s.
+  EXPECT_EQ(follower.Decide(kSecond, 1, "other", kTakeoverUtime).verdict, StreamVerdict::kAccept);
+}
+
+TEST(StreamFollowerTest, RevertingATakeoverRestoresTheStreamsBefore) {
+  StreamFollower follower(kTakeover);
+  ASSERT_EQ(follower.Decide(kFirst, 10, "A", 0).verdict, StreamVerdict::kAccept);
+  ASSERT_EQ(follower.Decide(kSecond, 1, "B", kTakeoverUtime).verdict, StreamVerdict::kAccept);
+  // A comes back (it was stopped) with an invalid message: undone, B stays followed and A's
+  // earlier messages stay replays.
+  ASSERT_EQ(follower.Decide(kFirst, 11, "A", 3 * kTakeoverUtime).verdict, StreamVerdict::kAccept);
+  follower.RevertLast();
+  EXPECT_EQ(follower.followed_source(), "B");
+  EXPECT_EQ(follower.Decide(kFirst, 10, "A", 3 * kTakeoverUtime).verdict,
+            StreamVerdict::kReplayed);
+  // B was silent since 1.5 s, so A's next valid message takes over.
+  EXPECT_EQ(follower.Decide(kFirst, 12, "A", 3 * kTakeoverUtime).verdict, StreamVerdict::kAccept);
+  EXPECT_EQ(follower.followed_source(), "A");
+}
+
+TEST(StreamFollowerTest, RevertLastUndoesOnlyTheLastAcceptAndOnlyOnce) {
+  StreamFollower follower(kTakeover);
+  ASSERT_EQ(follower.Decide(kFirst, 1, "A", 0).verdict, StreamVerdict::kAccept);
+  ASSERT_EQ(follower.Decide(kFirst, 2, "A", 10).verdict, StreamVerdict::kAccept);
+  follower.RevertLast();
+  follower.RevertLast();  // a no-op: sequence 1 stays accepted
+  EXPECT_EQ(follower.Decide(kFirst, 1, "A", 20).verdict, StreamVerdict::kReplayed);
+  // After a refusal there is nothing to undo: the earlier accept stands.
+  ASSERT_EQ(follower.Decide(kFirst, 2, "A", 30).verdict, StreamVerdict::kAccept);
+  ASSERT_EQ(follower.Decide(kSecond, 1, "B", 40).verdict, StreamVerdict::kForeign);
+  follower.RevertLast();
+  EXPECT_EQ(follower.Decide(kFirst, 2, "A", 50).verdict, StreamVerdict::kReplayed);
+  EXPECT_EQ(follower.followed_source(), "A");
+}
+
 TEST(StreamFollowerTest, DescribesStreamsAndDurations) {
   EXPECT_EQ(DescribeStream(0xff, "pbvs_tracker pid 3"), "'pbvs_tracker pid 3' (stream 00000000000000ff)");
   EXPECT_EQ(DescribeStream(0xfedcba9876543210ULL, ""), "'(no source)' (stream fedcba9876543210)");

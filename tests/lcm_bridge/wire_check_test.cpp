@@ -475,7 +475,6 @@ void ExpectRefused(const std::vector<uint8_t>& bytes, const std::string& part,
   EXPECT_EQ(guard.refused(), 0) << "something asked for " << guard.largest() << " bytes";
 }
 
-
 // ---------------------------------------------------------------------------------------------
 // The same checks for every project message type.
 

@@ -59,13 +59,16 @@ namespace pbvs {
 namespace test {
 namespace {
 
+// An explicit call, which the compiler may not elide as it may a new-expression.
+void AllocateAndFree(std::size_t bytes) { ::operator delete(::operator new(bytes)); }
+
 TEST(AllocationGuardTest, RefusesRequestsAboveItsCapAndRecordsTheLargest) {
   AllocationGuard guard(1024);
   void* small = ::operator new(1000);
   ::operator delete(small);
   EXPECT_EQ(guard.largest(), 1000u);
   EXPECT_EQ(guard.refused(), 0);
-  EXPECT_THROW(::operator new(1025), std::bad_alloc);
+  EXPECT_THROW(AllocateAndFree(1025), std::bad_alloc);
   EXPECT_EQ(guard.refused(), 1);
   EXPECT_EQ(guard.largest(), 1025u);
 }
@@ -85,7 +88,7 @@ TEST(AllocationGuardTest, NestedGuardsReportToTheOuterAndTheCapEndsWithTheGuard)
   AllocationGuard outer(std::size_t{1} << 30);
   {
     AllocationGuard inner(100);
-    EXPECT_THROW(::operator new(200), std::bad_alloc);
+    EXPECT_THROW(AllocateAndFree(200), std::bad_alloc);
     EXPECT_EQ(inner.refused(), 1);
   }
   EXPECT_EQ(outer.largest(), 200u);
