@@ -26,6 +26,7 @@
 
 #include "bus/bus_key.h"
 #include "bus/stream_follower.h"
+#include "lcm_bridge/field_checks.h"
 #include "lcm_bridge/lcm_codec.h"
 #include "lcm_bridge/wire_check.h"
 
@@ -158,6 +159,10 @@ Admission<Message> BusGate::Admit(const std::string& channel, const void* data,
   } catch (const std::invalid_argument& e) {
     return Refuse<Message>(channel, BusRefusal::kMalformed, e.what());
   }
+  // The source is the sender's text: it reaches logs, PBVS_HEALTH and ROBOT_STATUS, so no
+  // control byte of it goes further (the MAC is checked on the bytes as sent).
+  message.auth.source = LcmText(message.auth.source,
+                                static_cast<std::size_t>(options_.limits.max_string_bytes));
   std::optional<int64_t> publish_utime;
   if constexpr (bus_gate_internal::HasPublishUtime<Message>::value) {
     publish_utime = message.publish_utime;

@@ -1,5 +1,7 @@
 #include "bus/process_health.h"
 
+#include "lcm_bridge/field_checks.h"
+
 #include <algorithm>
 
 #include <cmath>
@@ -10,7 +12,7 @@ namespace pbvs {
 namespace {
 
 std::string Bounded(const std::string& text, int max_bytes) {
-  return text.substr(0, static_cast<std::size_t>(std::max(0, max_bytes)));
+  return LcmText(text, static_cast<std::size_t>(std::max(0, max_bytes)));
 }
 
 void NonNegative(const std::string& where, int64_t value) {

@@ -115,4 +115,14 @@ void PoseToFields(const std::string& what, const Pose& X, double p[3], double rp
 }
 
 }  // namespace lcm_bridge_internal
+
+std::string LcmText(const std::string& text, std::size_t max_bytes) {
+  std::string clean = text.substr(0, max_bytes);
+  for (char& c : clean) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) c = '?';
+  }
+  return clean;
+}
+
 }  // namespace pbvs

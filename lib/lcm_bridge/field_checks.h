@@ -22,6 +22,7 @@ namespace lcm_bridge_internal {
 // "field[index]", for naming one element in a message.
 std::string Indexed(const std::string& field, int index);
 
+
 // value must be finite.
 void CheckFinite(const std::string& where, double value);
 // Every values[i] must be finite (and >= 0 if non_negative); names the first bad index.
@@ -54,4 +55,10 @@ Pose PoseFromFields(const std::string& p_where, const double p[3], const std::st
 void PoseToFields(const std::string& what, const Pose& X, double p[3], double rpy[3]);
 
 }  // namespace lcm_bridge_internal
+// Text for (or from) an LCM string field: control bytes (NUL above all: LCM's encoder would
+// stop at it and write fewer bytes than it announced) become '?', and the text is cut to
+// max_bytes. Text taken from a message (a publisher's source, a reason quoting one) passes
+// through here before it is logged, republished or shown.
+std::string LcmText(const std::string& text, std::size_t max_bytes = 4096);
+
 }  // namespace pbvs

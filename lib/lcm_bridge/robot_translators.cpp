@@ -109,8 +109,8 @@ RobotStatus FromLcm(const robot_status_t& message, int expected_num_joints) {
   status.last_command_utime = message.last_command_utime;
   status.commands_unauthenticated = message.commands_unauthenticated;
   status.commands_foreign = message.commands_foreign;
-  status.command_source = message.command_source;
-  status.last_refusal = message.last_refusal;
+  status.command_source = LcmText(message.command_source);
+  status.last_refusal = LcmText(message.last_refusal);
   return status;
 }
 
@@ -134,8 +134,8 @@ robot_status_t ToLcm(const RobotStatus& status) {
   message.last_command_utime = status.last_command_utime;
   message.commands_unauthenticated = status.commands_unauthenticated;
   message.commands_foreign = status.commands_foreign;
-  message.command_source = status.command_source;
-  message.last_refusal = status.last_refusal;
+  message.command_source = LcmText(status.command_source);
+  message.last_refusal = LcmText(status.last_refusal);
   CheckStatus(message, kAnyNumJoints);
   return message;
 }

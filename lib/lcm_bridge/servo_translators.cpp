@@ -61,7 +61,7 @@ ServoStatus FromLcm(const servo_status_t& message) {
   status.X_EO_desired = PoseFromFields("servo_status_t.desired_p_EO", message.desired_p_EO,
                                        "servo_status_t.desired_rpy_EO", message.desired_rpy_EO);
   status.reason = static_cast<ServoReason>(message.reason);
-  status.message = message.message;
+  status.message = LcmText(message.message);
   return status;
 }
 
@@ -77,7 +77,7 @@ servo_status_t ToLcm(const ServoStatus& status) {
   PoseToFields("ServoStatus.X_EO_desired", status.X_EO_desired, message.desired_p_EO,
                message.desired_rpy_EO);
   message.reason = static_cast<int8_t>(status.reason);
-  message.message = status.message;
+  message.message = LcmText(status.message);
   CheckServoStatus(message);
   return message;
 }

@@ -144,7 +144,7 @@ ModelEstimate FromLcm(const target_model_t& message) {
   estimate.skips_feature_missing = message.skips_feature_missing;
   estimate.skips_low_parallax = message.skips_low_parallax;
   estimate.skips_degenerate = message.skips_degenerate;
-  estimate.last_skip_reason = message.last_skip_reason;
+  estimate.last_skip_reason = LcmText(message.last_skip_reason);
   estimate.origin_label = message.origin_label;
   estimate.axis_label = message.axis_label;
   estimate.plane_label = message.plane_label;
@@ -173,7 +173,7 @@ target_model_t ToLcm(const ModelEstimate& estimate) {
   message.skips_feature_missing = estimate.skips_feature_missing;
   message.skips_low_parallax = estimate.skips_low_parallax;
   message.skips_degenerate = estimate.skips_degenerate;
-  message.last_skip_reason = estimate.last_skip_reason;
+  message.last_skip_reason = LcmText(estimate.last_skip_reason);
   message.origin_label = estimate.origin_label;
   message.axis_label = estimate.axis_label;
   message.plane_label = estimate.plane_label;

@@ -66,3 +66,16 @@ TEST(LcmFieldChecksTest, PoseFieldsRoundTripAndRejectNonRotations) {
 }  // namespace
 }  // namespace lcm_bridge_internal
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(LcmTextTest, ControlBytesBecomeQuestionMarksAndTheTextIsCut) {
+  EXPECT_EQ(LcmText(std::string("a\0b\n\x7f" "c", 6)), "a?b??c");
+  EXPECT_EQ(LcmText("plain text, 0.5 mm"), "plain text, 0.5 mm");
+  EXPECT_EQ(LcmText("abcdef", 3), "abc");
+  EXPECT_EQ(LcmText("", 3), "");
+}
+
+}  // namespace
+}  // namespace pbvs
