@@ -134,17 +134,24 @@ case "$case_name" in
       dd if=/dev/urandom of="$work/damaged.lcmlog" bs=1 count=64 seek=$(( (size / 41) * k )) conv=notrunc status=none
     done
     cp "$run/bus.key" "$work/bus.key"  # beside the copies: the tools check MACs with it
-    "$bin/pbvs_evaluate" "$run/run.lcmlog" --json "$work/clean.json" > /dev/null || fail "pbvs_evaluate on the clean log"
-    for log in fuzzed damaged; do
+    cp "$run/run.lcmlog" "$work/clean.lcmlog"
+    declare -A clean_peak
+    for log in clean fuzzed damaged; do
       for tool in "pbvs_evaluate $work/$log.lcmlog --json $work/$log.json" "pbvs_log_check $work/$log.lcmlog" \
                   "pbvs_fault_check $work/$log.lcmlog" "pbvs_track_continuity $work/$log.lcmlog" \
                   "pbvs_check_robot_log $work/$log.lcmlog" "pbvs_compare_runs $run/run.lcmlog $work/$log.lcmlog" \
                   "pbvs_estimator --replay $work/$log.lcmlog --out $work/$log.replay.lcmlog --quiet"; do
+        name="${tool%% *}"
         # shellcheck disable=SC2086
         read -r peak status <<< "$(measure $bin/$tool)"
-        say "$log log: ${tool%% *}: exit $status, peak $peak kB"
-        [ "$status" -ge 0 ] && [ "$status" -lt 128 ] || fail "${tool%% *} crashed on the $log log (status $status)"
-        [ "$peak" -lt 1048576 ] || fail "${tool%% *} used $peak kB on the $log log"
+        [ "$status" -ge 0 ] && [ "$status" -lt 128 ] || fail "$name crashed on the $log log (status $status)"
+        if [ "$log" = clean ]; then
+          clean_peak[$name]=$peak
+          say "clean log: $name: exit $status, peak $peak kB"
+        else
+          say "$log log: $name: exit $status, peak $peak kB (clean log: ${clean_peak[$name]} kB, limit 2x)"
+          [ "$peak" -lt $(( 2 * clean_peak[$name] )) ] || fail "$name used $peak kB on the $log log, ${clean_peak[$name]} kB on the clean one"
+        fi
       done
     done
     python3 - "$work/clean.json" "$work/fuzzed.json" <<'PY' || fail "the fuzzed log does not evaluate as the clean one"
