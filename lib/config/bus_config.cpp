@@ -1,6 +1,7 @@
 #include "config/bus_config.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
@@ -100,7 +101,9 @@ BusGateOptions ForJoints(BusGateOptions options, int num_joints) {
 BusGateOptions ForCamera(BusGateOptions options, int width, int height) {
   options.limits.max_image_width = std::max(1, width);
   options.limits.max_image_height = std::max(1, height);
-  options.limits.max_image_bytes = std::max(1, width) * std::max(1, height);  // GRAY8
+  // GRAY8; in 64 bits, so an absurd camera size cannot overflow the limit.
+  options.limits.max_image_bytes = static_cast<int>(std::min<int64_t>(
+      static_cast<int64_t>(std::max(1, width)) * std::max(1, height), INT32_MAX));
   return options;
 }
 
