@@ -22,8 +22,11 @@ max_extrapolation_s: 0.02  # s beyond the newest ROBOT_STATUS the joints may the
 max_buffered_frames: 10    # frames waiting at once; more drop the oldest
 
 # Loss: with fewer than pose_ekf.min_features features the pose EKF only predicts (status
-# LOST after lost_timeout, estimator.yaml); after this long without a pose update the
-# estimator starts again from the rough estimate. 0 never restarts.
+# LOST after lost_timeout, estimator.yaml). When the features come back the pose is
+# re-acquired with the kept model (PnP, checked against the pixel noise and the model's
+# covariance). Only if, after this long without a pose update, the features seen cannot be
+# explained by the kept model does the estimator start again from the rough estimate.
+# 0 never restarts.
 reinit_after_lost_s: 2.0
 
 nominal_frame_rate_hz: 30.0      # Hz, prediction horizon until the frame interval is measured

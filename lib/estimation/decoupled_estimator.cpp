@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimation/pose_from_model.h"
 #include "estimation/pose_reseed.h"
 #include "target/target_frame.h"
 
@@ -122,6 +123,18 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
     pose_ekf_.Predict(dt);
   }
   last_utime_ = view.utime;
+  if (tracking_.status() == EstimatorStatus::kLost) ReacquirePose(view, &report);
+  if (!report.reacquire_refusal.empty()) {
+    // Lost, and what this frame shows contradicts the kept model (a wrong label, another
+    // object): the prediction is not corrected with it.
+    tracking_.Frame(view.utime, false, options_.lost_timeout);
+    history_.push_back(view);
+    while (static_cast<int>(history_.size()) > options_.model_update_interval + 1) {
+      history_.pop_front();
+    }
+    ++frames_since_init_;
+    return report;
+  }
   // The gate (pose_ekf.gate_chi2) needs a model to judge features by: not the initial one
   // (the rough model is planar and cm off, and its errors bias the pose so that good
   // features look like outliers), only one the model EKF has updated, and it allows for that
@@ -201,6 +214,31 @@ bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {
   midpoint_anchor_.reset();
   midpoint_pending_ = false;
   return true;
+}
+
+void DecoupledEstimator::ReacquirePose(const View& view, EstimatorFrameReport* report) {
+  // The target is rigid: the model learnt before the loss still holds, and only the pose,
+  // which the constant-velocity prediction has carried away, needs finding again.
+  int num_found = 0;
+  for (const bool f : view.found) num_found += f ? 1 : 0;
+  if (num_found < 4) return;  // nothing to re-acquire from (nor to refuse)
+  // The model's largest coordinate std, for every point: the frame-defining points are exact
+  // in O by construction, but the pose that best fits the others moves them in the image.
+  double model_std = 0.0;
+  for (const Matrix3& P : model_ekf_.point_covariances()) {
+    model_std = std::max(model_std, std::sqrt(std::max(0.0, P.diagonal().maxCoeff())));
+  }
+  const std::vector<double> point_std(static_cast<std::size_t>(model_points_O_.cols()), model_std);
+  std::string why;
+  const std::optional<PoseFromModel> found =
+      SolvePoseFromModel(camera_, X_EC_, model_points_O_, point_std, view.uv_px, view.found,
+                         options_.pose_ekf.pixel_std, &why);
+  if (!found) {
+    report->reacquire_refusal = why;
+    return;
+  }
+  pose_ekf_.Initialize(PoseVectorFromPose(found->X_EO));
+  report->pose_reacquired = true;
 }
 
 void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO,

@@ -48,7 +48,9 @@ struct DecoupledEstimatorOptions {
   double rough_initial_model_std = 0.02;      // m, prior std of each coordinate after rough
   double midpoint_initial_model_std = 0.003;  // m, after midpoint
   double model_converged_std = 0.0005;        // m, largest coordinate std called converged
-  double lost_timeout = 0.5;                  // s without an update before LOST
+  // s without an update before LOST; a LOST estimate re-acquires its pose with the kept
+  // model on the first frame that shows at least 4 features consistent with it.
+  double lost_timeout = 0.5;
   // After a rough start (initialization = kRough), re-initialise the model and the pose from
   // the midpoint estimate (section II, eq. 3-9) on the first later view whose rays make at
   // least init_min_parallax_deg with the rough start's view. Off: the model EKF alone refines
@@ -96,6 +98,9 @@ class DecoupledEstimator final : public TargetEstimator {
   void InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO, double model_std,
                       const View& view, const PoseVector& W_EO_dot = PoseVector::Zero());
   bool TrySwitchToMidpoint(const View& view);
+  // LOST: the pose from this view's features and the kept model, if they are consistent
+  // (pose_from_model.h); the pose EKF restarts there, the model EKF is not touched.
+  void ReacquirePose(const View& view, EstimatorFrameReport* report);
   // True if the model was updated; accept_partial: a pair that misses features may update
   // (estimate_target_pose, after the first update) what both its views hold.
   bool MaybeUpdateModel(bool accept_partial, EstimatorFrameReport* report);

@@ -36,6 +36,11 @@ struct EstimatorFrameReport {
   // (decoupled_estimator.h); pose_disagreement is that Mahalanobis distance squared.
   bool pose_reseeded = false;
   double pose_disagreement = 0.0;
+  // LOST, and this frame showed at least 4 features: the pose was re-acquired from them with
+  // the kept model (pose_from_model.h), the model and its covariance untouched; or why it
+  // could not be (then the frame does not update the pose either).
+  bool pose_reacquired = false;
+  std::string reacquire_refusal;
   bool model_update_attempted = false;
   bool model_updated = false;
   ModelSkip model_skip;  // when attempted but not updated: why

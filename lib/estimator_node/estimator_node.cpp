@@ -276,17 +276,13 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
   view.found = mapped.found;
   view.X_BE = arm_.ForwardKinematics(q);
 
-  // A long loss: the constant-velocity prediction has drifted too far to be corrected, so
-  // start again from this frame (the rough estimate of section III).
-  if (estimator_.initialized() && options_.reinit_after_lost_s > 0.0 &&
-      frame.utime - last_good_utime_ > Microseconds(options_.reinit_after_lost_s)) {
-    estimator_.Reset();
-    ++counters_.reinitialisations;
-    Event("reinit",
-          "no pose update for " + Seconds(frame.utime - last_good_utime_) +
-              ": re-initialising the estimator",
-          now_utime);
-  }
+  // A long loss: the estimator re-acquires the pose with the kept model as soon as a frame
+  // shows enough features (DecoupledEstimator::ReacquirePose). Only if that frame's features
+  // cannot be reconciled with the model does the node start again from the rough estimate
+  // of section III (on the next frame), throwing the model away.
+  const bool long_loss = estimator_.initialized() && options_.reinit_after_lost_s > 0.0 &&
+                         frame.utime - last_good_utime_ > Microseconds(options_.reinit_after_lost_s);
+  const int64_t lost_for = frame.utime - last_good_utime_;
 
   const PoseEstimateStatus status_before = status();
   const bool was_initialized = estimator_.initialized();
@@ -309,11 +305,29 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
               std::to_string(estimator_.model_version()) + ")",
           now_utime);
   }
+  if (report.pose_reacquired) {
+    ++counters_.reacquisitions;
+    Event("reacquired",
+          "re-acquired the pose after " + Seconds(lost_for) + " with the kept model (version " +
+              std::to_string(estimator_.model_version()) + ") from " +
+              std::to_string(mapped.num_found) + " features at utime " +
+              std::to_string(frame.utime),
+          now_utime);
+  }
   if (report.pose_updated) {
     ++counters_.pose_updates;
     last_good_utime_ = frame.utime;
   } else if (was_initialized) {
     ++counters_.predict_only;
+    if (long_loss && !report.reacquire_refusal.empty()) {
+      estimator_.Reset();
+      ++counters_.reinitialisations;
+      Event("reinit",
+            "no pose update for " + Seconds(lost_for) + " and the features seen cannot be "
+            "reconciled with the kept model (" + report.reacquire_refusal +
+                "): re-initialising the estimator",
+            now_utime);
+    }
   }
   counters_.features_used += report.num_features_used;
   counters_.features_gated += report.num_features_gated;

@@ -12,8 +12,12 @@
 //     extrapolated at most max_extrapolation_s or the frame is dropped. Frames that are not
 //     newer than the previous frame are dropped.
 //  2. The features mapped to the layout order (feature_mapping.h), unknown labels counted.
-//  3. After a loss (no pose update) longer than reinit_after_lost_s the library estimator is
-//     reset and initialises again from this frame (the rough estimate, section III).
+//  3. A loss: the estimate goes LOST (lost_timeout) and is published as such while the
+//     features are away; the first frame with at least 4 features consistent with the kept
+//     model re-acquires the pose with it (DecoupledEstimator::ReacquirePose), model and
+//     covariance kept. Only when a frame after a loss longer than reinit_after_lost_s shows
+//     4 or more features the kept model cannot explain is the estimator reset, to initialise
+//     again on the next frame (the rough estimate, section III).
 //  4. DecoupledEstimator::ProcessFrame: initialisation, pose EKF with per-feature gating
 //     (pose_ekf.gate_chi2 of estimator.yaml), fewer than min_features features = predict only,
 //     model EKF every N frames. The optional rough -> midpoint switch (section II) is the
@@ -57,7 +61,9 @@ struct EstimatorNodeOptions {
   double max_wait_s = 0.05;                 // s, a frame waits this long for covering joints
   double max_extrapolation_s = 0.02;        // s, then joints may be extrapolated this far
   int max_buffered_frames = 10;             // frames waiting at once; more drop the oldest
-  double reinit_after_lost_s = 2.0;         // s without a pose update before a restart; 0: never
+  // s without a pose update after which features the kept model cannot explain restart the
+  // estimator (see 3.); 0: never
+  double reinit_after_lost_s = 2.0;
   double nominal_frame_rate_hz = 30.0;      // Hz, the prediction horizon until frames are seen
   double model_republish_interval_s = 1.0;  // s of image time; 0: only when the model changes
   bool publish_predictions = true;
@@ -88,6 +94,7 @@ struct EstimatorNodeCounters {
   int64_t gate_overrides = 0;  // frames whose gate rejected most features: all were used
   int64_t initialisations = 0;
   int64_t reinitialisations = 0;  // resets after a loss or a non-finite state
+  int64_t reacquisitions = 0;     // poses re-acquired after a loss with the kept model
   int64_t midpoint_switches = 0;
   // The pose EKF disagreed with the model EKF's target pose and was started again from it.
   int64_t pose_reseeds = 0;

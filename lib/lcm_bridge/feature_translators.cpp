@@ -1,5 +1,6 @@
 #include "lcm_bridge/feature_translators.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,12 @@ void CheckFiniteNonNegative(const std::string& where, double value) {
 }
 
 void CheckFeature(const std::string& where, const image_feature_t& message) {
-  CheckFinite(where + ".u", message.u);
-  CheckFinite(where + ".v", message.v);
+  // A feature not found has no position: its u, v are ignored (a tracker may send NaN), and
+  // the rest of the frame is used.
+  if (message.found) {
+    CheckFinite(where + ".u", message.u);
+    CheckFinite(where + ".v", message.v);
+  }
   CheckFiniteNonNegative(where + ".window_half_width", message.window_half_width);
   CheckFiniteNonNegative(where + ".window_half_height", message.window_half_height);
   CheckFiniteNonNegative(where + ".std_u", message.std_u);
@@ -48,8 +53,11 @@ void CheckFrame(const image_features_t& message) {
 ImageFeature Translate(const image_feature_t& message) {
   ImageFeature feature;
   feature.label = message.label;
-  feature.uv = Vector2(message.u, message.v);
   feature.found = message.found;
+  // Not found: a finite last position is kept (the viewer may show it), anything else is 0.
+  feature.uv = std::isfinite(message.u) && std::isfinite(message.v)
+                   ? Vector2(message.u, message.v)
+                   : Vector2(0.0, 0.0);
   feature.window_half_size = Vector2(message.window_half_width, message.window_half_height);
   feature.std_px = Vector2(message.std_u, message.std_v);
   return feature;

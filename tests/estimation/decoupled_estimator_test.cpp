@@ -172,7 +172,9 @@ TEST(DecoupledEstimatorTest, LostAfterTheTimeoutWithoutUpdatesAndBackToTracking)
               i < 15 ? EstimatorStatus::kTracking : EstimatorStatus::kLost)
         << "predict-only frame " << i;
   }
-  EXPECT_TRUE(estimator.ProcessFrame(FrameAt(scene, k)).pose_updated);
+  const EstimatorFrameReport back = estimator.ProcessFrame(FrameAt(scene, k));
+  EXPECT_TRUE(back.pose_updated) << back.reacquire_refusal;
+  EXPECT_TRUE(back.pose_reacquired) << back.reacquire_refusal;  // LOST: found again by PnP
   EXPECT_EQ(estimator.status(), EstimatorStatus::kTracking);
 }
 

@@ -384,39 +384,76 @@ TEST(EstimatorNodeTest, FewerThanThreeFeaturesPredictsOnlyThenLostThenTracksAgai
   EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
 }
 
-TEST(EstimatorNodeTest, ReinitialisesAfterALongLoss) {
+TEST(EstimatorNodeTest, KeepsTheModelThroughALongLossAndReacquiresThePoseWithIt) {
   EstimatorNodeOptions options;
   options.reinit_after_lost_s = 1.5;
   EstimatorNode node = MakeNode(EstimatorOptions(), options);
+  const int64_t loss_start = Stream().frames[130].utime;
+  const int64_t loss_end = Stream().frames[190].utime;
   const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
-    // 2 s (frames 90..149) with no features at all.
-    if (event->frame_index >= 90 && event->frame_index < 150) {
-      for (ImageFeature& f : event->features.features) f.found = false;
+    // 2 s (frames 130..189) with no features, their positions NaN (a tracker may send that).
+    if (event->frame_index >= 130 && event->frame_index < 190) {
+      for (ImageFeature& f : event->features.features) {
+        f.found = false;
+        f.uv = Vector2(std::nan(""), std::nan(""));
+      }
     }
     return true;
   });
   const EstimatorNodeCounters& c = node.counters();
-  EXPECT_EQ(c.reinitialisations, 1);
-  EXPECT_EQ(c.initialisations, 2);
+  EXPECT_EQ(c.reinitialisations, 0);
+  EXPECT_EQ(c.initialisations, 1);
+  EXPECT_EQ(c.reacquisitions, 1);
   EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
-  // The restart happens on the first frame more than 1.5 s after the last update (frame 89),
-  // which has no features: INITIALISING until frame 150 initialises again.
-  bool saw_initialising = false;
+  // Every frame of the loss is published; LOST from lost_timeout (0.5 s) on, never
+  // INITIALISING, and TRACKING again on the first frame back.
+  const int64_t lost_timeout = static_cast<int64_t>(EstimatorOptions().lost_timeout * 1e6);
+  int lost = 0, during = 0;
   for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
-    if (pose.status == PoseEstimateStatus::kInitialising) {
-      saw_initialising = true;
-      EXPECT_TRUE(IsFinite(pose));
-      EXPECT_GE(pose.utime, Stream().frames[135].utime);
-      EXPECT_LT(pose.utime, Stream().frames[150].utime);
+    if (pose.utime < loss_start || pose.utime > loss_end) continue;
+    EXPECT_NE(pose.status, PoseEstimateStatus::kInitialising);
+    if (pose.utime == loss_end) EXPECT_EQ(pose.status, PoseEstimateStatus::kTracking);
+    if (pose.utime < loss_end) ++during;
+    if (pose.status == PoseEstimateStatus::kLost) {
+      ++lost;
+      EXPECT_GT(pose.utime - loss_start, lost_timeout - 40000);
+    } else if (pose.utime - loss_start > lost_timeout + 40000 && pose.utime < loss_end) {
+      ADD_FAILURE() << "not LOST at " << 1e-6 * static_cast<double>(pose.utime - loss_start) << " s";
     }
   }
-  EXPECT_TRUE(saw_initialising);
-  // The new model has a new version and converges again.
+  EXPECT_EQ(during, 60);
+  EXPECT_GT(lost, 40);
+  // The model is the one learnt before the loss (no new start), and the pose is found again.
   const std::vector<ModelEstimate> models = All<ModelEstimate>(published);
-  ASSERT_FALSE(models.empty());
-  EXPECT_GT(models.back().model_version, 2);
+  double before = -1.0, after = -1.0;
+  for (const ModelEstimate& model : models) {
+    if (model.utime < loss_start) before = ModelRms(model.points_O);
+    after = ModelRms(model.points_O);
+  }
+  ASSERT_GT(before, 0.0);
+  EXPECT_LE(after, 1.2 * before) << "model RMS before the loss " << before << " m, after " << after;
   const PoseEstimate last = All<PoseEstimate>(published).back();
-  EXPECT_LT(test::TranslationError(last.X_EO, TruthAt(last.utime)->X_EO_true), 0.005);
+  EXPECT_LT(test::TranslationError(last.X_EO, TruthAt(last.utime)->X_EO_true), 0.002);
+}
+
+TEST(EstimatorNodeTest, RestartsWhenTheFeaturesAfterALongLossDoNotFitTheKeptModel) {
+  EstimatorNodeOptions options;
+  options.reinit_after_lost_s = 1.5;
+  EstimatorNode node = MakeNode(EstimatorOptions(), options);
+  const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
+    if (event->frame_index >= 130 && event->frame_index < 190) {
+      for (ImageFeature& f : event->features.features) f.found = false;
+    }
+    // Back with two labels swapped for a few frames: no pose of the kept model explains them.
+    if (event->frame_index >= 190 && event->frame_index < 195) {
+      std::swap(event->features.features[0].uv, event->features.features[1].uv);
+    }
+    return true;
+  });
+  const EstimatorNodeCounters& c = node.counters();
+  EXPECT_EQ(c.reacquisitions, 0);
+  EXPECT_EQ(c.reinitialisations, 1);
+  EXPECT_EQ(c.initialisations, 2);
 }
 
 TEST(EstimatorNodeTest, FramesWaitForCoveringJointsAndAreDroppedWithoutThem) {

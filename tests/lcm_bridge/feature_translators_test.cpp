@@ -83,6 +83,19 @@ TEST(FeatureTranslatorsTest, FromLcmRejectsSizeMismatch) {
   EXPECT_REJECTED(FromLcm(message), "image_features_t.num_features");
 }
 
+TEST(FeatureTranslatorsTest, ANotFoundFeaturesPositionIsIgnoredAndTheFrameKept) {
+  image_features_t message = ToLcm(MakePrediction());
+  ASSERT_FALSE(message.features[4].found);  // label 3
+  message.features[4].u = kNaN;
+  message.features[4].v = kInf;
+  const FeatureFrame frame = FromLcm(message);
+  ASSERT_EQ(frame.features.size(), 5u);
+  EXPECT_EQ(frame.features[4].uv, Vector2(0.0, 0.0));
+  EXPECT_FALSE(frame.features[4].found);
+  EXPECT_TRUE(frame.features[0].found);
+  EXPECT_EQ(frame.features[0].uv, MakePrediction().features[0].uv);
+}
+
 TEST(FeatureTranslatorsTest, FromLcmRejectsNonFiniteAndNegativeValues) {
   const image_features_t good = ToLcm(MakePrediction());
   image_features_t message = good;
