@@ -15,9 +15,9 @@
 #   kill PROC    SIGKILL of PROC: the launcher exits non-zero naming it; the arm holds
 #   stop         SIGSTOP for 1 s of each process in turn: no fault, recovers and converges
 #   watchdog     SIGSTOP of the estimator for 5 s: the launcher names it as stopped producing
-#   occlusion    the lens covered for 0.5 s in EXCITE and 3 s in SERVO (the estimator
-#                re-initialises): no servo on a pose from too few features or an unconverged
-#                model; converges afterwards
+#   occlusion    the lens covered for 0.5 s in EXCITE and 5 s in SERVO: LOST through the
+#                loss, the pose re-acquired with the kept model (no restart), no servo on a
+#                pose from too few features or an unconverged model; converges afterwards
 #   load         two CPU hogs on both cores for the whole run: no image lost, no HOLD or
 #                EXCITE chatter, converges; the image-to-command p99 is printed
 set -uo pipefail
@@ -253,11 +253,15 @@ PY
     grep -q "FAULT: estimator stopped producing TARGET_POSE" "$work/launch.err" || fail "the launcher did not name the estimator"
     ;;
   occlusion)
-    # From the first frame: 0.5 s at 2 s (EXCITE), 3 s at 9 s (SERVO or CONVERGED).
-    launch 45 --camera-sim-args "--occlude 2:0.5,9:3"
+    # From the first frame: 0.5 s at 2 s (EXCITE), 5 s at 9 s (SERVO or CONVERGED). The pose
+    # is re-acquired with the kept model when the features are back (docs/DESIGN.md, "Safe
+    # recovery"); the controller never servoes on a pose from too few features.
+    launch 45 --camera-sim-args "--occlude 2:0.5,9:5"
     finish
     [ "$launch_status" -eq 0 ] || fail "the launcher exited $launch_status: $(grep -E "FAULT|FAILED" "$work/launch.err")"
-    grep -q "re-initialising" "$run/estimator.log" || fail "the 3 s loss did not make the estimator re-initialise (the case tests nothing)"
+    grep -q "re-acquired the pose after" "$run/estimator.log" || fail "the pose was not re-acquired with the kept model"
+    ! grep -q "re-initialising" "$run/estimator.log" || fail "the estimator threw the model away: $(grep re-initialising "$run/estimator.log" | head -n 1)"
+    grep "re-acquired the pose after" "$run/estimator.log" | while read -r line; do say "$line"; done
     "$bin/pbvs_run_check" "$run/run.lcmlog" --servo-safety 4 --modes || fail "servoed on a guess"
     expect_converged
     ;;
