@@ -36,16 +36,6 @@ int64_t ParseInt64(const std::string& flag, const std::string& text) {
   throw pbvs::CommandLineError("--" + flag + ": expected an integer, received '" + text + "'");
 }
 
-double ParseDouble(const std::string& flag, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size()) return value;
-  } catch (const std::exception&) {
-  }
-  throw pbvs::CommandLineError("--" + flag + ": expected a number, received '" + text + "'");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,7 +65,7 @@ int main(int argc, char** argv) {
       }
       const int64_t from = ParseInt64("still", window.substr(0, colon));
       const int64_t to = ParseInt64("still", window.substr(colon + 1));
-      const double limit = ParseDouble("max-motion", cli.Get("max-motion", "0.001"));
+      const double limit = cli.GetDouble("max-motion", 0.001);
       const std::optional<double> motion = pbvs::MaxJointMotion(log, from, to);
       std::ostringstream text;
       text << "true joint motion over " << 1e-6 * static_cast<double>(to - from) << " s: ";
@@ -96,7 +86,7 @@ int main(int argc, char** argv) {
             "--flag: expected second_publisher or unauthenticated, received '" + name + "'");
       }
       const int64_t after = ParseInt64("after", cli.Get("after", "0"));
-      const double within = ParseDouble("within", cli.Get("within", "1"));
+      const double within = cli.GetDouble("within", 1.0);
       const std::optional<int64_t> seen = pbvs::FirstFaultFlag(log, flag, after);
       std::ostringstream text;
       text << "ROBOT_STATUS fault " << name << ": ";

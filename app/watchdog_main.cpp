@@ -45,18 +45,6 @@ std::vector<pbvs::WatchedOutput> ParseWatch(const std::string& text) {
   return outputs;
 }
 
-double ParseSeconds(const pbvs::CommandLine& cli, const std::string& flag, double fallback) {
-  const std::string text = cli.Get(flag, "");
-  if (text.empty()) return fallback;
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size()) return value;
-  } catch (const std::exception&) {
-  }
-  throw pbvs::CommandLineError("--" + flag + ": expected a number, received '" + text + "'");
-}
-
 class Listener {
  public:
   Listener(pbvs::OutputWatchdog* watchdog, const std::optional<pbvs::BusKey>& key)
@@ -86,9 +74,9 @@ int main(int argc, char** argv) {
   return pbvs::RunProcess(spec, argc, argv, [](const pbvs::CommandLine& cli, const std::string&) {
     const std::vector<pbvs::WatchedOutput> outputs = ParseWatch(cli.Get("watch", ""));
     pbvs::OutputWatchdogOptions options;
-    options.min_timeout_s = ParseSeconds(cli, "min-timeout", options.min_timeout_s);
-    options.periods = ParseSeconds(cli, "periods", options.periods);
-    options.startup_s = ParseSeconds(cli, "startup", options.startup_s);
+    options.min_timeout_s = cli.GetDouble("min-timeout", options.min_timeout_s);
+    options.periods = cli.GetDouble("periods", options.periods);
+    options.startup_s = cli.GetDouble("startup", options.startup_s);
     pbvs::OutputWatchdog watchdog(outputs, options, pbvs::NowUtime());
     std::string why;
     const std::optional<pbvs::BusKey> key = pbvs::LoadBusKeyFromEnvironment(&why);

@@ -1,6 +1,7 @@
 #include "config/command_line.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pbvs {
 
@@ -70,6 +71,22 @@ int CommandLine::GetInt(const std::string& flag, int default_value, int min_valu
   if (used == 0 || used != it->second.size() || value < min_value) {
     throw CommandLineError("--" + flag + ": expected an integer >= " + std::to_string(min_value) +
                            ", received '" + it->second + "'");
+  }
+  return value;
+}
+
+double CommandLine::GetDouble(const std::string& flag, double default_value) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return default_value;
+  size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size() || !std::isfinite(value)) {
+    throw CommandLineError("--" + flag + ": expected a number, received '" + it->second + "'");
   }
   return value;
 }

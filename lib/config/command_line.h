@@ -25,6 +25,8 @@ class CommandLine {
   std::string Get(const std::string& flag, const std::string& default_value) const;
   // Parses an integer; throws CommandLineError "--flag: expected ..., received ...".
   int GetInt(const std::string& flag, int default_value, int min_value) const;
+  // Parses a finite number; throws CommandLineError "--flag: expected a number, received ...".
+  double GetDouble(const std::string& flag, double default_value) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:

@@ -103,3 +103,26 @@ TEST(CommandLineTest, GetIntRejectsBadValues) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(CommandLineTest, GetDoubleParsesFiniteNumbersAndNamesTheFlag) {
+  const char* argv[] = {"prog", "--rate", "2.5", "--bad", "abc", "--inf", "inf"};
+  const CommandLine cli(7, argv, {"rate", "bad", "inf", "unset"}, {});
+  EXPECT_DOUBLE_EQ(cli.GetDouble("rate", 1.0), 2.5);
+  EXPECT_DOUBLE_EQ(cli.GetDouble("unset", 1.5), 1.5);
+  for (const char* flag : {"bad", "inf"}) {
+    try {
+      cli.GetDouble(flag, 0.0);
+      ADD_FAILURE() << flag;
+    } catch (const CommandLineError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--") + flag + ": expected a number"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pbvs
