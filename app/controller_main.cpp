@@ -26,6 +26,8 @@
 namespace {
 
 constexpr const char* kName = "pbvs_controller";
+// Messages handled before a tick at most, so a flood cannot hold the tick back.
+constexpr int kMaxMessagesPerTick = 100;
 constexpr const char* kUsage = R"(usage: pbvs_controller [--config FILE] [--lcm-url URL]
 
 Position-based visual servoing of the arm towards the target (default config
@@ -103,6 +105,9 @@ int main(int argc, char** argv) {
       if (pbvs::MonotonicUtime() - next_tick > tick_utime) {
         next_tick = pbvs::MonotonicUtime() + tick_utime;
       }
+      // Whatever arrived while this process was not running is handled before the tick judges
+      // the inputs' age: a pose that is waiting in the socket is not stale.
+      pbvs::DrainPending(&lcm, kMaxMessagesPerTick);
       live.Publish(bus.Tick(pbvs::NowUtime(), status_utime));
     }
     std::cerr << kName << ": stopped in mode " << pbvs::ToString(controller.mode()) << "\n";

@@ -201,6 +201,13 @@ int main(int argc, char** argv) {
         << latency_max << " ms (" << r.latency_ms.size() << " servo commands)\n";
     out << "latency image exposure -> command: p50 " << exposure_p50 << " ms, p99 " << exposure_p99
         << " ms (includes the camera's exposure-to-publish time)\n\n";
+    if (!r.channels.empty()) {
+      const auto images = r.channels.find("CAMERA_IMAGE");
+      out << "images: " << (images == r.channels.end() ? 0 : images->second.dropped)
+          << " missing from the recording, " << r.images_not_tracked
+          << " without a recorded IMAGE_FEATURES frame (never tracked, or the recorder missed "
+             "the frame)\n";
+    }
     out << "| channel | messages | invalid | rate (Hz) | dropped |\n|---|---|---|---|---|\n";
     for (const auto& [channel, c] : r.channels) {
       out << "| " << channel << " | " << c.count << " | " << c.invalid << " | "
@@ -235,7 +242,8 @@ int main(int argc, char** argv) {
            << ",\n  \"latency_p50_ms\": " << Json(p50) << ",\n  \"latency_p99_ms\": " << Json(p99)
            << ",\n  \"latency_max_ms\": " << Json(latency_max)
            << ",\n  \"exposure_latency_p50_ms\": " << Json(exposure_p50)
-           << ",\n  \"exposure_latency_p99_ms\": " << Json(exposure_p99) << ",\n  \"rate_hz\": {";
+           << ",\n  \"exposure_latency_p99_ms\": " << Json(exposure_p99)
+           << ",\n  \"images_not_tracked\": " << r.images_not_tracked << ",\n  \"rate_hz\": {";
       bool first = true;
       for (const auto& [channel, c] : r.channels) {
         json << (first ? "" : ", ") << "\"" << channel << "\": " << Json(c.rate_hz);

@@ -65,7 +65,8 @@ void Report(pbvs::TrackerBus* bus, const pbvs::FeatureTracker& tracker, double i
        << " (refused " << c.detection_refusals << ", conflicts " << c.label_conflicts
        << "), predictions used " << b.predictions_used << ", rejected images "
        << b.rejected_images << ", rejected predictions " << b.rejected_predictions
-       << ", tracker errors " << b.tracker_errors;
+       << ", tracker errors " << b.tracker_errors << ", images never received "
+       << b.missed_images;
   const std::string diagnostics = tracker.diagnostics();
   if (!diagnostics.empty()) line << "; " << diagnostics;
   std::cerr << line.str() << std::endl;

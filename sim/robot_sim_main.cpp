@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "bus/bus_endpoint.h"
+#include "lcm_bridge/live_bus.h"
 #include "robot/robot_sim.h"
 #include "robot/robot_sim_bus.h"
 #include "robot/robot_sim_config.h"
@@ -120,11 +121,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
   for (int64_t k = 0; !pbvs::ShutdownRequested(); ++k) {
     SleepUntilMonotonic(deadline_utime);
     if (pbvs::ShutdownRequested()) break;
-    for (int i = 0; i < kMaxMessagesPerTick; ++i) {
-      const int handled = lcm.handleTimeout(0);
-      if (handled < 0) throw std::runtime_error("LCM receive failed on " + lcm_url);
-      if (handled == 0) break;
-    }
+    pbvs::DrainPending(&lcm, kMaxMessagesPerTick);
     sim.Step(tick_s, pbvs::NowUtime());
 
     const bool status_due = DueOnTick(k, config.status_rate_hz, servo_rate_hz);

@@ -132,6 +132,13 @@ void EvaluateChannels(const BusLog& log, RunEvaluation* r) {
     if (log.channels.count("SIM_TRUTH")) r->channels["SIM_TRUTH"].dropped = no_truth;
     if (log.channels.count("TARGET_POSE")) r->channels["TARGET_POSE"].dropped = no_pose;
   }
+  if (!log.features.empty()) {
+    std::vector<int64_t> seqs;
+    for (const FeatureFrame& f : log.features) seqs.push_back(f.image_seq);
+    std::sort(seqs.begin(), seqs.end());
+    seqs.erase(std::unique(seqs.begin(), seqs.end()), seqs.end());
+    for (size_t i = 1; i < seqs.size(); ++i) r->images_not_tracked += seqs[i] - seqs[i - 1] - 1;
+  }
   const auto status = log.channels.find("ROBOT_STATUS");
   if (status != log.channels.end() && status->second.message_utime.size() > 2) {
     std::vector<int64_t> intervals;

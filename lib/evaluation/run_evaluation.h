@@ -60,6 +60,12 @@ struct RunEvaluation {
   std::vector<double> latency_ms;
   std::vector<double> exposure_latency_ms;
   std::map<std::string, ChannelSummary> channels;
+  // Images without a recorded IMAGE_FEATURES frame: gaps in the recorded frames' image_seq
+  // (the tracker publishes one frame per image it receives), whether the recording has the
+  // images or not. An image the loop lost counts, and so does a frame the recorder missed; the
+  // processes' own counts tell the two apart (the tracker's "images never received").
+  // CAMERA_IMAGE's dropped counts the images missing from the recording itself.
+  int64_t images_not_tracked = 0;
 };
 
 // Drops per channel: CAMERA_IMAGE, gaps in the image sequence numbers; IMAGE_FEATURES and

@@ -6,6 +6,7 @@
 //   lcm.subscribe(channel, &pbvs::LiveBus<pbvs::ControllerBus>::OnMessage, &live);
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,25 @@ inline int PublishAll(lcm::LCM* lcm, const std::vector<BusEvent>& events) {
     }
   }
   return failures;
+}
+
+// Handles the messages already waiting, at most max_messages of them (a flood cannot hold the
+// caller's tick back), without blocking; returns how many were handled. A periodic tick calls
+// it first, so that after a stall of the process it judges its inputs' age on the newest
+// messages rather than on the ones from before the stall. Throws std::runtime_error if LCM's
+// receive fails.
+inline int DrainPending(lcm::LCM* lcm, int max_messages) {
+  int handled = 0;
+  while (handled < max_messages) {
+    const int result = lcm->handleTimeout(0);
+    if (result < 0) {
+      if (ShutdownRequested()) break;  // a signal interrupted the wait
+      throw std::runtime_error("LCM receive failed");
+    }
+    if (result == 0) break;
+    ++handled;
+  }
+  return handled;
 }
 
 // Adapter: std::vector<BusEvent> OnMessage(const std::string& channel, const void* data,

@@ -33,6 +33,9 @@ std::vector<BusEvent> TrackerBus::OnTick(int64_t now_utime) {
   std::vector<BusEvent> events;
   std::string note = std::to_string(last_found_) + "/" + std::to_string(tracker_->labels().size()) +
                      " features found in the last image";
+  if (counters_.missed_images > 0) {
+    note += "; " + std::to_string(counters_.missed_images) + " images published and never received";
+  }
   if (!endpoint_->has_key()) note = endpoint_->gate().no_key_reason() + "; " + note;
   if (std::optional<BusEvent> health = endpoint_->HealthIfDue(note, now_utime)) {
     events.push_back(std::move(*health));
@@ -58,6 +61,7 @@ std::vector<BusEvent> TrackerBus::OnImage(const void* data, std::size_t size, in
     }
     return {};
   }
+  NoteSequence(image, now_utime);
   const FeatureFrame* prediction = nullptr;
   if (prediction_ && IsPredictionFresh(*prediction_, image, prediction_max_age_s_)) {
     prediction = &*prediction_;
@@ -84,6 +88,25 @@ std::vector<BusEvent> TrackerBus::OnImage(const void* data, std::size_t size, in
   events.push_back(endpoint_->Encode(
       kImageFeaturesChannel, ToLcm(MakeFeatureFrame(image, std::move(features), done_utime))));
   return events;
+}
+
+void TrackerBus::NoteSequence(const GrayImage& image, int64_t now_utime) {
+  // The gate has already refused a stream that goes backwards; a seq at or below the last is
+  // a new camera stream (a restarted camera), which starts counting afresh.
+  if (last_seq_ && image.seq > *last_seq_ + 1) {
+    const int64_t missed = image.seq - *last_seq_ - 1;
+    counters_.missed_images += missed;
+    if (log_ != nullptr) {
+      log_->Report("image_gap",
+                   "never received " + std::to_string(missed) + " image(s) (seq " +
+                       std::to_string(*last_seq_ + 1) + ".." + std::to_string(image.seq - 1) +
+                       "): the receive buffer overflowed while the tracker was late, or the "
+                       "network lost them; " + std::to_string(counters_.missed_images) +
+                       " since the start",
+                   now_utime);
+    }
+  }
+  last_seq_ = image.seq;
 }
 
 void TrackerBus::OnPrediction(const void* data, std::size_t size, int64_t now_utime) {

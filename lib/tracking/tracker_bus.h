@@ -26,6 +26,9 @@ struct TrackerBusCounters {
   int64_t rejected_predictions = 0;  // refused by the gate or the translator
   int64_t tracker_errors = 0;        // the front-end threw on an image
   int64_t predictions_used = 0;
+  // Images the camera published and this tracker never received: gaps in the accepted images'
+  // seq (a receive buffer that overflowed while the tracker was late, or the network).
+  int64_t missed_images = 0;
 };
 
 class TrackerBus {
@@ -49,6 +52,8 @@ class TrackerBus {
  private:
   std::vector<BusEvent> OnImage(const void* data, std::size_t size, int64_t now_utime);
   void OnPrediction(const void* data, std::size_t size, int64_t now_utime);
+  // Counts and reports gaps in the accepted images' seq.
+  void NoteSequence(const GrayImage& image, int64_t now_utime);
 
   FeatureTracker* tracker_;
   BusEndpoint* endpoint_;
@@ -59,6 +64,7 @@ class TrackerBus {
   FrameTiming timing_;
   TrackerBusCounters counters_;
   int last_found_ = 0;
+  std::optional<int64_t> last_seq_;  // of the last accepted image
 };
 
 }  // namespace pbvs
