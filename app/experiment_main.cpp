@@ -15,6 +15,7 @@
 #include "experiment/report.h"
 #include "experiment/scenario.h"
 #include "experiment/scenario_lookup.h"
+#include "experiment/scene_study.h"
 #include "experiment/study.h"
 #include "experiment/study_report.h"
 #include "experiment/two_view_experiment.h"
@@ -78,6 +79,33 @@ pbvs::ExperimentResults Run(const pbvs::Scenario& scenario, bool quiet) {
              : pbvs::RunDecoupledEkfExperiment(scenario, progress);
 }
 
+// A scenario with a scene_distribution: every trial a random scene of its own.
+pbvs::SceneStudyResults RunScenes(const pbvs::Scenario& scenario, bool quiet) {
+  std::cerr << "pbvs_experiment: scenario '" << scenario.name << "' from " << scenario.file
+            << ": " << scenario.trials << " random scenes from seed " << scenario.seed
+            << ", pixel noise " << scenario.pixel_noise_std << " px, " << scenario.duration
+            << " s each\n";
+  const int report_every = std::max(1, scenario.trials / 20);
+  int diverged = 0;
+  return pbvs::RunSceneStudy(scenario, [&](int done, int total, const pbvs::SceneRecord& scene) {
+    diverged += scene.diverged ? 1 : 0;
+    if (!quiet && (done % report_every == 0 || done == total)) {
+      std::cerr << "  scene " << done << "/" << total << " (" << diverged
+                << " diverged so far); last: " << scene.description << ": model RMSE "
+                << 1e3 * scene.rmse << " mm, " << scene.ratio << "x the bundle adjustment\n";
+    }
+  });
+}
+
+void WriteScenes(const pbvs::SceneStudyResults& results, const std::string& stem) {
+  std::ofstream markdown = OpenOutput(stem + ".md");
+  pbvs::WriteSceneStudyMarkdown(results, markdown);
+  std::ofstream json = OpenOutput(stem + ".json");
+  pbvs::WriteSceneStudyJson(results, json);
+  std::ofstream csv = OpenOutput(stem + "_scenes.csv");
+  pbvs::WriteSceneStudyCsv(results, csv);
+}
+
 // The scenario's kind, read before choosing its loader.
 std::string KindOf(const std::string& path) {
   return pbvs::YamlReader::FromFile(path).GetString("kind", "dekf");
@@ -138,14 +166,26 @@ int RunStudy(const pbvs::CommandLine& cli) {
     return 0;
   }
   std::vector<pbvs::ExperimentResults> all;
+  std::vector<pbvs::SceneStudyResults> scene_studies;
   for (size_t v = 0; v < study.variants.size(); ++v) {
     pbvs::Scenario scenario = study.variants[v].scenario;
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
     scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
     std::cerr << "pbvs_experiment: study '" << study.name << "' variant " << v + 1 << "/"
               << study.variants.size() << "\n";
-    all.push_back(Run(scenario, quiet));
     const std::string stem = out_dir + "/" + study.variants[v].name;
+    if (scenario.scene_distribution) {
+      scenario.name = study.variants[v].name;
+      if (!study.variants[v].description.empty()) {
+        scenario.description = study.variants[v].description;
+      }
+      const pbvs::SceneStudyResults scenes = RunScenes(scenario, quiet);
+      WriteScenes(scenes, stem);
+      pbvs::WriteSceneStudyMarkdown(scenes, std::cout);
+      scene_studies.push_back(scenes);
+      continue;
+    }
+    all.push_back(Run(scenario, quiet));
     std::ofstream markdown = OpenOutput(stem + ".md");
     pbvs::WriteMarkdownReport(all.back(), markdown);
     WriteFile(stem + ".json", all.back(), true);
@@ -155,6 +195,14 @@ int RunStudy(const pbvs::CommandLine& cli) {
   }
   std::ofstream summary = OpenOutput(out_dir + "/summary.md");
   summary << "# Study " << study.name << "\n\n" << study.description << "\n\n";
+  for (const pbvs::SceneStudyResults& scenes : scene_studies) {
+    pbvs::WriteSceneStudyMarkdown(scenes, summary);
+  }
+  if (all.empty()) {
+    std::cerr << "pbvs_experiment: wrote " << out_dir << "/summary.md and "
+              << scene_studies.size() << " variants' reports (<variant>.md, .json, _scenes.csv)\n";
+    return 0;
+  }
   pbvs::WriteStudySummary(study, all, summary);
   summary << "\n";
   for (const pbvs::ExperimentResults& results : all) pbvs::WriteMarkdownReport(results, summary);
@@ -220,6 +268,19 @@ int main(int argc, char** argv) {
     pbvs::Scenario scenario = pbvs::LoadScenario(path);
     scenario.trials = cli.GetInt("trials", scenario.trials, 1);
     scenario.seed = static_cast<uint64_t>(cli.GetInt("seed", static_cast<int>(scenario.seed), 0));
+    if (scenario.scene_distribution) {
+      const pbvs::SceneStudyResults scenes = RunScenes(scenario, cli.Has("quiet"));
+      pbvs::WriteSceneStudyMarkdown(scenes, std::cout);
+      if (cli.Has("json")) {
+        std::ofstream json = OpenOutput(cli.Get("json", ""));
+        pbvs::WriteSceneStudyJson(scenes, json);
+      }
+      if (cli.Has("csv")) {
+        std::ofstream csv = OpenOutput(cli.Get("csv", ""));
+        pbvs::WriteSceneStudyCsv(scenes, csv);
+      }
+      return 0;
+    }
     const pbvs::ExperimentResults results = Run(scenario, cli.Has("quiet"));
     pbvs::WriteMarkdownReport(results, std::cout);
     if (cli.Has("json")) WriteFile(cli.Get("json", ""), results, true);

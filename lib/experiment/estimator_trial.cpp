@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "estimation/estimator_factory.h"
 #include "experiment/error_metrics.h"
@@ -84,7 +86,13 @@ int PrimaryEstimatorIndex(const Scenario& scenario) {
 }
 
 TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& simulator,
-                              const std::vector<JointVector>& trajectory, uint64_t seed) {
+                              const std::vector<JointVector>& trajectory, uint64_t seed,
+                              const std::vector<JointVector>* encoder) {
+  if (encoder != nullptr && encoder->size() != trajectory.size()) {
+    throw std::invalid_argument("RunEstimatorTrial: expected an encoder reading per frame (" +
+                                std::to_string(trajectory.size()) + "), received " +
+                                std::to_string(encoder->size()));
+  }
   std::mt19937_64 rng(seed);
   const TargetLayout& layout = simulator.layout();
   const Eigen::Matrix3Xd& truth = simulator.true_points_O();
@@ -107,7 +115,8 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
     const int frame_index = static_cast<int>(i);
     const int64_t utime = static_cast<int64_t>(i) * frame_period_us;
     const double t = static_cast<double>(i) / scenario.camera_rate;
-    const SimulatedFrame frame = simulator.Simulate(utime, trajectory[i], &rng);
+    const SimulatedFrame frame = simulator.Simulate(
+        utime, trajectory[i], &rng, encoder != nullptr ? &(*encoder)[i] : nullptr);
     trial.views.push_back(frame.view);
     trial.X_BC_true.push_back(frame.X_BE_true * scenario.camera.X_EC);
     std::optional<StartEstimate> perturbed;

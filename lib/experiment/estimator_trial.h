@@ -49,8 +49,10 @@ struct TrialRecord {
 
 // Frame i is at t = i / camera_rate; history samples every evaluation.history_interval s,
 // update_errors every estimator's model_update_interval frames from frame 0.
+// encoder: the encoder reading of each frame (null: the true joints quantised).
 TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& simulator,
-                              const std::vector<JointVector>& trajectory, uint64_t seed);
+                              const std::vector<JointVector>& trajectory, uint64_t seed,
+                              const std::vector<JointVector>* encoder = nullptr);
 
 // Index of the scenario's primary estimator (the first of method dekf), or -1.
 int PrimaryEstimatorIndex(const Scenario& scenario);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -110,6 +111,69 @@ void LoadBundleAdjustment(const YamlReader& reader, Scenario* s) {
   s->bundle_adjustment_all = ba.GetBool("all_images", false);
 }
 
+SceneMotionFamily ParseFamily(const YamlReader& reader, const std::string& name) {
+  for (SceneMotionFamily f : {SceneMotionFamily::kEllipse, SceneMotionFamily::kCone,
+                              SceneMotionFamily::kJointSines}) {
+    if (name == ToString(f)) return f;
+  }
+  reader.Fail("families", "'ellipse', 'cone' or 'joint_sines'", "'" + name + "'");
+  return SceneMotionFamily::kEllipse;
+}
+
+SceneDistributionOptions LoadSceneDistribution(const YamlReader& r) {
+  SceneDistributionOptions o;
+  r.RejectUnknownKeys({"features", "extent", "max_height", "min_relief", "fov_deg",
+                       "max_principal_offset", "max_camera_offset", "max_camera_tilt_deg",
+                       "fill", "max_view_tilt_deg", "max_placement_offset", "parallax_deg",
+                       "period", "status_rate_hz", "encoder_bits", "image_margin_px",
+                       "families"});
+  // [min, max] pairs.
+  auto range = [&](const char* key, double* lo, double* hi) {
+    if (!r.Has(key)) return;
+    const Eigen::VectorXd v = r.GetVector(key, 2);
+    *lo = v[0];
+    *hi = v[1];
+  };
+  if (r.Has("features")) {
+    const std::vector<int> v = r.GetIntList("features");
+    if (v.size() != 2) r.Fail("features", "[min, max]", std::to_string(v.size()) + " numbers");
+    o.min_features = v[0];
+    o.max_features = v[1];
+  }
+  if (r.Has("encoder_bits")) {
+    const std::vector<int> v = r.GetIntList("encoder_bits");
+    if (v.size() != 2) r.Fail("encoder_bits", "[min, max]", std::to_string(v.size()) + " numbers");
+    o.min_encoder_bits = v[0];
+    o.max_encoder_bits = v[1];
+  }
+  range("extent", &o.min_extent, &o.max_extent);
+  range("fov_deg", &o.min_fov_deg, &o.max_fov_deg);
+  range("fill", &o.min_fill, &o.max_fill);
+  range("parallax_deg", &o.min_parallax_deg, &o.max_parallax_deg);
+  range("period", &o.min_period, &o.max_period);
+  range("status_rate_hz", &o.min_status_rate, &o.max_status_rate);
+  o.max_height = r.GetDouble("max_height", o.max_height);
+  o.min_relief = r.GetDouble("min_relief", o.min_relief);
+  o.max_principal_offset = r.GetDouble("max_principal_offset", o.max_principal_offset);
+  o.max_camera_offset = r.GetDouble("max_camera_offset", o.max_camera_offset);
+  o.max_camera_tilt_deg = r.GetDouble("max_camera_tilt_deg", o.max_camera_tilt_deg);
+  o.max_view_tilt_deg = r.GetDouble("max_view_tilt_deg", o.max_view_tilt_deg);
+  o.max_placement_offset = r.GetDouble("max_placement_offset", o.max_placement_offset);
+  o.image_margin_px = r.GetDouble("image_margin_px", o.image_margin_px);
+  if (r.Has("families")) {
+    // "ellipse, cone, joint_sines": a comma-separated list.
+    o.families.clear();
+    std::stringstream names(r.GetString("families"));
+    for (std::string name; std::getline(names, name, ',');) {
+      name.erase(0, name.find_first_not_of(' '));
+      name.erase(name.find_last_not_of(' ') + 1);
+      o.families.push_back(ParseFamily(r, name));
+    }
+  }
+  r.Check("", "a valid scene distribution", [&] { o.Validate(); });
+  return o;
+}
+
 }  // namespace
 
 const char* ToString(StartMethod method) {
@@ -188,7 +252,7 @@ Scenario LoadScenario(const YamlReader& reader) {
   } else {
     const YamlReader dekf = reader.Child("dekf");
     dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation", "start",
-                            "estimators", "bundle_adjustment"});
+                            "estimators", "bundle_adjustment", "scene_distribution"});
     s.duration = dekf.GetDouble("duration", s.duration);
     s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
     RequirePositive(dekf, "duration", s.duration);
@@ -222,6 +286,9 @@ Scenario LoadScenario(const YamlReader& reader) {
     }
     if (dekf.Has("start")) s.start = LoadStart(dekf.Child("start"));
     LoadBundleAdjustment(dekf, &s);
+    if (dekf.Has("scene_distribution")) {
+      s.scene_distribution = LoadSceneDistribution(dekf.Child("scene_distribution"));
+    }
     LoadEstimators(dekf, &s);
   }
   return s;

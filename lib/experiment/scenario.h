@@ -5,6 +5,7 @@
 // over time (section V.B).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "config/yaml_reader.h"
 #include "estimation/decoupled_estimator.h"
 #include "estimation/estimator_factory.h"
+#include "experiment/scene_distribution_options.h"
 #include "robot/camera_motion.h"
 
 namespace pbvs {
@@ -84,6 +86,9 @@ struct Scenario {
   // and over every image.
   bool bundle_adjustment_consumed = false;
   bool bundle_adjustment_all = false;
+  // Set: every trial is a scene of its own drawn from this (experiment/scene_distribution.h)
+  // instead of the scene above, and the figures are reported over the scenes.
+  std::optional<SceneDistributionOptions> scene_distribution;
 };
 
 // Loads a scenario and the camera, robot, target and estimator files it names (paths

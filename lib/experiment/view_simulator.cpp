@@ -35,13 +35,15 @@ std::vector<JointVector> ViewSimulator::PlanEllipse() const {
 }
 
 SimulatedFrame ViewSimulator::Simulate(int64_t utime, const JointVector& q_true,
-                                       std::mt19937_64* rng) const {
+                                       std::mt19937_64* rng, const JointVector* q_encoder) const {
   SimulatedFrame frame;
   frame.q_true = q_true;
   frame.X_BE_true = arm_.ForwardKinematics(q_true);
   frame.X_EO_true = frame.X_BE_true.inverse() * scenario_.X_BO;
   JointVector q_measured = q_true;
-  if (scenario_.encoder_resolution > 0.0) {
+  if (q_encoder != nullptr) {
+    q_measured = *q_encoder;
+  } else if (scenario_.encoder_resolution > 0.0) {
     for (int i = 0; i < q_measured.size(); ++i) {
       q_measured[i] = std::round(q_true[i] / scenario_.encoder_resolution) *
                       scenario_.encoder_resolution;

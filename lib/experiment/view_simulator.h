@@ -30,7 +30,10 @@ class ViewSimulator {
   // t = i / camera_rate).
   std::vector<JointVector> PlanEllipse() const;
 
-  SimulatedFrame Simulate(int64_t utime, const JointVector& q_true, std::mt19937_64* rng) const;
+  // q_encoder: the encoder reading the estimator is given (e.g. ROBOT_STATUS samples
+  // interpolated to the exposure); null: q_true quantised to the scenario's encoder step.
+  SimulatedFrame Simulate(int64_t utime, const JointVector& q_true, std::mt19937_64* rng,
+                          const JointVector* q_encoder = nullptr) const;
 
   const SerialArm& arm() const { return arm_; }
   const PinholeCamera& camera() const { return camera_; }

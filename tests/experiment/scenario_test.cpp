@@ -307,3 +307,28 @@ TEST(ScenarioTest, UnknownKeys) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(ScenarioTest, SceneDistributionBlock) {
+  const test::TempDir dir;
+  const std::string base = DekfText() + "  scene_distribution:\n";
+  const Scenario s = LoadScenario(dir.Write("scenes.yaml", base +
+                                                "    features: [5, 6]\n"
+                                                "    families: \"cone, joint_sines\"\n"));
+  ASSERT_TRUE(s.scene_distribution.has_value());
+  EXPECT_EQ(s.scene_distribution->min_features, 5);
+  EXPECT_EQ(s.scene_distribution->max_features, 6);
+  ASSERT_EQ(s.scene_distribution->families.size(), 2u);
+  EXPECT_EQ(s.scene_distribution->families[1], SceneMotionFamily::kJointSines);
+  EXPECT_FALSE(LoadScenario(dir.Write("plain.yaml", DekfText())).scene_distribution.has_value());
+
+  EXPECT_TRUE(Contains(ErrorOf(dir, base + "    families: \"ellipse, spiral\"\n"), "'spiral'"));
+  EXPECT_TRUE(Contains(ErrorOf(dir, base + "    featurs: [4, 8]\n"), "featurs"));
+  EXPECT_TRUE(Contains(ErrorOf(dir, base + "    features: [3, 8]\n"), "min_features"));
+  EXPECT_TRUE(Contains(ErrorOf(dir, base + "    extent: [0.1]\n"), "extent"));
+}
+
+}  // namespace
+}  // namespace pbvs

@@ -1,0 +1,65 @@
+#pragma once
+// The estimator study over random scenes: a dekf scenario with a `scene_distribution:` block
+// runs each trial on a scene of its own (experiment/scene_distribution.h), its estimators
+// from the scenario's start, the batch bundle adjustment over all of its images alongside,
+// and reports every figure over the scenes (median, p95, worst) against the targets the
+// estimator is held to (docs/RESULTS.md, "Beyond the paper's scene").
+
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "experiment/scenario.h"
+#include "geometry/pose.h"
+
+namespace pbvs {
+
+struct SceneRecord {
+  uint64_t seed = 0;
+  std::string description;  // DrawnScene::Describe()
+  std::string family;
+  int features = 0;
+  int dof = 0;                       // 3p - 6
+  double rmse = std::nan("");        // m, the primary's final model RMS error
+  double ba_rmse = std::nan("");     // m, the bundle adjustment over every image
+  double ratio = std::nan("");       // rmse / ba_rmse
+  double nees = std::nan("");        // the primary's final e^T P^-1 e
+  bool nees_in_band = false;         // inside chi-square(dof)'s 95 % band
+  double time_to_1mm = std::nan(""); // s, stays below converge_rms from then on (NaN: never)
+  double worst_after = std::nan(""); // m, the largest model RMS from `early_time` on
+  PoseVector pose_error = PoseVector::Constant(std::nan(""));        // primary, mean |e|
+  PoseVector ideal_pose_error = PoseVector::Constant(std::nan(""));  // ideal-model filter
+  double seconds_per_frame = 0.0;    // the primary's ProcessFrame
+  bool diverged = false;
+  std::string divergence_reason;
+};
+
+struct SceneStudyResults {
+  std::string scenario;
+  std::string description;
+  std::string primary;  // the estimator the figures are of
+  double pixel_noise_std = 0.0;
+  double duration = 0.0;
+  double early_time = 5.0;      // s: "below 1 mm within" and "worst after" use it
+  double converge_rms = 0.001;  // m
+  uint64_t seed = 0;
+  std::vector<SceneRecord> scenes;
+  double wall_seconds = 0.0;
+};
+
+// progress(done, total, the scene just run).
+using SceneProgress = std::function<void(int, int, const SceneRecord&)>;
+
+// scenario.trials scenes from seeds seed, seed + 1, ... Throws std::invalid_argument if the
+// scenario has no scene_distribution, no dekf estimator or no ideal_model estimator.
+SceneStudyResults RunSceneStudy(const Scenario& scenario, const SceneProgress& progress = {});
+
+void WriteSceneStudyMarkdown(const SceneStudyResults& results, std::ostream& out);
+// One row per scene.
+void WriteSceneStudyCsv(const SceneStudyResults& results, std::ostream& out);
+// The summary figures and every scene's row.
+void WriteSceneStudyJson(const SceneStudyResults& results, std::ostream& out);
+
+}  // namespace pbvs
