@@ -196,8 +196,12 @@ class MotionPlanner {
     const IkResult ik = Solve({g_.centroid_B - g_.depth * g_.d, g_.centroid_B},
                               scene_.robot.home_position);
     q_centre_ = ik.q;
-    if (!arm_.WithinLimits(ik.q) || !InView(ik.q, why)) {
-      *why = "the central view: " + (why->empty() ? std::string("outside the joint limits") : *why);
+    if (!arm_.WithinLimits(ik.q)) {
+      *why = "the central view is outside the joint limits";
+      return false;
+    }
+    if (!InView(ik.q, why)) {
+      *why = "the central view: " + *why;
       return false;
     }
     return true;
