@@ -173,8 +173,9 @@ class MotionPlanner {
  public:
   MotionPlanner(const Scenario& scene, const Geometry& g, SceneMotionFamily family,
                 double parallax, double period, double ellipticity, double ellipse_yaw,
-                std::mt19937_64* rng)
-      : scene_(scene),
+                double margin_px, std::mt19937_64* rng)
+      : margin_px_(margin_px),
+        scene_(scene),
         arm_(scene.robot.arm),
         camera_(scene.camera.intrinsics),
         g_(g),
@@ -343,10 +344,7 @@ class MotionPlanner {
     return true;
   }
 
- public:
-  double margin_px_ = 10.0;
-
- private:
+  double margin_px_;  // every feature this far inside the image
   const Scenario& scene_;
   SerialArm arm_;
   PinholeCamera camera_;
@@ -514,8 +512,7 @@ DrawnScene DrawScene(const Scenario& base, const SceneDistributionOptions& optio
     s.encoder_resolution = bits == 0 ? 0.0 : 2.0 * M_PI / std::pow(2.0, bits);
 
     MotionPlanner planner(s, g, scene.family, scene.parallax_deg * kDeg, scene.period,
-                          ellipticity, ellipse_yaw, &rng);
-    planner.margin_px_ = options.image_margin_px;
+                          ellipticity, ellipse_yaw, options.image_margin_px, &rng);
     if (!planner.Centre(&why)) continue;
     double scale = 1.0;
     const double unit = scene.family == SceneMotionFamily::kJointSines

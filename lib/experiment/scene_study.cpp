@@ -14,6 +14,7 @@
 #include "experiment/json_format.h"
 #include "experiment/scene_distribution.h"
 #include "experiment/view_simulator.h"
+#include "geometry/chi_square.h"
 
 namespace pbvs {
 namespace {
@@ -21,11 +22,6 @@ namespace {
 constexpr double kZ975 = 1.959963984540054;  // the standard normal's 97.5 % quantile
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// chi-square(k) quantile at the normal quantile z (Wilson-Hilferty).
-double ChiSquare(double k, double z) {
-  const double a = 2.0 / (9.0 * k);
-  return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
-}
 
 int IdealIndex(const Scenario& scenario) {
   for (size_t i = 0; i < scenario.estimators.size(); ++i) {
@@ -77,8 +73,8 @@ SceneRecord RunScene(const Scenario& scenario, uint64_t seed, double early_time)
   record.ratio = record.rmse / record.ba_rmse;
   record.nees = primary.final_nees;
   record.nees_in_band = std::isfinite(record.nees) &&
-                        record.nees >= ChiSquare(record.dof, -kZ975) &&
-                        record.nees <= ChiSquare(record.dof, kZ975);
+                        record.nees >= ChiSquareQuantile(record.dof, -kZ975) &&
+                        record.nees <= ChiSquareQuantile(record.dof, kZ975);
   record.time_to_1mm = primary.time_to_converge;
   const double history_dt =
       std::max(1, static_cast<int>(std::lround(s.evaluation.history_interval * s.camera_rate))) /
@@ -144,7 +140,8 @@ struct Summary {
 Summary Summarise(const SceneStudyResults& r) {
   Summary m;
   m.scenes = static_cast<int>(r.scenes.size());
-  double nees_sum = 0.0, dof_sum = 0.0;
+  double nees_sum = 0.0;
+  int dof_sum = 0;
   int in_band = 0, early = 0, bounded = 0;
   for (const SceneRecord& s : r.scenes) {
     if (s.dof > 0) ++m.drawn;
@@ -161,10 +158,10 @@ Summary Summarise(const SceneStudyResults& r) {
   m.nees_in_band_share = in_band / n;
   m.early_share = early / n;
   m.bounded_share = bounded / n;
-  if (dof_sum > 0.0) {
+  if (dof_sum > 0) {
     m.mean_nees_per_dof = nees_sum / dof_sum;
-    m.mean_nees_lower = ChiSquare(dof_sum, -kZ975) / dof_sum;
-    m.mean_nees_upper = ChiSquare(dof_sum, kZ975) / dof_sum;
+    m.mean_nees_lower = ChiSquareQuantile(dof_sum, -kZ975) / dof_sum;
+    m.mean_nees_upper = ChiSquareQuantile(dof_sum, kZ975) / dof_sum;
   }
   m.rmse_mm = SpreadOf(Column(r, [](const SceneRecord& s) { return 1e3 * s.rmse; }));
   m.ba_mm = SpreadOf(Column(r, [](const SceneRecord& s) { return 1e3 * s.ba_rmse; }));
