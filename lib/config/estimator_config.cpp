@@ -87,7 +87,8 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   if (reader.Has("model_ekf")) {
     const YamlReader model = reader.Child("model_ekf");
     model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise", "estimate_target_pose",
-                             "initial_target_position_std", "initial_target_angle_std"});
+                             "initial_target_position_std", "initial_target_angle_std",
+                             "relinearisation_window"});
     ModelEkfOptions& m = o.model_ekf;
     m.frame_noise = model.GetBool("frame_noise", m.frame_noise);
     m.measurement_noise_scale =
@@ -97,6 +98,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
         model.GetDouble("initial_target_position_std", m.initial_target_position_std);
     m.initial_target_angle_std =
         model.GetDouble("initial_target_angle_std", m.initial_target_angle_std);
+    m.relinearisation_window = model.GetInt("relinearisation_window", m.relinearisation_window);
     model.Check("", "valid model EKF options", [&] { o.model_ekf.Validate(); });
   }
   reader.Check("", "valid estimator options", [&] { o.Validate(); });
@@ -141,7 +143,7 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << ", initial_target_position_std: "
       << FormatYamlNumber(o.model_ekf.initial_target_position_std)
       << ", initial_target_angle_std: " << FormatYamlNumber(o.model_ekf.initial_target_angle_std)
-      << "}\n";
+      << ", relinearisation_window: " << o.model_ekf.relinearisation_window << "}\n";
   return out.str();
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "estimation/model_projection.h"
@@ -17,6 +18,8 @@ namespace {
 // or after kMaxIterations.
 constexpr double kIterationTolerance = 1e-12;
 constexpr int kMaxIterations = 10;
+// The window's Gauss-Newton stops when step^T A step is below this: (1e-6 sigma)^2.
+constexpr double kWindowStepTolerance = 1e-12;
 
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -61,11 +64,23 @@ void ModelEkfOptions::Validate() const {
   RequirePositive(measurement_noise_scale, "measurement_noise_scale");
   RequirePositive(initial_target_position_std, "initial_target_position_std");
   RequirePositive(initial_target_angle_std, "initial_target_angle_std");
+  if (relinearisation_window < 0) {
+    throw std::invalid_argument(
+        "model EKF: relinearisation_window: expected an integer >= 0 (0: off), received " +
+        std::to_string(relinearisation_window));
+  }
+  if (relinearisation_window > 0 && !estimate_target_pose) {
+    throw std::invalid_argument(
+        "model EKF: relinearisation_window: expected estimate_target_pose: true with it (the "
+        "window re-solves the pairs in the base), received estimate_target_pose: false");
+  }
 }
 
 ModelEkf::ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options)
-    : layout_(layout), options_(options) {
+    : layout_(layout), options_(options), free_column_(3 * layout.num_points(), -1) {
   options_.Validate();
+  const std::vector<int>& free_rows = layout_.free_rows();
+  for (size_t i = 0; i < free_rows.size(); ++i) free_column_[free_rows[i]] = static_cast<int>(i);
 }
 
 void ModelEkf::Initialize(const Eigen::VectorXd& beta_O, const Eigen::MatrixXd& P) {
@@ -106,15 +121,29 @@ void ModelEkf::Initialize(const Eigen::VectorXd& beta_O, const Eigen::MatrixXd& 
   } else {
     P_ = P;
   }
+  StartWindow(/*prior_is_guess=*/true);
   initialized_ = true;
   num_updates_ = 0;
+}
+
+void ModelEkf::StartWindow(bool prior_is_guess) {
+  prior_is_guess_ = prior_is_guess;
+  prior_dropped_ = false;
+  window_.clear();
+  if (options_.relinearisation_window == 0) return;
+  anchor_beta_ = beta_;
+  anchor_X_BO_ = X_BO_;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(P_);
+  anchor_information_ = ldlt.solve(Eigen::MatrixXd::Identity(P_.rows(), P_.cols()));
+  anchor_dx_ = Eigen::VectorXd::Zero(P_.rows());
 }
 
 ModelUpdateResult ModelEkf::Update(const ModelMeasurement& z, double noise_scale) {
   if (!initialized_) throw std::logic_error("model EKF: Update before Initialize");
   RequirePositive(noise_scale, "noise_scale");
-  ModelUpdateResult result = options_.estimate_target_pose ? UpdateInBase(z, noise_scale)
-                                                           : UpdateInTargetFrame(z, noise_scale);
+  ModelUpdateResult result = !options_.estimate_target_pose ? UpdateInTargetFrame(z, noise_scale)
+                              : options_.relinearisation_window > 0 ? UpdateInWindow(z, noise_scale)
+                                                                    : UpdateInBase(z, noise_scale);
   P_ = (0.5 * (P_ + P_.transpose())).eval();  // eval: P_.transpose() aliases P_
   ++num_updates_;
   return result;
@@ -217,6 +246,117 @@ ModelUpdateResult ModelEkf::UpdateInBase(const ModelMeasurement& z, double noise
   const Eigen::MatrixXd T = ChartJacobian(n, delta);
   P_ = T * P_prior_chart * T.transpose();
   return result;
+}
+
+ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noise_scale) {
+  const int n = layout_.num_free();
+  const BasePointMeasurement measurement = BasePointMeasurementOf(z);
+  const Eigen::MatrixXd R = noise_scale * options_.measurement_noise_scale * measurement.covariance;
+  ModelUpdateResult result;
+  {
+    // The innovation statistics against the current estimate and P, as an EKF would report
+    // them (the chart of the current X_BO: delta = 0).
+    const Eigen::MatrixXd H =
+        BasePointOutputJacobian(layout_, X_BO_, beta_, measurement.point_indices);
+    const Eigen::VectorXd residual =
+        measurement.p_B - BasePointOutput(layout_, X_BO_, beta_, measurement.point_indices);
+    const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(H * P_ * H.transpose() + R);
+    result.innovation_rms = std::sqrt(residual.squaredNorm() / residual.size());
+    result.nis = residual.dot(S_ldlt.solve(residual));
+    result.dof = static_cast<int>(residual.size());
+  }
+  WindowPair pair{measurement.point_indices, measurement.p_B, {}};
+  for (size_t k = 0; k < pair.point_indices.size(); ++k) {
+    const int row = static_cast<int>(3 * k);
+    pair.information.push_back(R.block<3, 3>(row, row).ldlt().solve(Matrix3::Identity()));
+  }
+  window_.push_back(std::move(pair));
+  // Gauss-Newton on the window's MAP in the chart of its prior (anchor (+) dx):
+  // (Lambda0 + sum H^T W H) step = -Lambda0 dx + sum H^T W r, from the current estimate.
+  Eigen::VectorXd dx = anchor_dx_;
+  Eigen::MatrixXd A;
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    const Eigen::VectorXd beta = anchor_beta_ + dx.head(n);
+    const TargetPoseDelta delta = dx.tail<6>();
+    const Pose X_BO = PerturbTargetPose(anchor_X_BO_, delta);
+    const Eigen::MatrixXd chart = ChartJacobian(n, delta);
+    Eigen::MatrixXd A_local;
+    Eigen::VectorXd b_local;
+    AccumulateWindow(beta, X_BO, &A_local, &b_local);
+    A = chart.transpose() * A_local * chart;
+    Eigen::VectorXd b = chart.transpose() * b_local;
+    // The start (rough or midpoint) is a guess to linearise around, not a measurement: its
+    // prior only regularises the first window until the pairs carry at least its information
+    // in every direction (the generalised eigenvalues of the pairs' information against the
+    // prior's all >= 1); from then on the window is the pairs' own least squares, so that
+    // exact data end exact and the covariance is the data's alone. After the first window
+    // the prior is the posterior of real pairs and always counts.
+    if (prior_is_guess_ && !prior_dropped_ && iteration == 0) {
+      const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dominance(
+          A, anchor_information_, Eigen::EigenvaluesOnly);
+      prior_dropped_ = dominance.info() == Eigen::Success && dominance.eigenvalues().minCoeff() >= 1.0;
+    }
+    if (!prior_is_guess_ || !prior_dropped_) {
+      A += anchor_information_;
+      b -= anchor_information_ * dx;
+    }
+    const Eigen::VectorXd step = A.ldlt().solve(b);
+    dx += step;
+    // Converged once the step is below a millionth of the estimate's std in every direction
+    // (its Mahalanobis length under A): statistically nothing is left to gain.
+    if (step.dot(A * step) < kWindowStepTolerance) break;
+  }
+  anchor_dx_ = dx;
+  const TargetPoseDelta delta = dx.tail<6>();
+  beta_ = anchor_beta_ + dx.head(n);
+  X_BO_ = PerturbTargetPose(anchor_X_BO_, delta);
+  // The window's posterior covariance, carried to the chart of the new X_BO.
+  const Eigen::MatrixXd T = ChartJacobian(n, delta);
+  P_ = T * A.ldlt().solve(Eigen::MatrixXd::Identity(n + 6, n + 6)) * T.transpose();
+  P_ = (0.5 * (P_ + P_.transpose())).eval();
+  if (static_cast<int>(window_.size()) >= options_.relinearisation_window) {
+    StartWindow(/*prior_is_guess=*/false);
+  }
+  return result;
+}
+
+void ModelEkf::AccumulateWindow(const Eigen::VectorXd& beta, const Pose& X_BO,
+                                Eigen::MatrixXd* A, Eigen::VectorXd* b) const {
+  // For point j: H_j = R_BO [E_j | G_j], E_j selecting its free coordinates and
+  // G_j = [-[p_O,j]x | I] (base_point_measurement.h), so with M_j = R_BO^T W_j R_BO and
+  // s_j = R_BO^T W_j r_j: H_j^T W_j H_j = [E_j | G_j]^T M_j [E_j | G_j], H_j^T W_j r_j =
+  // [E_j | G_j]^T s_j.
+  const int n = layout_.num_free();
+  const Matrix3 R_BO = X_BO.linear();
+  const Vector3 p_BO = X_BO.translation();
+  const Eigen::Matrix3Xd points_O = layout_.PointsFromModelVector(beta);
+  *A = Eigen::MatrixXd::Zero(n + 6, n + 6);
+  *b = Eigen::VectorXd::Zero(n + 6);
+  for (const WindowPair& pair : window_) {
+    for (size_t k = 0; k < pair.point_indices.size(); ++k) {
+      const int j = pair.point_indices[k];
+      const Vector3 p_O = points_O.col(j);
+      const Matrix3 M = R_BO.transpose() * pair.information[k] * R_BO;
+      const Vector3 r = pair.p_B.segment<3>(static_cast<int>(3 * k)) - (R_BO * p_O + p_BO);
+      const Vector3 s = R_BO.transpose() * (pair.information[k] * r);
+      Eigen::Matrix<double, 3, 6> G;
+      G << -Skew(p_O), Matrix3::Identity();
+      const Eigen::Matrix<double, 3, 6> MG = M * G;
+      A->bottomRightCorner<6, 6>().noalias() += G.transpose() * MG;
+      b->tail<6>().noalias() += G.transpose() * s;
+      for (int a = 0; a < 3; ++a) {
+        const int ca = free_column_[static_cast<size_t>(3 * j + a)];
+        if (ca < 0) continue;
+        (*b)[ca] += s[a];
+        A->block<1, 6>(ca, n) += MG.row(a);
+        A->block<6, 1>(n, ca) += MG.row(a).transpose();
+        for (int c = 0; c < 3; ++c) {
+          const int cc = free_column_[static_cast<size_t>(3 * j + c)];
+          if (cc >= 0) (*A)(ca, cc) += M(a, c);
+        }
+      }
+    }
+  }
 }
 
 Eigen::MatrixXd ModelEkf::covariance() const {

@@ -31,6 +31,15 @@ struct ModelEkfOptions {
   // Prior std of X_BO's perturbation around the start estimate X_BE * X_EO (in O).
   double initial_target_position_std = 0.05;  // m
   double initial_target_angle_std = 0.5;      // rad
+  // estimate_target_pose only. 0: the iterated EKF (each pair linearised once, at its own
+  // update). W > 0: every update re-solves the window's prior and all of its
+  // pairs together (Gauss-Newton on their MAP), so each pair is re-linearised at the newest
+  // estimate, and the start's guess stops counting as information once the pairs outweigh
+  // it. When W pairs are in, they are folded into the posterior (linearised at the estimate
+  // they all agree on) and the next window begins with it as prior. The first pairs, made
+  // around the rough start, are so never summarised at that start. Cost per update O(W p^2).
+  int relinearisation_window = 0;
+  // Throws std::invalid_argument naming the field that is wrong.
   void Validate() const;
 };
 
@@ -73,18 +82,48 @@ class ModelEkf {
   // the coordinates the frame fixes), from P's blocks; all zero before Initialize.
   std::vector<Matrix3> point_covariances() const;
   int num_updates() const { return num_updates_; }
+  // Pairs in the current re-linearisation window (0 without one).
+  int window_size() const { return static_cast<int>(window_.size()); }
   const TargetLayout& layout() const { return layout_; }
   const ModelEkfOptions& options() const { return options_; }
 
  private:
   ModelUpdateResult UpdateInTargetFrame(const ModelMeasurement& z, double noise_scale);
   ModelUpdateResult UpdateInBase(const ModelMeasurement& z, double noise_scale);
+  // relinearisation_window > 0: the window's MAP, its covariance carried to the new estimate.
+  ModelUpdateResult UpdateInWindow(const ModelMeasurement& z, double noise_scale);
+  // The window's prior becomes the current estimate and P; no pairs in it. prior_is_guess:
+  // the start's (the first window after Initialize), else a posterior of real pairs.
+  void StartWindow(bool prior_is_guess);
+
+  // A pair kept for re-linearisation: its triangulated points in B and the information of
+  // each (R is block diagonal, a 3x3 block per point).
+  struct WindowPair {
+    std::vector<int> point_indices;
+    Eigen::VectorXd p_B;
+    std::vector<Matrix3> information;  // R_j^-1
+  };
+  // The window's normal equations in the local chart at (beta, X_BO): A += H^T W H,
+  // b += H^T W r over its pairs, point by point (each touches only its own free coordinates
+  // and the 6 of the pose).
+  void AccumulateWindow(const Eigen::VectorXd& beta, const Pose& X_BO, Eigen::MatrixXd* A,
+                        Eigen::VectorXd* b) const;
 
   TargetLayout layout_;
   ModelEkfOptions options_;
   Eigen::VectorXd beta_;
   Pose X_BO_ = Pose::Identity();
   Eigen::MatrixXd P_;
+  std::vector<int> free_column_;  // 3j + axis -> its index in beta_O, -1 if the frame fixes it
+  // The window's prior (relinearisation_window > 0): its mean, its information in its own
+  // chart, the current estimate's coordinates in that chart, and the window's pairs.
+  Eigen::VectorXd anchor_beta_;
+  Pose anchor_X_BO_ = Pose::Identity();
+  Eigen::MatrixXd anchor_information_;
+  Eigen::VectorXd anchor_dx_;
+  std::vector<WindowPair> window_;
+  bool prior_is_guess_ = false;  // the window's prior is the start's guess (first window)
+  bool prior_dropped_ = false;   // and the pairs now outweigh it in every direction
   bool initialized_ = false;
   int num_updates_ = 0;
 };

@@ -215,9 +215,15 @@ SceneStudyResults RunSceneStudy(const Scenario& scenario, const SceneProgress& p
   results.duration = scenario.duration;
   results.converge_rms = scenario.evaluation.converge_rms;
   results.seed = scenario.seed;
+  // Every estimator is told the pixel noise the scenes have (as a user sets pixel_std to
+  // the camera's): NEES then measures the filter's consistency, not a mismatched config.
+  Scenario told = scenario;
+  if (told.pixel_noise_std > 0.0) {
+    for (ScenarioEstimator& e : told.estimators) e.options.pose_ekf.pixel_std = told.pixel_noise_std;
+  }
   for (int i = 0; i < scenario.trials; ++i) {
     results.scenes.push_back(
-        RunScene(scenario, scenario.seed + static_cast<uint64_t>(i), results.early_time));
+        RunScene(told, scenario.seed + static_cast<uint64_t>(i), results.early_time));
     if (progress) progress(i + 1, scenario.trials, results.scenes.back());
   }
   results.wall_seconds =

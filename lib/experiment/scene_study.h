@@ -52,7 +52,8 @@ struct SceneStudyResults {
 // progress(done, total, the scene just run).
 using SceneProgress = std::function<void(int, int, const SceneRecord&)>;
 
-// scenario.trials scenes from seeds seed, seed + 1, ... Throws std::invalid_argument if the
+// scenario.trials scenes from seeds seed, seed + 1, ...; every estimator's pixel_std set to
+// the scenes' pixel noise (when it is > 0). Throws std::invalid_argument if the
 // scenario has no scene_distribution, no dekf estimator or no ideal_model estimator.
 SceneStudyResults RunSceneStudy(const Scenario& scenario, const SceneProgress& progress = {});
 

@@ -238,3 +238,87 @@ TEST(ModelEkfTest, MisuseThrows) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+ModelEkfOptions WindowOptions(int window) {
+  ModelEkfOptions options = TargetPoseOptions();
+  options.relinearisation_window = window;
+  return options;
+}
+
+// A prior much tighter than the pairs (never outweighed, so it always counts): the window's
+// MAP over one pair is the iterated EKF's update, mean and covariance.
+TEST(ModelEkfTest, AWindowOfOnePairIsTheIteratedUpdate) {
+  const SyntheticScene scene;
+  ModelEkf iterated(PaperLayout(), TargetPoseOptions());
+  ModelEkf windowed(PaperLayout(), WindowOptions(1));
+  const Eigen::VectorXd start = PaperModelVector() + Eigen::VectorXd::Constant(9, 2e-4);
+  for (ModelEkf* ekf : {&iterated, &windowed}) {
+    ekf->Initialize(start, PriorCovariance(1e-4), scene.X_BO());
+  }
+  for (int pair = 0; pair < 3; ++pair) {
+    const ModelMeasurement z = ExactMeasurement(scene, pair, 0.5);
+    const ModelUpdateResult a = iterated.Update(z);
+    const ModelUpdateResult b = windowed.Update(z);
+    EXPECT_NEAR(a.nis, b.nis, 1e-6 * a.nis) << "pair " << pair;
+    EXPECT_LT((iterated.beta_O() - windowed.beta_O()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((iterated.state_covariance() - windowed.state_covariance()).cwiseAbs().maxCoeff(),
+              1e-9 * iterated.state_covariance().cwiseAbs().maxCoeff());
+    EXPECT_EQ(windowed.window_size(), 0);  // folded after every pair
+  }
+}
+
+// From the 2 cm, 20 deg start, exact pairs with the covariance of 0.5 px noise (the filter
+// believes them only that much): the iterated EKF keeps its first linearisation and the
+// start's pull; the window re-solves them and drops the start once outweighed, so it ends
+// exact.
+TEST(ModelEkfTest, AWindowEndsExactOnExactPairsFromAWrongStart) {
+  const SyntheticScene scene;
+  ModelEkf iterated(PaperLayout(), TargetPoseOptions());
+  ModelEkf windowed(PaperLayout(), WindowOptions(30));
+  for (ModelEkf* ekf : {&iterated, &windowed}) {
+    ekf->Initialize(WrongStart(), PriorCovariance(0.02), WrongTargetPose(scene));
+    for (int pair = 0; pair < 6; ++pair) ekf->Update(ExactMeasurement(scene, pair, 0.5));
+  }
+  EXPECT_EQ(windowed.window_size(), 6);
+  const double windowed_error = (windowed.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+  const double iterated_error = (iterated.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff();
+  EXPECT_LT(windowed_error, 1e-9);
+  EXPECT_GT(iterated_error, 1e3 * windowed_error);
+  EXPECT_LT(test::TranslationError(windowed.X_BO(), scene.X_BO()), 1e-9);
+  EXPECT_LT(test::RotationError(windowed.X_BO(), scene.X_BO()), 1e-8);
+  const Eigen::MatrixXd& P = windowed.state_covariance();
+  EXPECT_EQ(P, P.transpose());
+  EXPECT_EQ(P.llt().info(), Eigen::Success);
+}
+
+// A full window is folded into the next one's prior, which then always counts: the state
+// stays exact and the window restarts.
+TEST(ModelEkfTest, AFullWindowIsFoldedAndANewOneBegins) {
+  const SyntheticScene scene;
+  ModelEkf ekf(PaperLayout(), WindowOptions(3));
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02), WrongTargetPose(scene));
+  for (int pair = 0; pair < 5; ++pair) ekf.Update(ExactMeasurement(scene, pair, 0.5));
+  EXPECT_EQ(ekf.window_size(), 2);
+  EXPECT_LT((ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-9);
+  // Re-initialising starts a window whose prior is a guess again.
+  ekf.Initialize(WrongStart(), PriorCovariance(0.02), WrongTargetPose(scene));
+  EXPECT_EQ(ekf.window_size(), 0);
+}
+
+TEST(ModelEkfTest, TheWindowNeedsTheTargetPoseAndAWidthOfZeroOrMore) {
+  ModelEkfOptions options;
+  options.relinearisation_window = 4;
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options); },
+      {"relinearisation_window: expected estimate_target_pose: true", "received estimate_target_pose: false"});
+  options = WindowOptions(-1);
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options); },
+      {"relinearisation_window: expected an integer >= 0", "received -1"});
+}
+
+}  // namespace
+}  // namespace pbvs
