@@ -3,12 +3,18 @@
 // (at start and re-initialisation), and a whole frame of the decoupled estimator and of the
 // baselines it is compared with (estimator_factory.h), at the same per-frame budget.
 
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
 #include <memory>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_fixtures.h"
+#include "config/estimator_config.h"
 #include "estimation/decoupled_estimator.h"
+#include "experiment/scenario_lookup.h"
 #include "estimation/estimator_factory.h"
 #include "estimation/model_ekf.h"
 #include "estimation/model_measurement.h"
@@ -100,6 +106,36 @@ void BM_EstimatorFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EstimatorFrame);
+
+// The relinearised decoupled EKF (config/estimator_relinearised.yaml) on the same run: each
+// iteration is the whole 60 s run, timed frame by frame, so that the mean and the p99 of a
+// frame are reported (counters mean_us, p99_us, max_us).
+void BM_EstimatorFrameRelinearised(benchmark::State& state) {
+  const PaperDekfRun& f = PaperDekf();
+  const std::filesystem::path config =
+      std::filesystem::path(FindScenarioFile("paper_dekf")).parent_path().parent_path() /
+      "estimator_relinearised.yaml";
+  const DecoupledEstimatorOptions options = LoadEstimatorOptions(config.string());
+  std::vector<double> frame_us;
+  for (auto _ : state) {
+    DecoupledEstimator estimator(f.simulator->camera(), f.simulator->layout(),
+                                 f.scenario.camera.X_EC, options);
+    for (const auto& frame : f.frames) {
+      const auto start = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(estimator.ProcessFrame(frame.view));
+      frame_us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count());
+    }
+  }
+  std::sort(frame_us.begin(), frame_us.end());
+  double sum = 0.0;
+  for (double us : frame_us) sum += us;
+  state.counters["mean_us"] = sum / static_cast<double>(frame_us.size());
+  state.counters["p99_us"] = frame_us[static_cast<size_t>(0.99 * (frame_us.size() - 1))];
+  state.counters["max_us"] = frame_us.back();
+}
+BENCHMARK(BM_EstimatorFrameRelinearised)->Unit(benchmark::kMillisecond);
 
 // One frame of a baseline, averaged over a run as BM_EstimatorFrame (the ideal-model filter
 // is given the true model, the others start as the decoupled EKF does).
