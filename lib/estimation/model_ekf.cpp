@@ -20,6 +20,13 @@ constexpr double kIterationTolerance = 1e-12;
 constexpr int kMaxIterations = 10;
 // The window's Gauss-Newton stops when step^T A step is below this: (1e-6 sigma)^2.
 constexpr double kWindowStepTolerance = 1e-12;
+// The start's guess stops counting once the pairs carry this much more information than it
+// in every direction (their std at most a tenth of its): enough pairs that their own least
+// squares is well posed. At 1 (merely outweighed) the first pair's least squares alone,
+// from a start tens of degrees off, diverged in 2 of 200 random scenes.
+constexpr double kGuessOutweighed = 100.0;
+// The first window may grow to this many times relinearisation_window while the guess counts.
+constexpr int kFirstWindowGrowth = 4;
 
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -294,7 +301,7 @@ ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noi
     if (prior_is_guess_ && !prior_dropped_ && iteration == 0) {
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dominance(
           A, anchor_information_, Eigen::EigenvaluesOnly);
-      prior_dropped_ = dominance.info() == Eigen::Success && dominance.eigenvalues().minCoeff() >= 1.0;
+      prior_dropped_ = dominance.info() == Eigen::Success && dominance.eigenvalues().minCoeff() >= kGuessOutweighed;
     }
     if (!prior_is_guess_ || !prior_dropped_) {
       A += anchor_information_;
@@ -314,7 +321,12 @@ ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noi
   const Eigen::MatrixXd T = ChartJacobian(n, delta);
   P_ = T * A.ldlt().solve(Eigen::MatrixXd::Identity(n + 6, n + 6)) * T.transpose();
   P_ = (0.5 * (P_ + P_.transpose())).eval();
-  if (static_cast<int>(window_.size()) >= options_.relinearisation_window) {
+  // The first window is not folded while the start's guess still counts (folding would keep
+  // its pull for good), up to kFirstWindowGrowth windows' worth of pairs.
+  const int limit = prior_is_guess_ && !prior_dropped_
+                        ? kFirstWindowGrowth * options_.relinearisation_window
+                        : options_.relinearisation_window;
+  if (static_cast<int>(window_.size()) >= limit) {
     StartWindow(/*prior_is_guess=*/false);
   }
   return result;

@@ -34,8 +34,9 @@ struct ModelEkfOptions {
   // estimate_target_pose only. 0: the iterated EKF (each pair linearised once, at its own
   // update). W > 0: every update re-solves the window's prior and all of its
   // pairs together (Gauss-Newton on their MAP), so each pair is re-linearised at the newest
-  // estimate, and the start's guess stops counting as information once the pairs outweigh
-  // it. When W pairs are in, they are folded into the posterior (linearised at the estimate
+  // estimate, and the start's guess stops counting as information once the pairs carry 100
+  // times its information in every direction (the first window grows to 4 W pairs while it
+  // counts). When W pairs are in, they are folded into the posterior (linearised at the estimate
   // they all agree on) and the next window begins with it as prior. The first pairs, made
   // around the rough start, are so never summarised at that start. Cost per update O(W p^2).
   int relinearisation_window = 0;

@@ -249,7 +249,9 @@ ModelEkfOptions WindowOptions(int window) {
 }
 
 // A prior much tighter than the pairs (never outweighed, so it always counts): the window's
-// MAP over one pair is the iterated EKF's update, mean and covariance.
+// MAP over its first pair is the iterated EKF's update, mean and covariance. While the
+// start's guess counts, the first window grows to 4 windows' worth of pairs before it is
+// folded (folding it would keep the guess's pull for good).
 TEST(ModelEkfTest, AWindowOfOnePairIsTheIteratedUpdate) {
   const SyntheticScene scene;
   ModelEkf iterated(PaperLayout(), TargetPoseOptions());
@@ -258,16 +260,16 @@ TEST(ModelEkfTest, AWindowOfOnePairIsTheIteratedUpdate) {
   for (ModelEkf* ekf : {&iterated, &windowed}) {
     ekf->Initialize(start, PriorCovariance(1e-4), scene.X_BO());
   }
-  for (int pair = 0; pair < 3; ++pair) {
-    const ModelMeasurement z = ExactMeasurement(scene, pair, 0.5);
-    const ModelUpdateResult a = iterated.Update(z);
-    const ModelUpdateResult b = windowed.Update(z);
-    EXPECT_NEAR(a.nis, b.nis, 1e-6 * a.nis) << "pair " << pair;
-    EXPECT_LT((iterated.beta_O() - windowed.beta_O()).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((iterated.state_covariance() - windowed.state_covariance()).cwiseAbs().maxCoeff(),
-              1e-9 * iterated.state_covariance().cwiseAbs().maxCoeff());
-    EXPECT_EQ(windowed.window_size(), 0);  // folded after every pair
-  }
+  const ModelMeasurement z = ExactMeasurement(scene, 0, 0.5);
+  const ModelUpdateResult a = iterated.Update(z);
+  const ModelUpdateResult b = windowed.Update(z);
+  EXPECT_NEAR(a.nis, b.nis, 1e-6 * a.nis);
+  EXPECT_LT((iterated.beta_O() - windowed.beta_O()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((iterated.state_covariance() - windowed.state_covariance()).cwiseAbs().maxCoeff(),
+            1e-9 * iterated.state_covariance().cwiseAbs().maxCoeff());
+  EXPECT_EQ(windowed.window_size(), 1);
+  for (int pair = 1; pair < 4; ++pair) windowed.Update(ExactMeasurement(scene, pair, 0.5));
+  EXPECT_EQ(windowed.window_size(), 0);  // folded at 4 pairs
 }
 
 // From the 2 cm, 20 deg start, exact pairs with the covariance of 0.5 px noise (the filter
