@@ -89,6 +89,7 @@ SceneRecord RunScene(const Scenario& scenario, uint64_t seed, double early_time)
   record.pose_error = primary.pose_errors;
   record.ideal_pose_error = ideal.pose_errors;
   record.seconds_per_frame = primary.seconds_per_frame;
+  record.mean_nis_per_dof = primary.mean_nis_per_dof;
   record.diverged = primary.diverged;
   record.divergence_reason = primary.divergence_reason;
   return record;
@@ -275,7 +276,7 @@ void WriteSceneStudyMarkdown(const SceneStudyResults& r, std::ostream& out) {
 void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
   out << "seed,family,features,rmse_mm,ba_rmse_mm,ratio,nees,dof,nees_in_band,time_to_1mm_s,"
          "worst_after_mm,pose_ratio_X,pose_ratio_Y,pose_ratio_Z,pose_ratio_phi,pose_ratio_theta,"
-         "pose_ratio_psi,frame_us,diverged,description\n";
+         "pose_ratio_psi,frame_us,model_nis_per_dof,diverged,description\n";
   out << std::setprecision(6);
   for (const SceneRecord& s : r.scenes) {
     out << s.seed << "," << s.family << "," << s.features << "," << 1e3 * s.rmse << ","
@@ -284,7 +285,8 @@ void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
     for (int a = 0; a < 6; ++a) out << "," << s.pose_error[a] / s.ideal_pose_error[a];
     std::string description = s.diverged && s.dof == 0 ? s.divergence_reason : s.description;
     std::replace(description.begin(), description.end(), '"', '\'');
-    out << "," << 1e6 * s.seconds_per_frame << "," << (s.diverged ? 1 : 0) << ",\"" << description
+    out << "," << 1e6 * s.seconds_per_frame << "," << s.mean_nis_per_dof << ","
+        << (s.diverged ? 1 : 0) << ",\"" << description
         << "\"\n";
   }
 }

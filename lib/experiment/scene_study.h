@@ -32,6 +32,7 @@ struct SceneRecord {
   PoseVector pose_error = PoseVector::Constant(std::nan(""));        // primary, mean |e|
   PoseVector ideal_pose_error = PoseVector::Constant(std::nan(""));  // ideal-model filter
   double seconds_per_frame = 0.0;    // the primary's ProcessFrame
+  double mean_nis_per_dof = std::nan("");  // of the primary's model updates
   bool diverged = false;
   std::string divergence_reason;
 };
