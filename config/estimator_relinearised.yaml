@@ -10,3 +10,6 @@ extends: estimator_all_images.yaml
 model_ekf:
   measurement_noise_scale: 1.0
   relinearisation_window: 30   # pairs re-solved together (cost per update ~ 30 pairs)
+  # R_k at the estimate's prediction of each pair's points, not at its own noisy midpoints
+  # (whose error would set its weight: a bias that never averages out).
+  noise_at_estimate: true

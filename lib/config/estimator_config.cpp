@@ -88,7 +88,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     const YamlReader model = reader.Child("model_ekf");
     model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise", "estimate_target_pose",
                              "initial_target_position_std", "initial_target_angle_std",
-                             "relinearisation_window"});
+                             "relinearisation_window", "noise_at_estimate"});
     ModelEkfOptions& m = o.model_ekf;
     m.frame_noise = model.GetBool("frame_noise", m.frame_noise);
     m.measurement_noise_scale =
@@ -99,6 +99,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     m.initial_target_angle_std =
         model.GetDouble("initial_target_angle_std", m.initial_target_angle_std);
     m.relinearisation_window = model.GetInt("relinearisation_window", m.relinearisation_window);
+    m.noise_at_estimate = model.GetBool("noise_at_estimate", m.noise_at_estimate);
     model.Check("", "valid model EKF options", [&] { o.model_ekf.Validate(); });
   }
   reader.Check("", "valid estimator options", [&] { o.Validate(); });
@@ -143,7 +144,8 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << ", initial_target_position_std: "
       << FormatYamlNumber(o.model_ekf.initial_target_position_std)
       << ", initial_target_angle_std: " << FormatYamlNumber(o.model_ekf.initial_target_angle_std)
-      << ", relinearisation_window: " << o.model_ekf.relinearisation_window << "}\n";
+      << ", relinearisation_window: " << o.model_ekf.relinearisation_window
+      << ", noise_at_estimate: " << (o.model_ekf.noise_at_estimate ? "true" : "false") << "}\n";
   return out.str();
 }
 

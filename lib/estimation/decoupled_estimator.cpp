@@ -11,6 +11,14 @@
 namespace pbvs {
 namespace {
 
+// The model EKF with the pairs' noise model: the camera and the pixel noise R_k comes from.
+ModelEkf MakeModelEkf(const PinholeCamera& camera, const TargetLayout& layout,
+                      const DecoupledEstimatorOptions& options) {
+  const PairNoiseModel noise{camera, options.pose_ekf.pixel_std};
+  return ModelEkf(layout, options.model_ekf, &noise);
+}
+
+
 constexpr double kDegToRad = M_PI / 180.0;
 // chi-square(6 dof) at 0.999: the pose EKF and the model EKF's target pose disagree.
 constexpr double kPoseDisagreementChi2 = 22.458;
@@ -74,7 +82,7 @@ DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const Target
       X_EC_(X_EC),
       options_(options),
       pose_ekf_(camera, X_EC, options.pose_ekf),
-      model_ekf_(layout, options.model_ekf),
+      model_ekf_(MakeModelEkf(camera, layout, options)),
       start_(camera, layout, X_EC, StartOptionsOf(options)) {
   options_.Validate();
 }
@@ -187,7 +195,7 @@ void DecoupledEstimator::StartFrom(const StartEstimate& start, const View& view)
 
 void DecoupledEstimator::Reset() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
-  model_ekf_ = ModelEkf(layout_, options_.model_ekf);
+  model_ekf_ = MakeModelEkf(camera_, layout_, options_);
   model_points_O_.resize(3, 0);
   history_.clear();
   start_.Reset();

@@ -101,4 +101,19 @@ Eigen::Matrix<double, 3, 4> TriangulationPixelJacobian(const PinholeCamera& came
   return PixelJacobian(camera, X_AC1, X_AC2, MidpointOfPixels(camera, X_AC1, uv1, X_AC2, uv2));
 }
 
+Matrix3 MidpointCovarianceAt(const PinholeCamera& camera, const Pose& X_AC1, const Pose& X_AC2,
+                             const Vector3& p_A, double pixel_std) {
+  const Vector3 p_C1 = X_AC1.inverse() * p_A;
+  const Vector3 p_C2 = X_AC2.inverse() * p_A;
+  if (!(p_C1.z() > 0.0) || !(p_C2.z() > 0.0)) {
+    std::ostringstream msg;
+    msg << "midpoint covariance: expected the point in front of both cameras, received depths "
+        << p_C1.z() << " and " << p_C2.z() << " m";
+    throw std::domain_error(msg.str());
+  }
+  const Eigen::Matrix<double, 3, 4> J = TriangulationPixelJacobian(
+      camera, X_AC1, camera.Project(p_C1), X_AC2, camera.Project(p_C2));
+  return pixel_std * pixel_std * J * J.transpose();
+}
+
 }  // namespace pbvs

@@ -49,4 +49,11 @@ Eigen::Matrix<double, 3, 4> TriangulationPixelJacobian(const PinholeCamera& came
                                                        const Pose& X_AC1, const Vector2& uv1,
                                                        const Pose& X_AC2, const Vector2& uv2);
 
+// The covariance TriangulateMidpoint gives for the exact images of p_A in both cameras: the
+// triangulation's noise model evaluated at a point of one's choosing (e.g. an estimate that
+// does not carry the pair's own noise) rather than at the noisy midpoint. Throws
+// std::domain_error if p_A is not in front of both cameras or the rays are parallel.
+Matrix3 MidpointCovarianceAt(const PinholeCamera& camera, const Pose& X_AC1, const Pose& X_AC2,
+                             const Vector3& p_A, double pixel_std);
+
 }  // namespace pbvs

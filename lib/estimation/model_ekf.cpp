@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "estimation/midpoint.h"
 #include "estimation/model_projection.h"
 
 namespace pbvs {
@@ -26,7 +27,12 @@ constexpr double kWindowStepTolerance = 1e-12;
 // from a start tens of degrees off, diverged in 2 of 200 random scenes.
 constexpr double kGuessOutweighed = 100.0;
 // The first window may grow to this many times relinearisation_window while the guess counts.
-constexpr int kFirstWindowGrowth = 4;
+constexpr int kFirstWindowGrowth = 16;
+// When it can grow no more, the guess is dropped all the same if the pairs carry at least its
+// information in every direction (their own least squares is then posed, and the estimate
+// it starts from has been regularised through kFirstWindowGrowth windows of pairs): folding
+// the guess in would keep the rough start's pull for good (NEES/dof 12 in one of 40 scenes).
+constexpr double kGuessDominated = 1.0;
 
 void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -76,6 +82,11 @@ void ModelEkfOptions::Validate() const {
         "model EKF: relinearisation_window: expected an integer >= 0 (0: off), received " +
         std::to_string(relinearisation_window));
   }
+  if (noise_at_estimate && !estimate_target_pose) {
+    throw std::invalid_argument(
+        "model EKF: noise_at_estimate: expected estimate_target_pose: true with it (the "
+        "prediction of a pair's points needs X_BO), received estimate_target_pose: false");
+  }
   if (relinearisation_window > 0 && !estimate_target_pose) {
     throw std::invalid_argument(
         "model EKF: relinearisation_window: expected estimate_target_pose: true with it (the "
@@ -83,9 +94,19 @@ void ModelEkfOptions::Validate() const {
   }
 }
 
-ModelEkf::ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options)
+ModelEkf::ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options,
+                   const PairNoiseModel* noise)
     : layout_(layout), options_(options), free_column_(3 * layout.num_points(), -1) {
   options_.Validate();
+  if (noise != nullptr) {
+    RequirePositive(noise->pixel_std, "pair noise model pixel_std");
+    noise_ = *noise;
+  }
+  if (options_.noise_at_estimate && !noise_) {
+    throw std::invalid_argument(
+        "model EKF: noise_at_estimate: expected the pairs' noise model (camera and pixel "
+        "std), received none");
+  }
   const std::vector<int>& free_rows = layout_.free_rows();
   for (size_t i = 0; i < free_rows.size(); ++i) free_column_[free_rows[i]] = static_cast<int>(i);
 }
@@ -209,10 +230,32 @@ ModelUpdateResult ModelEkf::UpdateInTargetFrame(const ModelMeasurement& z, doubl
   return result;
 }
 
+Eigen::MatrixXd ModelEkf::PairCovariance(const ModelMeasurement& z,
+                                         const BasePointMeasurement& m,
+                                         const Eigen::VectorXd& beta, const Pose& X_BO,
+                                         double scale) const {
+  Eigen::MatrixXd R = scale * m.covariance;
+  if (!options_.noise_at_estimate) return R;
+  const Eigen::Matrix3Xd points_O = layout_.PointsFromModelVector(beta);
+  for (size_t k = 0; k < m.point_indices.size(); ++k) {
+    const int row = static_cast<int>(3 * k);
+    try {
+      R.block<3, 3>(row, row) =
+          scale * MidpointCovarianceAt(noise_->camera, z.X_BC_previous, z.X_BC_current,
+                                       X_BO * points_O.col(m.point_indices[k]),
+                                       noise_->pixel_std);
+    } catch (const std::domain_error&) {
+      // The estimate puts the point behind a camera (far off still): its own midpoint's R.
+    }
+  }
+  return R;
+}
+
 ModelUpdateResult ModelEkf::UpdateInBase(const ModelMeasurement& z, double noise_scale) {
   const int n = layout_.num_free();
   const BasePointMeasurement measurement = BasePointMeasurementOf(z);
-  const Eigen::MatrixXd R = noise_scale * options_.measurement_noise_scale * measurement.covariance;
+  const Eigen::MatrixXd R = PairCovariance(z, measurement, beta_, X_BO_,
+                                           noise_scale * options_.measurement_noise_scale);
   // Iterated EKF in the chart of the prior (beta0, X0 (+) delta): dx = [beta - beta0; delta],
   // dx_{i+1} = K_i (z - h(x_i) + H_i dx_i) with H_i = dh/d(dx) at x_i, the local Jacobian
   // (base_point_measurement.h) times the chart's (ChartJacobian).
@@ -256,9 +299,9 @@ ModelUpdateResult ModelEkf::UpdateInBase(const ModelMeasurement& z, double noise
 }
 
 ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noise_scale) {
-  const int n = layout_.num_free();
   const BasePointMeasurement measurement = BasePointMeasurementOf(z);
-  const Eigen::MatrixXd R = noise_scale * options_.measurement_noise_scale * measurement.covariance;
+  const double scale = noise_scale * options_.measurement_noise_scale;
+  const Eigen::MatrixXd R = PairCovariance(z, measurement, beta_, X_BO_, scale);
   ModelUpdateResult result;
   {
     // The innovation statistics against the current estimate and P, as an EKF would report
@@ -272,12 +315,48 @@ ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noi
     result.nis = residual.dot(S_ldlt.solve(residual));
     result.dof = static_cast<int>(residual.size());
   }
-  WindowPair pair{measurement.point_indices, measurement.p_B, {}};
+  WindowPair pair{measurement.point_indices, measurement.p_B, {}, z.X_BC_previous,
+                  z.X_BC_current, scale};
   for (size_t k = 0; k < pair.point_indices.size(); ++k) {
     const int row = static_cast<int>(3 * k);
     pair.information.push_back(R.block<3, 3>(row, row).ldlt().solve(Matrix3::Identity()));
   }
   window_.push_back(std::move(pair));
+  SolveWindow(kGuessOutweighed);
+  // The first window is not folded while the start's guess still counts (folding would keep
+  // its pull for good), up to kFirstWindowGrowth windows' worth of pairs.
+  const int limit = prior_is_guess_ && !prior_dropped_
+                        ? kFirstWindowGrowth * options_.relinearisation_window
+                        : options_.relinearisation_window;
+  if (static_cast<int>(window_.size()) >= limit) {
+    if (prior_is_guess_ && !prior_dropped_) SolveWindow(kGuessDominated);
+    if (options_.noise_at_estimate) {
+      // Each pair's R entered at the estimate of its own update, the first ones at the rough
+      // start: before the window is summarised for good, every R is evaluated at the estimate
+      // all of its pairs agree on, and the window solved again with them.
+      const Eigen::Matrix3Xd points_O = layout_.PointsFromModelVector(beta_);
+      for (WindowPair& w : window_) {
+        for (size_t k = 0; k < w.point_indices.size(); ++k) {
+          try {
+            const Matrix3 C = w.scale * MidpointCovarianceAt(noise_->camera, w.X_BC_previous,
+                                                             w.X_BC_current,
+                                                             X_BO_ * points_O.col(w.point_indices[k]),
+                                                             noise_->pixel_std);
+            w.information[k] = C.ldlt().solve(Matrix3::Identity());
+          } catch (const std::domain_error&) {
+            // Behind a camera at the estimate: the pair keeps the R it entered with.
+          }
+        }
+      }
+      SolveWindow(kGuessOutweighed);
+    }
+    StartWindow(/*prior_is_guess=*/false);
+  }
+  return result;
+}
+
+void ModelEkf::SolveWindow(double guess_outweighed) {
+  const int n = layout_.num_free();
   // Gauss-Newton on the window's MAP in the chart of its prior (anchor (+) dx):
   // (Lambda0 + sum H^T W H) step = -Lambda0 dx + sum H^T W r, from the current estimate.
   Eigen::VectorXd dx = anchor_dx_;
@@ -293,15 +372,16 @@ ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noi
     A = chart.transpose() * A_local * chart;
     Eigen::VectorXd b = chart.transpose() * b_local;
     // The start (rough or midpoint) is a guess to linearise around, not a measurement: its
-    // prior only regularises the first window until the pairs carry at least its information
-    // in every direction (the generalised eigenvalues of the pairs' information against the
-    // prior's all >= 1); from then on the window is the pairs' own least squares, so that
+    // prior only regularises the first window until the pairs carry guess_outweighed times
+    // its information in every direction (the generalised eigenvalues of the pairs' information
+    // against the prior's); from then on the window is the pairs' own least squares, so that
     // exact data end exact and the covariance is the data's alone. After the first window
     // the prior is the posterior of real pairs and always counts.
     if (prior_is_guess_ && !prior_dropped_ && iteration == 0) {
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> dominance(
           A, anchor_information_, Eigen::EigenvaluesOnly);
-      prior_dropped_ = dominance.info() == Eigen::Success && dominance.eigenvalues().minCoeff() >= kGuessOutweighed;
+      prior_dropped_ = dominance.info() == Eigen::Success &&
+                       dominance.eigenvalues().minCoeff() >= guess_outweighed;
     }
     if (!prior_is_guess_ || !prior_dropped_) {
       A += anchor_information_;
@@ -321,15 +401,6 @@ ModelUpdateResult ModelEkf::UpdateInWindow(const ModelMeasurement& z, double noi
   const Eigen::MatrixXd T = ChartJacobian(n, delta);
   P_ = T * A.ldlt().solve(Eigen::MatrixXd::Identity(n + 6, n + 6)) * T.transpose();
   P_ = (0.5 * (P_ + P_.transpose())).eval();
-  // The first window is not folded while the start's guess still counts (folding would keep
-  // its pull for good), up to kFirstWindowGrowth windows' worth of pairs.
-  const int limit = prior_is_guess_ && !prior_dropped_
-                        ? kFirstWindowGrowth * options_.relinearisation_window
-                        : options_.relinearisation_window;
-  if (static_cast<int>(window_.size()) >= limit) {
-    StartWindow(/*prior_is_guess=*/false);
-  }
-  return result;
 }
 
 void ModelEkf::AccumulateWindow(const Eigen::VectorXd& beta, const Pose& X_BO,

@@ -9,10 +9,12 @@
 // B (base_point_measurement.h), so that every pair refines one target pose instead of
 // re-estimating its own eq. (8) frame. The filter still never sees the pose EKF's estimate.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "camera/pinhole_camera.h"
 #include "estimation/base_point_measurement.h"
 #include "estimation/model_measurement.h"
 #include "geometry/pose.h"
@@ -40,6 +42,16 @@ struct ModelEkfOptions {
   // they all agree on) and the next window begins with it as prior. The first pairs, made
   // around the rough start, are so never summarised at that start. Cost per update O(W p^2).
   int relinearisation_window = 0;
+  // estimate_target_pose only. R_k of a pair evaluated at the estimate's prediction of its
+  // points (the triangulation's noise model at the exact images of X_BO * p_O,j, midpoint.h)
+  // rather than at the pair's own noisy midpoints, and, with a window, re-evaluated for all
+  // of the window's pairs at the estimate they agree on before they are folded. At the noisy
+  // midpoint a pair's weight depends on its own error (a point triangulated too near gets a
+  // too small variance, which grows as about the fourth power of depth), and the fused model
+  // is biased by an amount that does not average out: NEES/dof 1.4 where the bundle
+  // adjustment's is 1.0 (docs/decoupled_ekf.md, "Where R_k is evaluated"). Needs the pairs'
+  // noise model: the ModelEkf constructor's camera and pixel_std.
+  bool noise_at_estimate = false;
   // Throws std::invalid_argument naming the field that is wrong.
   void Validate() const;
 };
@@ -50,9 +62,18 @@ struct ModelUpdateResult {
   int dof = 0;                   // its degrees of freedom
 };
 
+// What a pair's R_k is made of besides the geometry: the camera and its pixel noise
+// (options.noise_at_estimate).
+struct PairNoiseModel {
+  PinholeCamera camera;
+  double pixel_std = 0.5;  // px
+};
+
 class ModelEkf {
  public:
-  ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options);
+  // noise: required with options.noise_at_estimate (std::invalid_argument otherwise).
+  ModelEkf(const TargetLayout& layout, const ModelEkfOptions& options,
+           const PairNoiseModel* noise = nullptr);
 
   // The model prior. Throws std::logic_error with estimate_target_pose, which needs X_BO.
   void Initialize(const Eigen::VectorXd& beta_O, const Eigen::MatrixXd& P);
@@ -103,7 +124,18 @@ class ModelEkf {
     std::vector<int> point_indices;
     Eigen::VectorXd p_B;
     std::vector<Matrix3> information;  // R_j^-1
+    Pose X_BC_previous, X_BC_current;  // the cameras, for R_j at another point
+    double scale = 1.0;                // the update's noise scale
   };
+  // The measurement's R_k (3m x 3m, block diagonal), at its own midpoints or, with
+  // noise_at_estimate, at (beta, X_BO)'s prediction of them. Times the update's scale.
+  Eigen::MatrixXd PairCovariance(const ModelMeasurement& z, const BasePointMeasurement& m,
+                                 const Eigen::VectorXd& beta, const Pose& X_BO,
+                                 double scale) const;
+  // Gauss-Newton on the window's MAP from anchor_dx_: the solution in anchor_dx_, beta_ and
+  // X_BO_, its covariance in P_. The first window's guess stops counting once the pairs carry
+  // guess_outweighed times its information in every direction.
+  void SolveWindow(double guess_outweighed);
   // The window's normal equations in the local chart at (beta, X_BO): A += H^T W H,
   // b += H^T W r over its pairs, point by point (each touches only its own free coordinates
   // and the 6 of the pose).
@@ -112,6 +144,7 @@ class ModelEkf {
 
   TargetLayout layout_;
   ModelEkfOptions options_;
+  std::optional<PairNoiseModel> noise_;
   Eigen::VectorXd beta_;
   Pose X_BO_ = Pose::Identity();
   Eigen::MatrixXd P_;

@@ -125,6 +125,8 @@ bool BuildModelMeasurement(const PinholeCamera& camera, const TargetLayout& layo
     if (triangulated[j] && j != layout.origin_index()) result.point_indices.push_back(j);
   }
   result.X_BE = current.X_BE;
+  result.X_BC_previous = previous.X_BE * X_EC;
+  result.X_BC_current = current.X_BE * X_EC;
   result.points_E = points_E;
   result.triangulated = triangulated;
   result.point_covariances = covariances;

@@ -59,6 +59,10 @@ struct ModelMeasurement {
   bool has_frame = false;           // the frame features were triangulated: X_EO holds
   Pose X_EO;                        // eq. (8) from the triangulated points
   Pose X_BE = Pose::Identity();     // E_k in the base: the current view's encoder pose
+  // The two cameras in the base (X_BE * X_EC of each view): what R_k is a function of, with
+  // the point, so that it can be evaluated elsewhere than at the noisy midpoint.
+  Pose X_BC_previous = Pose::Identity();
+  Pose X_BC_current = Pose::Identity();
   double min_parallax = 0.0;        // rad, smallest ray angle over the measured points
   double max_gap = 0.0;             // m, largest ray miss distance
 };

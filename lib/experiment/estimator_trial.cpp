@@ -202,6 +202,8 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
     }
     const TargetEstimator& estimator = *run.estimator;
     record.final_nees = Nees(layout, estimator, truth);
+    record.final_model_error = estimator.beta_O() - layout.ModelVectorFromPoints(truth);
+    record.final_model_covariance = estimator.model_covariance();
     const double final_rms = RootMeanSquare(record.final_model_errors);
     // Converged from the first frame after the last one at or above the threshold.
     if (record.initialized && run.last_bad_time < end_time) {

@@ -24,6 +24,8 @@ struct EstimatorTrialRecord {
   std::vector<Eigen::VectorXd> update_errors;  // |error| per coordinate every N frames
   Eigen::VectorXd final_model_errors;          // |error| per coordinate at the end (m)
   double final_nees = std::nan("");            // e^T P^-1 e of beta_O at the end (NaN: no P)
+  Eigen::VectorXd final_model_error;           // m, beta_O - truth at the end (signed)
+  Eigen::MatrixXd final_model_covariance;      // m^2, P of beta_O at the end (empty: none)
   PoseVector pose_errors = PoseVector::Constant(std::nan(""));  // mean |error| over the window
   double time_to_converge = std::nan("");
   bool converged = false;

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
 #include "analysis/bundle_adjustment.h"
 #include "experiment/error_metrics.h"
 #include "experiment/estimator_trial.h"
@@ -30,20 +33,52 @@ int IdealIndex(const Scenario& scenario) {
   return -1;
 }
 
-double BundleAdjustmentRmse(const Scenario& scene, const ViewSimulator& simulator,
-                            const TrialRecord& trial) {
-  if (!trial.has_start) return std::nan("");
+// The bundle adjustment over every image, its RMS error and the consistency diagnostics
+// of SceneRecord (NaN where it did not converge or there is nothing to compare).
+void CompareWithBundleAdjustment(const Scenario& scene, const ViewSimulator& simulator,
+                                 const TrialRecord& trial, const EstimatorTrialRecord& primary,
+                                 double early_time, SceneRecord* record) {
+  if (!trial.has_start) return;
+  const Eigen::VectorXd truth =
+      simulator.layout().ModelVectorFromPoints(simulator.true_points_O());
+  const size_t early_views = std::min(
+      trial.views.size(), static_cast<size_t>(std::floor(early_time * scene.camera_rate)) + 1);
   try {
-    const BundleAdjustmentResult ba =
-        AdjustBundle(simulator.camera(), simulator.layout(), scene.camera.X_EC, trial.views,
+    const std::vector<View> early(trial.views.begin(),
+                                  trial.views.begin() + static_cast<std::ptrdiff_t>(early_views));
+    const BundleAdjustmentResult ba_early =
+        AdjustBundle(simulator.camera(), simulator.layout(), scene.camera.X_EC, early,
                      trial.start_points_O, trial.start_X_BO,
                      std::max(scene.pixel_noise_std, 1e-3));
-    if (!ba.converged) return std::nan("");
-    return RootMeanSquare(ba.beta_O - simulator.layout().ModelVectorFromPoints(
-                                          simulator.true_points_O()));
+    if (ba_early.converged) record->ba_early_rmse = RootMeanSquare(ba_early.beta_O - truth);
   } catch (const std::exception&) {
-    return std::nan("");
+    // Too few views or degenerate by then: no early figure.
   }
+  BundleAdjustmentResult ba;
+  try {
+    ba = AdjustBundle(simulator.camera(), simulator.layout(), scene.camera.X_EC, trial.views,
+                      trial.start_points_O, trial.start_X_BO,
+                      std::max(scene.pixel_noise_std, 1e-3));
+  } catch (const std::exception&) {
+    return;
+  }
+  if (!ba.converged) return;
+  const Eigen::VectorXd e_ba = ba.beta_O - truth;
+  record->ba_rmse = RootMeanSquare(e_ba);
+  if (scene.pixel_noise_std <= 0.0) return;  // C is then a stand-in, not a covariance
+  const Eigen::LDLT<Eigen::MatrixXd> C(ba.model_covariance);
+  if (C.info() != Eigen::Success || !C.isPositive()) return;
+  const double dof = static_cast<double>(e_ba.size());
+  record->ba_nees_per_dof = e_ba.dot(C.solve(e_ba)) / dof;
+  const Eigen::MatrixXd& P = primary.final_model_covariance;
+  const Eigen::VectorXd& e = primary.final_model_error;
+  if (e.size() != e_ba.size() || !e.allFinite()) return;
+  record->error_under_ba_per_dof = e.dot(C.solve(e)) / dof;
+  if (P.rows() != e.size() || P.cols() != e.size()) return;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> ratio(
+      P, ba.model_covariance, Eigen::EigenvaluesOnly);
+  if (ratio.info() != Eigen::Success || ratio.eigenvalues().minCoeff() <= 0.0) return;
+  record->covariance_to_ba = std::exp(ratio.eigenvalues().array().log().mean());
 }
 
 SceneRecord RunScene(const Scenario& scenario, uint64_t seed, double early_time) {
@@ -69,7 +104,7 @@ SceneRecord RunScene(const Scenario& scenario, uint64_t seed, double early_time)
   const EstimatorTrialRecord& ideal = trial.estimators[static_cast<size_t>(IdealIndex(s))];
   record.rmse = primary.final_model_errors.size() > 0 ? RootMeanSquare(primary.final_model_errors)
                                                       : std::nan("");
-  record.ba_rmse = BundleAdjustmentRmse(s, simulator, trial);
+  CompareWithBundleAdjustment(s, simulator, trial, primary, early_time, &record);
   record.ratio = record.rmse / record.ba_rmse;
   record.nees = primary.final_nees;
   record.nees_in_band = std::isfinite(record.nees) &&
@@ -135,6 +170,10 @@ struct Summary {
   double mean_nees_per_dof = std::nan("");
   double mean_nees_lower = std::nan(""), mean_nees_upper = std::nan("");
   double early_share = 0.0;   // below converge_rms within early_time
+  // Of the scenes whose bundle adjustment over the first early_time s is below converge_rms:
+  // how many, and the share of them where the filter is below it within early_time too.
+  int early_possible = 0;
+  double early_share_possible = std::nan("");
   double bounded_share = 0.0; // worst_after below 5 mm
 };
 
@@ -143,7 +182,7 @@ Summary Summarise(const SceneStudyResults& r) {
   m.scenes = static_cast<int>(r.scenes.size());
   double nees_sum = 0.0;
   int dof_sum = 0;
-  int in_band = 0, early = 0, bounded = 0;
+  int in_band = 0, early = 0, bounded = 0, early_of_possible = 0;
   for (const SceneRecord& s : r.scenes) {
     if (s.dof > 0) ++m.drawn;
     if (s.diverged) ++m.diverged;
@@ -152,12 +191,20 @@ Summary Summarise(const SceneStudyResults& r) {
       nees_sum += s.nees;
       dof_sum += s.dof;
     }
-    if (std::isfinite(s.time_to_1mm) && s.time_to_1mm <= r.early_time) ++early;
+    const bool early_here = std::isfinite(s.time_to_1mm) && s.time_to_1mm <= r.early_time;
+    if (early_here) ++early;
+    if (s.ba_early_rmse < r.converge_rms) {
+      ++m.early_possible;
+      if (early_here) ++early_of_possible;
+    }
     if (std::isfinite(s.worst_after) && s.worst_after < 0.005) ++bounded;
   }
   const double n = std::max(1, m.scenes);
   m.nees_in_band_share = in_band / n;
   m.early_share = early / n;
+  if (m.early_possible > 0) {
+    m.early_share_possible = static_cast<double>(early_of_possible) / m.early_possible;
+  }
   m.bounded_share = bounded / n;
   if (dof_sum > 0) {
     m.mean_nees_per_dof = nees_sum / dof_sum;
@@ -265,6 +312,9 @@ void WriteSceneStudyMarkdown(const SceneStudyResults& r, std::ostream& out) {
       << Mark(m.nees_in_band_share >= 0.9) << " |\n"
       << "| below 1 mm within " << Number(r.early_time) << " s | " << Number(100 * m.early_share)
       << " % | >= 99 % | " << Mark(m.early_share >= 0.99) << " |\n"
+      << "| ... of the " << m.early_possible << " where the bundle adjustment over the first "
+      << Number(r.early_time) << " s is below 1 mm | " << Number(100 * m.early_share_possible)
+      << " % | | |\n"
       << "| below 5 mm after " << Number(r.early_time) << " s | " << Number(100 * m.bounded_share)
       << " % | 100 % | " << Mark(m.bounded_share >= 1.0) << " |\n"
       << "\nMean NEES / dof over the scenes " << Number(m.mean_nees_per_dof) << ", its 95 % band ["
@@ -276,7 +326,8 @@ void WriteSceneStudyMarkdown(const SceneStudyResults& r, std::ostream& out) {
 void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
   out << "seed,family,features,rmse_mm,ba_rmse_mm,ratio,nees,dof,nees_in_band,time_to_1mm_s,"
          "worst_after_mm,pose_ratio_X,pose_ratio_Y,pose_ratio_Z,pose_ratio_phi,pose_ratio_theta,"
-         "pose_ratio_psi,frame_us,model_nis_per_dof,diverged,description\n";
+         "pose_ratio_psi,frame_us,model_nis_per_dof,ba_early_rmse_mm,ba_nees_per_dof,covariance_to_ba,"
+         "error_under_ba_per_dof,diverged,description\n";
   out << std::setprecision(6);
   for (const SceneRecord& s : r.scenes) {
     out << s.seed << "," << s.family << "," << s.features << "," << 1e3 * s.rmse << ","
@@ -286,7 +337,8 @@ void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
     std::string description = s.diverged && s.dof == 0 ? s.divergence_reason : s.description;
     std::replace(description.begin(), description.end(), '"', '\'');
     out << "," << 1e6 * s.seconds_per_frame << "," << s.mean_nis_per_dof << ","
-        << (s.diverged ? 1 : 0) << ",\"" << description
+        << 1e3 * s.ba_early_rmse << "," << s.ba_nees_per_dof << "," << s.covariance_to_ba << "," << s.error_under_ba_per_dof
+        << "," << (s.diverged ? 1 : 0) << ",\"" << description
         << "\"\n";
   }
 }
@@ -308,6 +360,8 @@ void WriteSceneStudyJson(const SceneStudyResults& r, std::ostream& out) {
       << Json(m.mean_nees_upper) << "]"
       << ",\n  \"nees_in_band_share\": " << Json(m.nees_in_band_share)
       << ",\n  \"below_1mm_early_share\": " << Json(m.early_share)
+      << ",\n  \"early_ba_below_1mm_scenes\": " << m.early_possible
+      << ",\n  \"below_1mm_early_share_where_ba_is\": " << Json(m.early_share_possible)
       << ",\n  \"below_5mm_after_early_share\": " << Json(m.bounded_share)
       << ",\n  \"time_to_1mm_s\": " << spread(m.time_to_1mm)
       << ",\n  \"worst_after_early_mm\": " << spread(m.worst_after_mm)

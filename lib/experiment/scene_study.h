@@ -33,6 +33,17 @@ struct SceneRecord {
   PoseVector ideal_pose_error = PoseVector::Constant(std::nan(""));  // ideal-model filter
   double seconds_per_frame = 0.0;    // the primary's ProcessFrame
   double mean_nis_per_dof = std::nan("");  // of the primary's model updates
+  // Consistency diagnostics against the bundle adjustment's own covariance C (pixel_std^2
+  // (J^T J)^-1): its NEES e_BA^T C^-1 e_BA / dof (about 1 if the data are what the noise
+  // model says), the primary's P against C (the geometric mean of the generalised
+  // eigenvalues of (P, C): 1 when P is as large as the bound), and the primary's error
+  // under C (e^T C^-1 e / dof: its error against the bound, whatever its P says).
+  double ba_nees_per_dof = std::nan("");
+  // m, the bundle adjustment over the views of the first early_time s: whether "below 1 mm
+  // within early_time" is possible at all with what the scene shows by then.
+  double ba_early_rmse = std::nan("");
+  double covariance_to_ba = std::nan("");
+  double error_under_ba_per_dof = std::nan("");
   bool diverged = false;
   std::string divergence_reason;
 };

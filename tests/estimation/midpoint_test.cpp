@@ -182,6 +182,68 @@ TEST(TriangulateMidpointTest, CovarianceIsSigmaSquaredJJt) {
   EXPECT_GT(point.covariance.determinant(), 0.0);
 }
 
+TEST(MidpointCovarianceAtTest, AtTheTruePointIsTheCovarianceOfItsExactImages) {
+  const PinholeCamera camera = TestCamera();
+  const TwoViews views = MakeTwoViews();
+  const TriangulatedPoint exact = TriangulateMidpoint(
+      camera, views.X_AC1, Pixel(camera, views.X_AC1, views.p_A), views.X_AC2,
+      Pixel(camera, views.X_AC2, views.p_A), 0.7);
+  const Matrix3 at = MidpointCovarianceAt(camera, views.X_AC1, views.X_AC2, views.p_A, 0.7);
+  EXPECT_LT((at - exact.covariance).norm(), 1e-9 * exact.covariance.norm());
+  // Nearer the cameras, less depth variance (the dependence the weights must not pick up
+  // from a pair's own noise).
+  const Vector3 nearer = views.p_A + 0.05 * (views.X_AC1.translation() - views.p_A).normalized();
+  EXPECT_LT(MidpointCovarianceAt(camera, views.X_AC1, views.X_AC2, nearer, 0.7).trace(),
+            at.trace());
+}
+
+TEST(MidpointCovarianceAtTest, APointBehindACameraThrowsDomainError) {
+  const PinholeCamera camera = TestCamera();
+  const TwoViews views = MakeTwoViews();
+  const Vector3 behind = views.X_AC1 * Vector3(0.0, 0.0, -0.2);
+  ExpectThrowWithMessage<std::domain_error>(
+      [&] { MidpointCovarianceAt(camera, views.X_AC1, views.X_AC2, behind, 0.5); },
+      {"expected the point in front of both cameras", "received depths -0.2"});
+}
+
+// Why the model EKF evaluates R_k at its estimate (model_ekf.h, noise_at_estimate): fusing
+// many noisy midpoints of one point with each weighted by the inverse of its covariance at
+// its own noisy position biases the fused point (a point triangulated too near is trusted
+// more), by many of the fused estimate's std; with the covariance at a point that does not
+// carry the pair's noise (here the truth) the fused point is consistent.
+TEST(MidpointCovarianceAtTest, WeightsAtTheNoisyMidpointsBiasTheFusedPoint) {
+  const PinholeCamera camera = TestCamera();
+  const TwoViews views = MakeTwoViews();
+  const Vector2 uv1 = Pixel(camera, views.X_AC1, views.p_A);
+  const Vector2 uv2 = Pixel(camera, views.X_AC2, views.p_A);
+  const double sigma = 2.0;
+  const Matrix3 W_true =
+      MidpointCovarianceAt(camera, views.X_AC1, views.X_AC2, views.p_A, sigma).inverse();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, sigma);
+  Matrix3 info_noisy = Matrix3::Zero(), info_true = Matrix3::Zero();
+  Vector3 sum_noisy = Vector3::Zero(), sum_true = Vector3::Zero();
+  for (int i = 0; i < 20000; ++i) {
+    const TriangulatedPoint z =
+        TriangulateMidpoint(camera, views.X_AC1, uv1 + Vector2(noise(rng), noise(rng)),
+                            views.X_AC2, uv2 + Vector2(noise(rng), noise(rng)), sigma);
+    const Matrix3 W_noisy = z.covariance.inverse();
+    info_noisy += W_noisy;
+    sum_noisy += W_noisy * z.p_A;
+    info_true += W_true;
+    sum_true += W_true * z.p_A;
+  }
+  const auto chi2 = [&](const Matrix3& info, const Vector3& sum) {
+    const Vector3 e = info.inverse() * sum - views.p_A;
+    return e.dot(info * e);
+  };
+  const double biased = chi2(info_noisy, sum_noisy), consistent = chi2(info_true, sum_true);
+  RecordProperty("chi2_weights_at_noisy_midpoints", std::to_string(biased));
+  RecordProperty("chi2_weights_at_truth", std::to_string(consistent));
+  EXPECT_GT(biased, 16.27) << "chi-square(3) at 0.999";
+  EXPECT_LT(consistent, 16.27);
+}
+
 TEST(TriangulateMidpointTest, PropagatedCovarianceMatchesMonteCarlo) {
   const PinholeCamera camera = TestCamera();
   const TwoViews views = MakeTwoViews();

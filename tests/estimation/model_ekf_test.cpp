@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
+#include "estimation/midpoint.h"
 #include "test_support/paper_target.h"
 #include "test_support/synthetic_scene.h"
 #include "test_support/test_checks.h"
@@ -250,7 +251,7 @@ ModelEkfOptions WindowOptions(int window) {
 
 // A prior much tighter than the pairs (never outweighed, so it always counts): the window's
 // MAP over its first pair is the iterated EKF's update, mean and covariance. While the
-// start's guess counts, the first window grows to 4 windows' worth of pairs before it is
+// start's guess counts, the first window grows to 16 windows' worth of pairs before it is
 // folded (folding it would keep the guess's pull for good).
 TEST(ModelEkfTest, AWindowOfOnePairIsTheIteratedUpdate) {
   const SyntheticScene scene;
@@ -268,8 +269,12 @@ TEST(ModelEkfTest, AWindowOfOnePairIsTheIteratedUpdate) {
   EXPECT_LT((iterated.state_covariance() - windowed.state_covariance()).cwiseAbs().maxCoeff(),
             1e-9 * iterated.state_covariance().cwiseAbs().maxCoeff());
   EXPECT_EQ(windowed.window_size(), 1);
-  for (int pair = 1; pair < 4; ++pair) windowed.Update(ExactMeasurement(scene, pair, 0.5));
-  EXPECT_EQ(windowed.window_size(), 0);  // folded at 4 pairs
+  for (int pair = 1; pair < 15; ++pair) windowed.Update(ExactMeasurement(scene, pair, 0.5));
+  EXPECT_EQ(windowed.window_size(), 15);
+  windowed.Update(ExactMeasurement(scene, 15, 0.5));
+  EXPECT_EQ(windowed.window_size(), 0);  // folded at 16 pairs
+  // The guess, far tighter than the pairs, was not dropped: the estimate keeps its pull.
+  EXPECT_GT((windowed.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-5);
 }
 
 // From the 2 cm, 20 deg start, exact pairs with the covariance of 0.5 px noise (the filter
@@ -320,6 +325,83 @@ TEST(ModelEkfTest, TheWindowNeedsTheTargetPoseAndAWidthOfZeroOrMore) {
   test::ExpectThrowWithMessage<std::invalid_argument>(
       [&] { ModelEkf(PaperLayout(), options); },
       {"relinearisation_window: expected an integer >= 0", "received -1"});
+}
+
+
+// When the first window can grow no more, the guess is dropped all the same if the pairs
+// carry at least its information in every direction (not 100 times): the window is then the
+// pairs' own least squares and exact pairs end exact.
+TEST(ModelEkfTest, AtItsLargestTheFirstWindowDropsAGuessThePairsOutweigh) {
+  const SyntheticScene scene;
+  // Close to the truth so that every pair is in front of the cameras; a prior as strong as a
+  // few pairs, so that 16 of them outweigh it, but not 100 times.
+  const Eigen::VectorXd start = PaperModelVector() + Eigen::VectorXd::Constant(9, 2e-4);
+  ModelEkf ekf(PaperLayout(), WindowOptions(1));
+  ekf.Initialize(start, PriorCovariance(3e-4), scene.X_BO());
+  for (int pair = 0; pair < 15; ++pair) ekf.Update(ExactMeasurement(scene, pair, 0.5));
+  EXPECT_GT((ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-7);  // still pulled
+  ekf.Update(ExactMeasurement(scene, 15, 0.5));
+  EXPECT_EQ(ekf.window_size(), 0);
+  EXPECT_LT((ekf.beta_O() - PaperModelVector()).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+PairNoiseModel NoiseModel(const SyntheticScene& scene, double pixel_std) {
+  return PairNoiseModel{scene.camera(), pixel_std};
+}
+
+// noise_at_estimate: the pair's R_k is the triangulation's noise at the estimate's prediction
+// of its points. At the true state, that is the covariance of the exact images of the true
+// points, whatever the pair's noise: the NIS is the residual under H P H^T + R_true.
+TEST(ModelEkfTest, WithNoiseAtEstimateRIsEvaluatedAtThePredictedPoints) {
+  const SyntheticScene scene;
+  ModelEkfOptions options = WindowOptions(30);
+  options.noise_at_estimate = true;
+  const PairNoiseModel noise = NoiseModel(scene, 0.5);
+  ModelEkf ekf(PaperLayout(), options, &noise);
+  ekf.Initialize(PaperModelVector(), PriorCovariance(1e-3), scene.X_BO());
+  // A noisy pair: its midpoints are off the truth, so R at them differs from R at the truth.
+  const View previous = scene.ViewFrom(scene.OrbitX_BC(0.0), 1);
+  View current = scene.ViewFrom(scene.OrbitX_BC(0.6, 0.08, 0.22), 2);
+  for (int j = 0; j < current.uv_px.cols(); ++j) current.uv_px.col(j) += Vector2(1.5, -1.0);
+  ModelMeasurement z;
+  ModelSkip why;
+  ASSERT_TRUE(BuildModelMeasurement(scene.camera(), PaperLayout(), scene.X_EC(), previous,
+                                    current, {0.5, 0.0}, &z, &why))
+      << why.reason;
+  const BasePointMeasurement m = BasePointMeasurementOf(z);
+  Eigen::MatrixXd R_true = Eigen::MatrixXd::Zero(m.p_B.size(), m.p_B.size());
+  for (size_t k = 0; k < m.point_indices.size(); ++k) {
+    const Vector3 p_B = scene.X_BO() * scene.points_O().col(m.point_indices[k]);
+    R_true.block<3, 3>(3 * k, 3 * k) = MidpointCovarianceAt(
+        scene.camera(), z.X_BC_previous, z.X_BC_current, p_B, 0.5);
+  }
+  ASSERT_GT((R_true - m.covariance).norm(), 1e-3 * m.covariance.norm());
+  const Eigen::MatrixXd H =
+      BasePointOutputJacobian(PaperLayout(), scene.X_BO(), PaperModelVector(), m.point_indices);
+  const Eigen::VectorXd r =
+      m.p_B - BasePointOutput(PaperLayout(), scene.X_BO(), PaperModelVector(), m.point_indices);
+  const Eigen::MatrixXd S = H * ekf.state_covariance() * H.transpose() + R_true;
+  const double expected = r.dot(S.ldlt().solve(r));
+  EXPECT_NEAR(ekf.Update(z).nis, expected, 1e-9 * expected);
+}
+
+TEST(ModelEkfTest, NoiseAtEstimateNeedsTheTargetPoseAndANoiseModel) {
+  const SyntheticScene scene;
+  ModelEkfOptions options;
+  options.noise_at_estimate = true;
+  const PairNoiseModel noise = NoiseModel(scene, 0.5);
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options, &noise); },
+      {"noise_at_estimate: expected estimate_target_pose: true", "received estimate_target_pose: false"});
+  options = TargetPoseOptions();
+  options.noise_at_estimate = true;
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options); },
+      {"noise_at_estimate: expected the pairs' noise model", "received none"});
+  const PairNoiseModel bad = NoiseModel(scene, 0.0);
+  test::ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { ModelEkf(PaperLayout(), options, &bad); },
+      {"pair noise model pixel_std: expected a finite number > 0", "received 0"});
 }
 
 }  // namespace
