@@ -1,3 +1,12 @@
+# The shipped decoupled EKF: the paper's filter (section IV) made to hold beyond the paper's
+# scene (docs/RESULTS.md, "Beyond the paper's scene", 200 random targets, placements,
+# motions, cameras and encoders per noise level). Not in the paper: the target pose X_BO in
+# the model EKF's state, every view in exactly one model-update pair, the pairs re-solved in
+# a window around the newest estimate (relinearisation), R_k evaluated at the estimate, and
+# a NIS monitor that withholds `converged` while the innovations do not fit pixel_std. No
+# factor is fitted to a scene: R_k is the propagated pixel noise as it is.
+# estimator_paper.yaml is the paper's filter exactly; estimator_paper_pairs.yaml the one
+# this file was before; estimator_all_images.yaml this one without the window.
 # The decoupled EKF (paper section IV) and its initialisation (sections II, III).
 # Every key is optional; units are SI (m, rad, s) unless the key says _deg or _px.
 
@@ -7,7 +16,7 @@ model_update_interval: 60      # N: model EKF every N pose-EKF samples (paper: 6
 # Which view pairs update the model: paper = (k-N, k) for k = N, 2N, ... (the paper);
 # every_frame = (k-N, k) for every k >= N (each view in two pairs); disjoint = (k-N, k) when
 # floor(k/N) is odd (each view in exactly one pair). See docs/decoupled_ekf.md.
-model_update_pairs: paper
+model_update_pairs: disjoint
 overlapping_pairs_noise_scale: 2.0  # every_frame: R_k times this (each view is used twice)
 retry_skipped_updates: true     # paper pairs: retry a skipped update on the next frames
 min_parallax_deg: 2.0          # view pairs whose smallest ray angle is below this are skipped
@@ -41,15 +50,27 @@ pose_ekf:
   ego_motion: false
 
 model_ekf:
-  # Multiplies R_k propagated from the pixel noise. 2: the paper's pairs (k-N, k), (k, k+N)
-  # share view k, so each view's information enters two updates (docs/decoupled_ekf.md);
-  # with 1 the filter's covariance is half what its errors are (NEES 2x its dof).
-  measurement_noise_scale: 2.0
+  # Multiplies R_k propagated from the pixel noise: 1, no factor. Disjoint pairs are
+  # independent, and R_k is evaluated at the estimate (noise_at_estimate below), so the
+  # propagated pixel noise is the pair's covariance as it is (docs/decoupled_ekf.md).
+  measurement_noise_scale: 1.0
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
-  # the base B (not in the paper, whose eq. (15) rebuilds the eq. (8) frame from every pair:
-  # config/estimator_paper.yaml). With one frame refined by every pair, the model EKF
-  # matches the batch bundle adjustment on the same views (docs/RESULTS.md).
+  # the base B (not in the paper; every pair then refines one frame instead of its own).
   estimate_target_pose: true
   initial_target_position_std: 0.05  # m, prior std of X_BO around the start's X_BE * X_EO
   initial_target_angle_std: 0.5      # rad
+  # R_k at the estimate's prediction of each pair's points, not at its own noisy midpoints
+  # (whose error would then set its weight: a bias that does not average out).
+  noise_at_estimate: true
+  # Pairs re-solved together at every update (Gauss-Newton on their MAP around the newest
+  # estimate), then folded into the prior: the first linearisation, made around the rough
+  # start, is never kept (cost per update ~ 30 pairs; lib/estimation/model_ekf.h).
+  relinearisation_window: 30
+
+# The model updates' innovations against pixel_std: over the last `window` updates, NIS
+# above chi-square's 1 - false_alarm quantile withholds `converged` and says why (log and
+# PBVS_HEALTH), naming the pixel noise the innovations fit (lib/estimation/nis_monitor.h).
+nis_monitor:
+  window: 30                   # model updates (1 s of pairs at 30 Hz); 0: off
+  false_alarm: 0.001           # per side

@@ -1,6 +1,6 @@
-# config/estimator.yaml (with the target pose X_BO in the model EKF's state) and every view in
-# exactly one model-update pair: the "more images" variant, which reaches the all-images
-# Cramér-Rao bound (docs/decoupled_ekf.md, docs/RESULTS.md).
+# The target pose X_BO in the model EKF's state and every view in exactly one model-update
+# pair, each update linearised once (the iterated EKF): config/estimator.yaml without its
+# relinearisation window (docs/decoupled_ekf.md, docs/RESULTS.md).
 # The decoupled EKF (paper section IV) and its initialisation (sections II, III).
 # Every key is optional; units are SI (m, rad, s) unless the key says _deg or _px.
 
@@ -44,14 +44,16 @@ pose_ekf:
   ego_motion: false
 
 model_ekf:
-  # Multiplies R_k propagated from the pixel noise. Disjoint pairs are independent, but the
-  # encoders' 1e-4 rad quantisation, which R_k does not model, repeats with the periodic
-  # motion and does not average out over 900 pairs: 1.1 covers it (docs/RESULTS.md; with
-  # exact encoders the NEES is in its band at 1.0).
-  measurement_noise_scale: 1.1
+  # Multiplies R_k propagated from the pixel noise: 1, no factor. Disjoint pairs are
+  # independent, and R_k is evaluated at the estimate (noise_at_estimate below), so the
+  # propagated pixel noise is the pair's covariance as it is (docs/decoupled_ekf.md).
+  measurement_noise_scale: 1.0
   frame_noise: true            # R_k includes the noise of the frame of eq. (8) (see docs)
   # Estimate the target pose X_BO alongside the model, measuring the triangulated points in
   # the base B (not in the paper; every pair then refines one frame instead of its own).
   estimate_target_pose: true
   initial_target_position_std: 0.05  # m, prior std of X_BO around the start's X_BE * X_EO
   initial_target_angle_std: 0.5      # rad
+  # R_k at the estimate's prediction of each pair's points, not at its own noisy midpoints
+  # (whose error would then set its weight: a bias that does not average out).
+  noise_at_estimate: true

@@ -6,12 +6,11 @@ bus: bus.yaml                # the bus contract: time window, authentication, li
 camera: camera.yaml        # intrinsics and hand-eye calibration X_EC
 robot: robot.yaml          # DH table: X_BE(q) by forward kinematics
 target: target.yaml        # labels in model order, the frame features, dot diameters
-estimator: estimator_all_images.yaml  # the decoupled EKF, every view in one pair (see below)
-# The closed loop excites until the model has converged by its covariance, so the estimator
-# that uses every image ends the excitation soonest: each view enters exactly one pair, 60
-# frames apart, from frame 60 on, against one pair every 60 frames for config/estimator.yaml
-# (12 s instead of 2.5 s to a 0.5 mm std in the in-process study, docs/RESULTS.md). Both
-# estimate the target pose with the model; the study of docs/RESULTS.md compares them.
+estimator: estimator.yaml  # the shipped decoupled EKF (every view in one pair, re-linearised)
+# The closed loop excites until the model has converged by its covariance (and its
+# innovations fit the pixel noise), so the estimator that uses every image ends the
+# excitation soonest: each view enters exactly one pair, 60 frames apart, from frame 60 on
+# (estimator_node_paper_pairs.yaml: one pair every 60 frames, the loop as it first landed).
 
 # Pairing each image with the arm: ROBOT_STATUS positions are interpolated linearly at the
 # image's exposure time (IMAGE_FEATURES.utime).

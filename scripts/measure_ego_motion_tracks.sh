@@ -3,7 +3,7 @@
 # prediction, measured on the real processes: robot sim + camera sim + dot tracker +
 # estimator + exciter (no controller), in a private network namespace, recorded with
 # lcm-logger and counted from the log by pbvs_track_continuity. The variants differ only in
-# the estimator config: config/estimator.yaml (pose_ekf.ego_motion off) or
+# the estimator config: config/estimator_paper_pairs.yaml (pose_ekf.ego_motion off) or
 # config/estimator_ego_motion.yaml (on, 100x smaller process noise); the tracker, its
 # default window settings and the motion are the same.
 #
@@ -85,7 +85,7 @@ with_absolute_paths "$config/excite.yaml" |
 require_line "^  period: $period\b" "$excite"
 require_line "^  radii: \[$radii\]" "$excite"
 for variant in cv ego; do
-  estimator_config=estimator.yaml
+  estimator_config=estimator_paper_pairs.yaml
   [ "$variant" = ego ] && estimator_config=estimator_ego_motion.yaml
   with_absolute_paths "$config/estimator_node.yaml" |
     sed -E "s#^estimator: [^ ]+#estimator: $config/$estimator_config#" > "$out/estimator_node_$variant.yaml"

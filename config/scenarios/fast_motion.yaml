@@ -8,7 +8,7 @@ kind: dekf
 camera: ../camera.yaml
 robot: ../robot.yaml
 target: ../target.yaml
-estimator: ../estimator.yaml
+estimator: ../estimator_paper_pairs.yaml
 world:
   X_BO: {translation: [0.35, -0.07, 0.015], rpy_deg: [20.0, 0.0, 0.0]}
 noise:

@@ -1,13 +1,13 @@
 # The paper's section V.B: the decoupled EKF from the rough start while the end-effector
 # moves periodically in a plane parallel to the base; pose EKF at 30 Hz, model EKF every
-# 60 samples (config/estimator.yaml), and a pose EKF given the true model alongside.
+# 60 samples (config/estimator_paper_pairs.yaml), and a pose EKF given the true model alongside.
 name: paper_dekf
 description: "Section V.B: decoupled EKF from the rough start under periodic motion, with the ideal-model pose EKF alongside."
 kind: dekf
 camera: ../camera.yaml
 robot: ../robot.yaml
 target: ../target.yaml
-estimator: ../estimator.yaml
+estimator: ../estimator_paper_pairs.yaml
 world:
   X_BO: {translation: [0.35, -0.07, 0.015], rpy_deg: [20.0, 0.0, 0.0]}
 noise:

@@ -6,7 +6,7 @@ kind: two_view
 camera: ../camera.yaml
 robot: ../robot.yaml
 target: ../target.yaml
-estimator: ../estimator.yaml
+estimator: ../estimator_paper_pairs.yaml
 world:
   # The true target frame in the robot base. z_O points up; the plane of features 5, 1, 4
   # stands 15 mm above the table (feature 2 is 11.7 mm below that plane, on the body).

@@ -11,21 +11,23 @@ overrides:
     bundle_adjustment: {consumed_views: true, all_images: true}
     estimators:
       # The shipped decoupled EKF (the primary: the bound and the bundle adjustment use its
-      # views): one pair every N = 60 frames, the target pose X_BO in the model EKF's state.
+      # views): every view in one pair, re-linearised, the target pose X_BO in the state.
       - {name: dekf, method: dekf, estimator: ../estimator.yaml}
+      # As shipped before the random-scene study: one pair every N = 60 frames, R_k doubled.
+      - {name: dekf_paper_pairs, method: dekf, estimator: ../estimator_paper_pairs.yaml}
       # The paper's exactly: each pair's points in their own eq. (8) frame.
       - {name: dekf_paper, method: dekf, estimator: ../estimator_paper.yaml}
-      # "More images": every view in exactly one pair, with the target pose in the state.
+      # The shipped one without relinearisation (each pair linearised once).
       - {name: dekf_all_images, method: dekf, estimator: ../estimator_all_images.yaml}
       # More images with the paper's measurement: every frame's pair (k-N, k), R_k doubled.
       - {name: dekf_every_frame, method: dekf, estimator: ../estimator_every_frame.yaml}
-      - {name: augmented, method: augmented, estimator: ../estimator.yaml}
+      - {name: augmented, method: augmented, estimator: ../estimator_paper_pairs.yaml}
       # The baselines with the encoders' motion in their prediction (not in the paper) and
       # the near-zero process noise that lets it pin the model's scale.
       - {name: augmented_ego, method: augmented, estimator: ../estimator_ego_motion_tight.yaml}
-      - {name: dual, method: dual, estimator: ../estimator.yaml}
+      - {name: dual, method: dual, estimator: ../estimator_paper_pairs.yaml}
       - {name: dual_ego, method: dual, estimator: ../estimator_ego_motion_tight.yaml}
-      - {name: ideal_model, method: ideal_model, estimator: ../estimator.yaml}
+      - {name: ideal_model, method: ideal_model, estimator: ../estimator_paper_pairs.yaml}
 variants:
   - name: baseline
     description: "0.5 px, rough start (the paper's section V.B)."

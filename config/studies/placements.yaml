@@ -47,7 +47,7 @@ variants:
     description: "The paper's target, 100 random placements, 0.5 px pixel noise (the estimator's assumption)."
     overrides: {in_process: {trials: 100, pixel_noise_std: 0.5}}
   - name: paper_excitation
-    description: "The paper's target, 200 random placements, with the controller as it landed before (config/controller_paper_excitation.yaml) and the paper-pair estimator (config/estimator.yaml)."
+    description: "The paper's target, 200 random placements, with the controller as it landed before (config/controller_paper_excitation.yaml) and the paper-pair estimator (config/estimator_paper_pairs.yaml)."
     overrides:
       controller: ../controller_paper_excitation.yaml
       estimator: ../estimator_node_paper_pairs.yaml

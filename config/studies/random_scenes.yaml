@@ -1,14 +1,15 @@
 # The estimator beyond the paper's scene (docs/RESULTS.md, "Beyond the paper's scene"): the
 # decoupled EKF from the rough start on 200 random scenes per variant, against the bundle
-# adjustment over every image of the same scene and the ideal-model pose EKF
-# (scenarios/random_scenes.yaml says what is drawn). Every estimator is told the scenes'
-# pixel noise. Variants: the shipped config/estimator.yaml and
-# config/estimator_relinearised.yaml at 0.25, 0.5 and 1 px and noise-free (the encoders still
-# quantised and read off the exposures' grid), and the relinearised filter on exact data
-# (exact encoders read at the exposure). About 30-60 s per variant here.
+# adjustment over every image of the same scene (and over the first 5 s), and the
+# ideal-model pose EKF (scenarios/random_scenes.yaml says what is drawn). Every estimator is
+# told the scenes' pixel noise. Variants: the shipped config/estimator.yaml at 0.25, 0.5 and
+# 1 px, noise-free (the encoders still quantised and read off the exposures' grid) and on
+# exact data (exact encoders read at the exposure); without its window
+# (estimator_all_images.yaml) and as it shipped before (estimator_paper_pairs.yaml) at
+# 0.5 px. About 30-60 s per variant here.
 #   pbvs_experiment --study random_scenes --out results/random_scenes
 name: random_scenes
-description: "The shipped and the relinearised decoupled EKF on random targets, placements, motions, cameras, ROBOT_STATUS rates and encoders, at 0.25, 0.5 and 1 px and noise-free."
+description: "The shipped decoupled EKF on random targets, placements, motions, cameras, ROBOT_STATUS rates and encoders, at 0.25, 0.5 and 1 px and noise-free, against its window-less and its former self."
 base: ../scenarios/random_scenes.yaml
 trials: 200
 variants:
@@ -16,21 +17,14 @@ variants:
   - {name: shipped_0.5px, description: "config/estimator.yaml, 0.5 px.", overrides: {noise: {pixel_std: 0.5}}}
   - {name: shipped_1px, description: "config/estimator.yaml, 1 px.", overrides: {noise: {pixel_std: 1.0}}}
   - {name: shipped_noise_free, description: "config/estimator.yaml, exact pixels.", overrides: {noise: {pixel_std: 0.0}}}
-  - name: relinearised_0.25px
-    description: "config/estimator_relinearised.yaml, 0.25 px."
-    overrides: {estimator: ../estimator_relinearised.yaml, noise: {pixel_std: 0.25}}
-  - name: relinearised_0.5px
-    description: "config/estimator_relinearised.yaml, 0.5 px."
-    overrides: {estimator: ../estimator_relinearised.yaml, noise: {pixel_std: 0.5}}
-  - name: relinearised_1px
-    description: "config/estimator_relinearised.yaml, 1 px."
-    overrides: {estimator: ../estimator_relinearised.yaml, noise: {pixel_std: 1.0}}
-  - name: relinearised_noise_free
-    description: "config/estimator_relinearised.yaml, exact pixels."
-    overrides: {estimator: ../estimator_relinearised.yaml, noise: {pixel_std: 0.0}}
-  - name: relinearised_exact
-    description: "config/estimator_relinearised.yaml, exact pixels and exact encoders read at the exposure."
+  - name: shipped_exact
+    description: "config/estimator.yaml, exact pixels and exact encoders read at the exposure."
     overrides:
-      estimator: ../estimator_relinearised.yaml
       noise: {pixel_std: 0.0}
       dekf: {scene_distribution: {encoder_bits: [0, 0], status_rate_hz: [1.0e7, 1.0e7]}}
+  - name: all_images_0.5px
+    description: "config/estimator_all_images.yaml (no relinearisation window), 0.5 px."
+    overrides: {estimator: ../estimator_all_images.yaml, noise: {pixel_std: 0.5}}
+  - name: paper_pairs_0.5px
+    description: "config/estimator_paper_pairs.yaml (as shipped before), 0.5 px."
+    overrides: {estimator: ../estimator_paper_pairs.yaml, noise: {pixel_std: 0.5}}

@@ -20,7 +20,8 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
                             "init_min_parallax_deg", "rough_initial_model_std",
                             "midpoint_initial_model_std", "model_converged_std", "lost_timeout",
                             "midpoint_after_rough", "model_update_pairs",
-                            "overlapping_pairs_noise_scale", "retry_skipped_updates"});
+                            "overlapping_pairs_noise_scale", "retry_skipped_updates",
+                            "nis_monitor"});
   DecoupledEstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
@@ -84,6 +85,13 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
     p.ego_motion = pose.GetBool("ego_motion", p.ego_motion);
     pose.Check("", "valid pose EKF options", [&] { p.Validate(); });
   }
+  if (reader.Has("nis_monitor")) {
+    const YamlReader nis = reader.Child("nis_monitor");
+    nis.RejectUnknownKeys({"window", "false_alarm"});
+    o.nis_monitor.window = nis.GetInt("window", o.nis_monitor.window);
+    o.nis_monitor.false_alarm = nis.GetDouble("false_alarm", o.nis_monitor.false_alarm);
+    nis.Check("", "valid NIS monitor options", [&] { o.nis_monitor.Validate(); });
+  }
   if (reader.Has("model_ekf")) {
     const YamlReader model = reader.Child("model_ekf");
     model.RejectUnknownKeys({"measurement_noise_scale", "frame_noise", "estimate_target_pose",
@@ -145,7 +153,9 @@ std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
       << FormatYamlNumber(o.model_ekf.initial_target_position_std)
       << ", initial_target_angle_std: " << FormatYamlNumber(o.model_ekf.initial_target_angle_std)
       << ", relinearisation_window: " << o.model_ekf.relinearisation_window
-      << ", noise_at_estimate: " << (o.model_ekf.noise_at_estimate ? "true" : "false") << "}\n";
+      << ", noise_at_estimate: " << (o.model_ekf.noise_at_estimate ? "true" : "false") << "}\n"
+      << "nis_monitor: {window: " << o.nis_monitor.window
+      << ", false_alarm: " << FormatYamlNumber(o.nis_monitor.false_alarm) << "}\n";
   return out.str();
 }
 

@@ -42,6 +42,7 @@ void DecoupledEstimatorOptions::Validate() const {
   rough.Validate();
   pose_ekf.Validate();
   model_ekf.Validate();
+  nis_monitor.Validate();
   if (model_update_interval < 1) {
     std::ostringstream msg;
     msg << "decoupled estimator: model_update_interval: expected >= 1 frame, received "
@@ -83,6 +84,7 @@ DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const Target
       options_(options),
       pose_ekf_(camera, X_EC, options.pose_ekf),
       model_ekf_(MakeModelEkf(camera, layout, options)),
+      nis_monitor_(options.nis_monitor),
       start_(camera, layout, X_EC, StartOptionsOf(options)) {
   options_.Validate();
 }
@@ -90,7 +92,12 @@ DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const Target
 bool DecoupledEstimator::model_converged() const {
   if (!model_ekf_.initialized()) return false;
   return model_ekf_.covariance().diagonal().maxCoeff() <
-         options_.model_converged_std * options_.model_converged_std;
+             options_.model_converged_std * options_.model_converged_std &&
+         !nis_monitor_.too_large();
+}
+
+std::string DecoupledEstimator::consistency_warning() const {
+  return nis_monitor_.Describe(options_.pose_ekf.pixel_std);
 }
 
 EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
@@ -196,6 +203,7 @@ void DecoupledEstimator::StartFrom(const StartEstimate& start, const View& view)
 void DecoupledEstimator::Reset() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
   model_ekf_ = MakeModelEkf(camera_, layout_, options_);
+  nis_monitor_.Reset();
   model_points_O_.resize(3, 0);
   history_.clear();
   start_.Reset();
@@ -257,6 +265,7 @@ void DecoupledEstimator::InitializeFrom(const Eigen::Matrix3Xd& points_O, const 
   // encoders' X_BE and the start's own X_EO, never the pose EKF's later estimates.
   model_ekf_.Initialize(layout_.ModelVectorFromPoints(points_O),
                         model_std * model_std * Eigen::MatrixXd::Identity(n, n), view.X_BE * X_EO);
+  nis_monitor_.Reset();
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;
   pose_ekf_.Initialize(PoseVectorFromPose(X_EO), W_EO_dot);
@@ -307,6 +316,7 @@ bool DecoupledEstimator::MaybeUpdateModel(bool accept_partial, EstimatorFrameRep
                                  ? options_.overlapping_pairs_noise_scale
                                  : 1.0;
   report->model_update = model_ekf_.Update(measurement, noise_scale);
+  nis_monitor_.Add(report->model_update.nis, report->model_update.dof);
   report->model_updated = true;
   model_points_O_ = model_ekf_.points_O();
   ++model_version_;

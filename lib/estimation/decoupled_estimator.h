@@ -17,6 +17,7 @@
 #include "estimation/model_update_schedule.h"
 #include "estimation/pose_ekf.h"
 #include "estimation/rough_estimator.h"
+#include "estimation/nis_monitor.h"
 #include "estimation/target_estimator.h"
 #include "estimation/tracking_status.h"
 #include "target/target_layout.h"
@@ -56,6 +57,9 @@ struct DecoupledEstimatorOptions {
   // least init_min_parallax_deg with the rough start's view. Off: the model EKF alone refines
   // the rough model (the paper's section V.B).
   bool midpoint_after_rough = false;
+  // Withholds `converged` while the model updates' innovations are larger than the
+  // configured pixel noise explains (nis_monitor.h).
+  NisMonitorOptions nis_monitor;
   void Validate() const;
 };
 
@@ -87,7 +91,13 @@ class DecoupledEstimator final : public TargetEstimator {
   Eigen::Matrix3Xd points_O() const override { return model_ekf_.points_O(); }
   Eigen::VectorXd beta_O() const override { return model_ekf_.beta_O(); }
   Eigen::MatrixXd model_covariance() const override { return model_ekf_.covariance(); }
+  // The model's every coordinate std below model_converged_std, and its innovations not too
+  // large for the configured pixel noise (nis_monitor).
   bool model_converged() const override;
+  // "" while the model's innovations fit the configured pixel noise; else why not, for an
+  // operator (NisMonitor::Describe).
+  std::string consistency_warning() const;
+  const NisMonitor& nis_monitor() const { return nis_monitor_; }
   // Incremented by every change of the model the pose EKF uses.
   int model_version() const { return model_version_; }
   int64_t last_utime() const { return last_utime_; }
@@ -113,6 +123,7 @@ class DecoupledEstimator final : public TargetEstimator {
   DecoupledEstimatorOptions options_;
   PoseEkf pose_ekf_;
   ModelEkf model_ekf_;
+  NisMonitor nis_monitor_;  // of model_ekf_'s updates since its initialisation
   Eigen::Matrix3Xd model_points_O_;  // the model the pose EKF uses
   std::deque<View> history_;         // the last N + 1 views since the start
   EstimatorStart start_;

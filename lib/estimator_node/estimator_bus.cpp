@@ -114,6 +114,8 @@ std::string EstimatorBus::HealthNote() const {
   std::string note = std::to_string(c.frames_processed) + " frames processed, " +
                      std::to_string(c.pose_updates) + " pose updates, " +
                      std::to_string(c.model_updates) + " model updates";
+  const std::string warning = node_->estimator().consistency_warning();
+  if (!warning.empty()) note = warning + "; " + note;
   if (!endpoint_->has_key()) note = endpoint_->gate().no_key_reason() + "; " + note;
   return note;
 }

@@ -341,6 +341,15 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
   if (report.model_updated) {
     ++counters_.model_updates;
     last_skip_reason_.clear();
+    // Said once when the model's innovations stop (or start again) fitting the configured
+    // pixel noise; the health note carries the current sentence meanwhile.
+    const std::string warning = estimator_.consistency_warning();
+    if (warning.empty() != consistency_warning_.empty()) {
+      Event("consistency", warning.empty() ? "model innovations fit the configured pixel noise again"
+                                           : warning,
+            now_utime);
+    }
+    consistency_warning_ = warning;
   }
   if (report.pose_reseeded) {
     ++counters_.pose_reseeds;

@@ -178,6 +178,7 @@ class EstimatorNode {
   FeatureLabelMap label_map_;
   std::vector<double> feature_radii_;  // m, layout order
   DecoupledEstimator estimator_;
+  std::string consistency_warning_;  // the estimator's at the latest model update
   JointHistory joints_;
   std::deque<WaitingFrame> waiting_;
   EventSink event_sink_;

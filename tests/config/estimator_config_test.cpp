@@ -62,6 +62,10 @@ void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstima
   EXPECT_EQ(a.model_ekf.estimate_target_pose, b.model_ekf.estimate_target_pose);
   EXPECT_EQ(a.model_ekf.initial_target_position_std, b.model_ekf.initial_target_position_std);
   EXPECT_EQ(a.model_ekf.initial_target_angle_std, b.model_ekf.initial_target_angle_std);
+  EXPECT_EQ(a.model_ekf.relinearisation_window, b.model_ekf.relinearisation_window);
+  EXPECT_EQ(a.model_ekf.noise_at_estimate, b.model_ekf.noise_at_estimate);
+  EXPECT_EQ(a.nis_monitor.window, b.nis_monitor.window);
+  EXPECT_EQ(a.nis_monitor.false_alarm, b.nis_monitor.false_alarm);
 }
 
 TEST(EstimatorConfigTest, ShippedConfigLoads) {
@@ -80,10 +84,40 @@ TEST(EstimatorConfigTest, ShippedConfigLoads) {
   EXPECT_EQ(o.pose_ekf.min_features, 3);
   EXPECT_EQ(o.pose_ekf.gate_chi2, 13.8);
   EXPECT_FALSE(o.midpoint_after_rough);
-  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 2.0);  // the paper schedule's shared views
+  // No fitted factor: every view in one pair, R_k at the estimate, the pairs re-linearised.
+  EXPECT_EQ(o.model_ekf.measurement_noise_scale, 1.0);
   EXPECT_TRUE(o.model_ekf.frame_noise);
-  EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kPaper);
+  EXPECT_EQ(o.model_update_pairs, ModelUpdatePairs::kDisjoint);
   EXPECT_TRUE(o.model_ekf.estimate_target_pose);  // ours; estimator_paper.yaml is the paper's
+  EXPECT_TRUE(o.model_ekf.noise_at_estimate);
+  EXPECT_EQ(o.model_ekf.relinearisation_window, 30);
+  EXPECT_EQ(o.nis_monitor.window, 30);
+  EXPECT_EQ(o.nis_monitor.false_alarm, 0.001);
+}
+
+TEST(EstimatorConfigTest, EveryShippedVariantLoads) {
+  for (const char* name : {"estimator_paper.yaml", "estimator_paper_pairs.yaml",
+                           "estimator_all_images.yaml", "estimator_disjoint.yaml",
+                           "estimator_every_frame.yaml", "estimator_ego_motion.yaml",
+                           "estimator_ego_motion_tight.yaml"}) {
+    EXPECT_NO_THROW(LoadEstimatorOptions(test::SourceConfigDir() + "/" + name)) << name;
+  }
+  const DecoupledEstimatorOptions before =
+      LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_paper_pairs.yaml");
+  EXPECT_EQ(before.model_update_pairs, ModelUpdatePairs::kPaper);
+  EXPECT_EQ(before.model_ekf.measurement_noise_scale, 2.0);
+}
+
+TEST(EstimatorConfigTest, TheNisMonitorIsReadAndChecked) {
+  const DecoupledEstimatorOptions o = Load("nis_monitor: {window: 12, false_alarm: 0.01}\n");
+  EXPECT_EQ(o.nis_monitor.window, 12);
+  EXPECT_EQ(o.nis_monitor.false_alarm, 0.01);
+  try {
+    Load("nis_monitor: {window: -2}\n");
+    ADD_FAILURE() << "a negative window was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("received -2"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EstimatorConfigTest, EmptyFileGivesTheDefaults) {

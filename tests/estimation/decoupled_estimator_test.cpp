@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -361,6 +362,43 @@ TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesWithTheTargetPoseInTheModelE
     EXPECT_LT(test::TranslationError(estimator.model_ekf().X_BO(), scene.X_BO()), 1e-6) << name;
     EXPECT_LT(test::RotationError(estimator.model_ekf().X_BO(), scene.X_BO()), 1e-5) << name;
     EXPECT_TRUE(estimator.model_converged()) << name;
+  }
+}
+
+// Pixels with 1 px noise: told 1 px, the estimator converges and says nothing; told 0.25 px
+// its covariance shrinks below the threshold all the same, but the NIS monitor sees the
+// innovations 4x too large and withholds `converged`, with the reason.
+TEST(DecoupledEstimatorTest, ConvergenceIsWithheldWhileTheInnovationsDoNotFitThePixelNoise) {
+  const SyntheticScene scene;
+  for (const double told : {1.0, 0.25}) {
+    DecoupledEstimatorOptions options = NoiseFreeOptions();
+    options.pose_ekf.pixel_std = told;
+    options.model_update_pairs = ModelUpdatePairs::kDisjoint;
+    options.model_ekf.estimate_target_pose = true;
+    options.model_ekf.relinearisation_window = 30;
+    options.model_ekf.noise_at_estimate = true;
+    options.model_converged_std = 0.005;
+    DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (int k = 0; k < 20 * 30; ++k) {
+      View view = FrameAt(scene, k);
+      for (int j = 0; j < view.uv_px.cols(); ++j) {
+        view.uv_px.col(j) += Vector2(noise(rng), noise(rng));
+      }
+      estimator.ProcessFrame(view);
+    }
+    const double std_max = std::sqrt(estimator.model_covariance().diagonal().maxCoeff());
+    ASSERT_LT(std_max, options.model_converged_std) << "told " << told << " px";
+    if (told == 1.0) {
+      EXPECT_TRUE(estimator.model_converged());
+      EXPECT_EQ(estimator.consistency_warning(), "");
+    } else {
+      EXPECT_FALSE(estimator.model_converged());
+      EXPECT_NE(estimator.consistency_warning().find("too large for the 0.25 px"),
+                std::string::npos)
+          << estimator.consistency_warning();
+    }
   }
 }
 

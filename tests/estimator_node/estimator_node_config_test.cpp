@@ -47,7 +47,7 @@ TEST(EstimatorNodeConfigTest, ShippedConfigLoadsTheFilesItNames) {
   EXPECT_TRUE(Contains(config.camera_file, "config/camera.yaml"));
   EXPECT_TRUE(Contains(config.robot_file, "config/robot.yaml"));
   EXPECT_TRUE(Contains(config.target_file, "config/target.yaml"));
-  EXPECT_TRUE(Contains(config.estimator_file, "config/estimator_all_images.yaml"));
+  EXPECT_TRUE(Contains(config.estimator_file, "config/estimator.yaml"));
   EXPECT_EQ(config.target.labels, (std::vector<int>{1, 2, 3, 4, 5}));
   EXPECT_EQ(config.robot.arm.joints.size(), 5u);
   EXPECT_EQ(config.estimator.pose_ekf.gate_chi2, 13.8);
