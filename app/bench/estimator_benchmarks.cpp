@@ -86,7 +86,8 @@ void BM_RoughEstimation(benchmark::State& state) {
 }
 BENCHMARK(BM_RoughEstimation);
 
-// A whole estimator frame, averaged over a run: pose EKF every frame, model EKF every N.
+// A whole estimator frame, averaged over a run: pose EKF every frame, model EKF every N
+// (the paper-pair config of the section V.B scenario, config/estimator_paper_pairs.yaml).
 void BM_EstimatorFrame(benchmark::State& state) {
   const PaperDekfRun& f = PaperDekf();
   auto make = [&f] {
@@ -107,14 +108,14 @@ void BM_EstimatorFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_EstimatorFrame);
 
-// The relinearised decoupled EKF (config/estimator_relinearised.yaml) on the same run: each
-// iteration is the whole 60 s run, timed frame by frame, so that the mean and the p99 of a
-// frame are reported (counters mean_us, p99_us, max_us).
-void BM_EstimatorFrameRelinearised(benchmark::State& state) {
+// The shipped decoupled EKF (config/estimator.yaml: every view in one pair, re-linearised)
+// on the same run: each iteration is the whole 60 s run, timed frame by frame, so that the
+// mean and the p99 of a frame are reported (counters mean_us, p99_us, max_us).
+void BM_EstimatorFrameShipped(benchmark::State& state) {
   const PaperDekfRun& f = PaperDekf();
   const std::filesystem::path config =
       std::filesystem::path(FindScenarioFile("paper_dekf")).parent_path().parent_path() /
-      "estimator_relinearised.yaml";
+      "estimator.yaml";
   const DecoupledEstimatorOptions options = LoadEstimatorOptions(config.string());
   std::vector<double> frame_us;
   for (auto _ : state) {
@@ -135,7 +136,7 @@ void BM_EstimatorFrameRelinearised(benchmark::State& state) {
   state.counters["p99_us"] = frame_us[static_cast<size_t>(0.99 * (frame_us.size() - 1))];
   state.counters["max_us"] = frame_us.back();
 }
-BENCHMARK(BM_EstimatorFrameRelinearised)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EstimatorFrameShipped)->Unit(benchmark::kMillisecond);
 
 // One frame of a baseline, averaged over a run as BM_EstimatorFrame (the ideal-model filter
 // is given the true model, the others start as the decoupled EKF does).

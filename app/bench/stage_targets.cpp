@@ -12,10 +12,10 @@ const std::vector<StageTarget>& StageTargets() {
       {"BM_CameraSimFrame/1", "render: camera sim frame, supersampling 1", 5e-3, ""},
       {"BM_DotTrackingWithPrediction", "track: dots, prediction windows", 1e-3, ""},
       {"BM_AprilTagDetection", "track: AprilTag, 5 tags, whole frame", 15e-3, ""},
-      {"BM_EstimatorFrame", "estimator frame (model update averaged in)", 50e-6, ""},
+      {"BM_EstimatorFrame", "paper-pair estimator frame (model update averaged in)", 50e-6, ""},
       // 1801 frames at the 50 us mean target; the per-frame mean and p99 are its counters.
-      {"BM_EstimatorFrameRelinearised",
-       "relinearised estimator, whole 60 s run (1801 frames; mean_us, p99_us counters)",
+      {"BM_EstimatorFrameShipped",
+       "shipped estimator, whole 60 s run (1801 frames; mean_us, p99_us counters)",
        1801 * 50e-6, ""},
       {"BM_AugmentedFrame", "augmented-state EKF frame (baseline)", 50e-6, ""},
       {"BM_DualEkfFrame", "dual EKF frame (baseline)", 50e-6, ""},

@@ -115,8 +115,13 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
     const int frame_index = static_cast<int>(i);
     const int64_t utime = static_cast<int64_t>(i) * frame_period_us;
     const double t = static_cast<double>(i) / scenario.camera_rate;
-    const SimulatedFrame frame = simulator.Simulate(
+    SimulatedFrame frame = simulator.Simulate(
         utime, trajectory[i], &rng, encoder != nullptr ? &(*encoder)[i] : nullptr);
+    const bool hidden = scenario.loss.Hides(t);
+    if (hidden) {
+      frame.view.found.assign(frame.view.found.size(), false);
+      frame.view.uv_px.setConstant(std::nan(""));
+    }
     trial.views.push_back(frame.view);
     trial.X_BC_true.push_back(frame.X_BE_true * scenario.camera.X_EC);
     std::optional<StartEstimate> perturbed;
@@ -166,6 +171,23 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
           started ? ModelCoordinateErrors(layout, estimator.points_O(), truth)
                   : Eigen::VectorXd::Constant(layout.num_free(), std::nan(""));
       const double rms = RootMeanSquare(errors);
+      if (scenario.loss.active()) {
+        const FeatureLoss& loss = scenario.loss;
+        const double dt = 1.0 / scenario.camera_rate;
+        const double back = loss.at + loss.duration;
+        if (t < loss.at && t + dt >= loss.at) record.loss_rms_before = rms;
+        if (t >= loss.at && std::isnan(record.loss_lost_after) &&
+            estimator.status() == EstimatorStatus::kLost) {
+          record.loss_lost_after = t - loss.at;
+        }
+        if (t >= back && std::isnan(record.loss_reacquired_after) &&
+            estimator.status() == EstimatorStatus::kTracking) {
+          record.loss_reacquired_after = t - back;
+        }
+        if (t >= back + loss.judge_after && std::isnan(record.loss_rms_after)) {
+          record.loss_rms_after = rms;
+        }
+      }
       if (!started || !(rms < scenario.evaluation.converge_rms)) run.last_bad_time = t;
       if (frame_index % history_every == 0) record.history_rms.push_back(rms);
       if (frame_index % run.interval == 0) record.update_errors.push_back(errors);

@@ -37,6 +37,13 @@ struct EstimatorTrialRecord {
   int model_updates = 0;
   double mean_nis_per_dof = std::nan("");  // of its model updates
   double seconds_per_frame = 0.0;          // wall time of ProcessFrame
+  // scenario.loss: the model RMS error on the last frame before the loss and judge_after s
+  // after the features are back, the time from the loss's start to the first LOST status,
+  // and from the features' return to the first TRACKING one (NaN: never).
+  double loss_rms_before = std::nan("");
+  double loss_rms_after = std::nan("");
+  double loss_lost_after = std::nan("");
+  double loss_reacquired_after = std::nan("");
 };
 
 struct TrialRecord {

@@ -252,7 +252,7 @@ Scenario LoadScenario(const YamlReader& reader) {
   } else {
     const YamlReader dekf = reader.Child("dekf");
     dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation", "start",
-                            "estimators", "bundle_adjustment", "scene_distribution"});
+                            "estimators", "bundle_adjustment", "scene_distribution", "loss"});
     s.duration = dekf.GetDouble("duration", s.duration);
     s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
     RequirePositive(dekf, "duration", s.duration);
@@ -285,6 +285,20 @@ Scenario LoadScenario(const YamlReader& reader) {
                 std::to_string(s.duration));
     }
     if (dekf.Has("start")) s.start = LoadStart(dekf.Child("start"));
+    if (dekf.Has("loss")) {
+      const YamlReader loss = dekf.Child("loss");
+      loss.RejectUnknownKeys({"at", "duration", "judge_after"});
+      s.loss.at = loss.GetDouble("at", s.loss.at);
+      s.loss.duration = loss.GetDouble("duration", s.loss.duration);
+      s.loss.judge_after = loss.GetDouble("judge_after", s.loss.judge_after);
+      RequirePositive(loss, "duration", s.loss.duration);
+      RequirePositive(loss, "judge_after", s.loss.judge_after);
+      if (!(s.loss.at > 0.0) || s.loss.at + s.loss.duration + s.loss.judge_after >= s.duration) {
+        loss.Fail("at", "a loss that starts after 0 s and, with duration and judge_after, ends "
+                        "before the end of the run (" + std::to_string(s.duration) + " s)",
+                  std::to_string(s.loss.at));
+      }
+    }
     LoadBundleAdjustment(dekf, &s);
     if (dekf.Has("scene_distribution")) {
       s.scene_distribution = LoadSceneDistribution(dekf.Child("scene_distribution"));

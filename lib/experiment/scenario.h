@@ -56,6 +56,18 @@ struct ScenarioEvaluation {
   double history_interval = 0.5;   // s between the samples of the model error history
 };
 
+// Every feature hidden (not found, u = v = NaN, as a tracker reports them) for `duration`
+// s from `at` s: the loss test of the model-kept-across-a-loss item.
+struct FeatureLoss {
+  double at = 0.0;        // s
+  double duration = 0.0;  // s; 0: no loss
+  // After the features are back, the model error is compared with the one before the loss
+  // this long after the return (s).
+  double judge_after = 1.0;
+  bool active() const { return duration > 0.0; }
+  bool Hides(double t) const { return active() && t >= at && t < at + duration; }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -78,6 +90,7 @@ struct Scenario {
   EllipseMotion motion;
   ScenarioEvaluation evaluation;
   ScenarioStart start;
+  FeatureLoss loss;
   // The estimators run on the same frames (default: dekf and ideal_model with `estimator`);
   // the first of method dekf is the primary one, whose consumed views the bound and the
   // bundle adjustment use.

@@ -125,6 +125,9 @@ SceneRecord RunScene(const Scenario& scenario, uint64_t seed, double early_time)
   record.ideal_pose_error = ideal.pose_errors;
   record.seconds_per_frame = primary.seconds_per_frame;
   record.mean_nis_per_dof = primary.mean_nis_per_dof;
+  record.loss_ratio = primary.loss_rms_after / primary.loss_rms_before;
+  record.loss_lost_after = primary.loss_lost_after;
+  record.loss_reacquired_after = primary.loss_reacquired_after;
   record.diverged = primary.diverged;
   record.divergence_reason = primary.divergence_reason;
   return record;
@@ -175,6 +178,10 @@ struct Summary {
   int early_possible = 0;
   double early_share_possible = std::nan("");
   double bounded_share = 0.0; // worst_after below 5 mm
+  // The feature loss: after/before ratio, times to LOST and back to TRACKING, and the shares
+  // of scenes with the ratio <= 1.2 and LOST within lost_timeout (of the drawn scenes).
+  Spread loss_ratio, loss_lost_after, loss_reacquired_after;
+  double loss_kept_share = std::nan(""), lost_in_time_share = std::nan("");
 };
 
 Summary Summarise(const SceneStudyResults& r) {
@@ -206,6 +213,25 @@ Summary Summarise(const SceneStudyResults& r) {
     m.early_share_possible = static_cast<double>(early_of_possible) / m.early_possible;
   }
   m.bounded_share = bounded / n;
+  if (r.loss.active()) {
+    int kept = 0, in_time = 0;
+    // One camera frame of slack: the status is judged on frames.
+    const double lost_due = r.lost_timeout + 1.0 / r.camera_rate + 1e-9;
+    for (const SceneRecord& s : r.scenes) {
+      if (s.loss_ratio <= 1.2) ++kept;
+      if (s.loss_lost_after <= lost_due) ++in_time;
+    }
+    m.loss_kept_share = kept / n;
+    m.lost_in_time_share = in_time / n;
+    m.loss_ratio = SpreadOf(Column(r, [](const SceneRecord& s) { return s.loss_ratio; }));
+    m.loss_lost_after = SpreadOf(Column(r, [](const SceneRecord& s) {
+      return s.dof == 0 ? std::nan("") : std::isnan(s.loss_lost_after) ? kInf : s.loss_lost_after;
+    }));
+    m.loss_reacquired_after = SpreadOf(Column(r, [](const SceneRecord& s) {
+      return s.dof == 0 ? std::nan("")
+                        : std::isnan(s.loss_reacquired_after) ? kInf : s.loss_reacquired_after;
+    }));
+  }
   if (dof_sum > 0) {
     m.mean_nees_per_dof = nees_sum / dof_sum;
     m.mean_nees_lower = ChiSquareQuantile(dof_sum, -kZ975) / dof_sum;
@@ -262,6 +288,10 @@ SceneStudyResults RunSceneStudy(const Scenario& scenario, const SceneProgress& p
   results.pixel_noise_std = scenario.pixel_noise_std;
   results.duration = scenario.duration;
   results.converge_rms = scenario.evaluation.converge_rms;
+  results.loss = scenario.loss;
+  results.camera_rate = scenario.camera_rate;
+  results.lost_timeout =
+      scenario.estimators[static_cast<size_t>(PrimaryEstimatorIndex(scenario))].options.lost_timeout;
   results.seed = scenario.seed;
   // Every estimator is told the pixel noise the scenes have (as a user sets pixel_std to
   // the camera's): NEES then measures the filter's consistency, not a mismatched config.
@@ -307,6 +337,14 @@ void WriteSceneStudyMarkdown(const SceneStudyResults& r, std::ostream& out) {
         "median <= 1.1", Mark(m.pose_ratio[a].median <= 1.1));
   }
   row("estimator frame (us)", m.frame_us, "", "");
+  if (r.loss.active()) {
+    const std::string back = Number(r.loss.judge_after) + " s after the features' return";
+    row("model error " + back + " / before the " + Number(r.loss.duration) + " s loss",
+        m.loss_ratio, "<= 1.2", Mark(m.loss_kept_share >= 1.0));
+    row("time from the loss to LOST (s)", m.loss_lost_after,
+        "<= lost_timeout " + Number(r.lost_timeout) + " s", Mark(m.lost_in_time_share >= 1.0));
+    row("time from the return to TRACKING (s)", m.loss_reacquired_after, "", "");
+  }
   out << "\n| share of scenes | measured | target | met |\n|---|---|---|---|\n"
       << "| NEES inside its 95 % band | " << Number(100 * m.nees_in_band_share) << " % | >= 90 % | "
       << Mark(m.nees_in_band_share >= 0.9) << " |\n"
@@ -327,7 +365,8 @@ void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
   out << "seed,family,features,rmse_mm,ba_rmse_mm,ratio,nees,dof,nees_in_band,time_to_1mm_s,"
          "worst_after_mm,pose_ratio_X,pose_ratio_Y,pose_ratio_Z,pose_ratio_phi,pose_ratio_theta,"
          "pose_ratio_psi,frame_us,model_nis_per_dof,ba_early_rmse_mm,ba_nees_per_dof,covariance_to_ba,"
-         "error_under_ba_per_dof,diverged,description\n";
+         "error_under_ba_per_dof,loss_ratio,loss_lost_after_s,loss_reacquired_after_s,diverged,"
+         "description\n";
   out << std::setprecision(6);
   for (const SceneRecord& s : r.scenes) {
     out << s.seed << "," << s.family << "," << s.features << "," << 1e3 * s.rmse << ","
@@ -337,7 +376,8 @@ void WriteSceneStudyCsv(const SceneStudyResults& r, std::ostream& out) {
     std::string description = s.diverged && s.dof == 0 ? s.divergence_reason : s.description;
     std::replace(description.begin(), description.end(), '"', '\'');
     out << "," << 1e6 * s.seconds_per_frame << "," << s.mean_nis_per_dof << ","
-        << 1e3 * s.ba_early_rmse << "," << s.ba_nees_per_dof << "," << s.covariance_to_ba << "," << s.error_under_ba_per_dof
+        << 1e3 * s.ba_early_rmse << "," << s.ba_nees_per_dof << "," << s.covariance_to_ba << ","
+        << s.error_under_ba_per_dof << "," << s.loss_ratio << "," << s.loss_lost_after << "," << s.loss_reacquired_after
         << "," << (s.diverged ? 1 : 0) << ",\"" << description
         << "\"\n";
   }
@@ -363,6 +403,10 @@ void WriteSceneStudyJson(const SceneStudyResults& r, std::ostream& out) {
       << ",\n  \"early_ba_below_1mm_scenes\": " << m.early_possible
       << ",\n  \"below_1mm_early_share_where_ba_is\": " << Json(m.early_share_possible)
       << ",\n  \"below_5mm_after_early_share\": " << Json(m.bounded_share)
+      << ",\n  \"loss_ratio\": " << spread(m.loss_ratio)
+      << ",\n  \"loss_kept_share\": " << Json(m.loss_kept_share)
+      << ",\n  \"lost_within_timeout_share\": " << Json(m.lost_in_time_share)
+      << ",\n  \"loss_reacquired_after_s\": " << spread(m.loss_reacquired_after)
       << ",\n  \"time_to_1mm_s\": " << spread(m.time_to_1mm)
       << ",\n  \"worst_after_early_mm\": " << spread(m.worst_after_mm)
       << ",\n  \"frame_us\": " << spread(m.frame_us) << ",\n  \"pose_ratio_to_ideal\": {";

@@ -42,6 +42,12 @@ struct SceneRecord {
   // m, the bundle adjustment over the views of the first early_time s: whether "below 1 mm
   // within early_time" is possible at all with what the scene shows by then.
   double ba_early_rmse = std::nan("");
+  // The scenario's feature loss (FeatureLoss): the model error judge_after s after the
+  // features are back over the one before the loss, and the times to LOST from the loss's
+  // start and to TRACKING from the features' return (s; NaN: never, or no loss).
+  double loss_ratio = std::nan("");
+  double loss_lost_after = std::nan("");
+  double loss_reacquired_after = std::nan("");
   double covariance_to_ba = std::nan("");
   double error_under_ba_per_dof = std::nan("");
   bool diverged = false;
@@ -56,6 +62,9 @@ struct SceneStudyResults {
   double duration = 0.0;
   double early_time = 5.0;      // s: "below 1 mm within" and "worst after" use it
   double converge_rms = 0.001;  // m
+  FeatureLoss loss;             // the scenario's (inactive: none)
+  double lost_timeout = 0.5;    // s, the primary's: LOST is due within it
+  double camera_rate = 30.0;    // Hz
   uint64_t seed = 0;
   std::vector<SceneRecord> scenes;
   double wall_seconds = 0.0;

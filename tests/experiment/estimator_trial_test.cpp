@@ -59,6 +59,29 @@ TEST(EstimatorTrialTest, EveryEstimatorSeesTheSameFramesAndTheRecordsAreFilled) 
   EXPECT_LT(ideal.pose_errors.head<3>().maxCoeff(), 1e-4);
 }
 
+// Every feature hidden from 4 s to 6 s: the estimators see frames with nothing found and
+// NaN pixels, LOST comes lost_timeout after the loss's start, the pose is re-acquired on the
+// first frame back with the kept model, and the model is what it was.
+TEST(EstimatorTrialTest, AFeatureLossIsHiddenFromTheEstimatorsAndJudged) {
+  Scenario scenario = NoiseFreeWith({EstimatorMethod::kDecoupled}, 10.0);
+  scenario.loss.at = 4.0;
+  scenario.loss.duration = 2.0;
+  scenario.loss.judge_after = 1.0;
+  const TrialRecord trial = RunOnce(scenario);
+  const View& hidden = trial.views[150];  // 5 s
+  for (const bool found : hidden.found) EXPECT_FALSE(found);
+  EXPECT_TRUE(hidden.uv_px.array().isNaN().all());
+  EXPECT_TRUE(trial.views[100].found[0]);
+  const EstimatorTrialRecord& dekf = trial.estimators[0];
+  const double lost_timeout = scenario.estimators[0].options.lost_timeout;
+  EXPECT_GE(dekf.loss_lost_after, lost_timeout - 1e-9);
+  EXPECT_LE(dekf.loss_lost_after, lost_timeout + 1.0 / 30.0 + 1e-9);
+  EXPECT_EQ(dekf.loss_reacquired_after, 0.0);
+  ASSERT_TRUE(std::isfinite(dekf.loss_rms_before));
+  EXPECT_NEAR(dekf.loss_rms_after, dekf.loss_rms_before, 0.2 * dekf.loss_rms_before);
+  EXPECT_FALSE(dekf.diverged) << dekf.divergence_reason;
+}
+
 TEST(EstimatorTrialTest, TheBaselinesConsumeEveryFrameFromTheirStart) {
   const TrialRecord trial =
       RunOnce(NoiseFreeWith({EstimatorMethod::kAugmented, EstimatorMethod::kDual}, 1.0));

@@ -330,5 +330,24 @@ TEST(ScenarioTest, SceneDistributionBlock) {
   EXPECT_TRUE(Contains(ErrorOf(dir, base + "    extent: [0.1]\n"), "extent"));
 }
 
+TEST(ScenarioTest, FeatureLossBlock) {
+  const test::TempDir dir;
+  const Scenario s = LoadScenario(
+      dir.Write("loss.yaml", DekfText() + "  loss: {at: 10.0, duration: 5.0, judge_after: 2.0}\n"));
+  EXPECT_TRUE(s.loss.active());
+  EXPECT_TRUE(s.loss.Hides(10.0));
+  EXPECT_TRUE(s.loss.Hides(14.9));
+  EXPECT_FALSE(s.loss.Hides(15.0));
+  EXPECT_FALSE(s.loss.Hides(9.9));
+  EXPECT_FALSE(LoadScenario(dir.Write("plain.yaml", DekfText())).loss.active());
+  // 30 s runs: the loss and its judgement must end before the end.
+  EXPECT_TRUE(Contains(ErrorOf(dir, DekfText() + "  loss: {at: 26.0, duration: 5.0}\n"),
+                       "ends before the end of the run"));
+  EXPECT_TRUE(Contains(ErrorOf(dir, DekfText() + "  loss: {at: 10.0, duration: 0.0}\n"),
+                       "duration"));
+  EXPECT_TRUE(Contains(ErrorOf(dir, DekfText() + "  loss: {at: 10.0, lenght: 1.0}\n"),
+                       "lenght"));
+}
+
 }  // namespace
 }  // namespace pbvs
