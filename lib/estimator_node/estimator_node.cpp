@@ -137,7 +137,9 @@ std::vector<EstimatorNodeMessage> EstimatorNode::OnRobotStatus(const RobotStatus
   std::vector<EstimatorNodeMessage> out;
   ++counters_.robot_status_received;
   try {
-    if (!joints_.Add(status.joints.utime, status.joints.position)) {
+    const bool added = joints_.Add(status.joints.utime, status.joints.position);
+    if (added && !first_status_utime_) first_status_utime_ = status.joints.utime;
+    if (!added) {
       ++counters_.robot_status_out_of_order;
       Event("robot_status_out_of_order",
             "dropped a ROBOT_STATUS at utime " + std::to_string(status.joints.utime) +
@@ -209,6 +211,9 @@ void EstimatorNode::ProcessReady(int64_t now_utime, std::vector<EstimatorNodeMes
       Process(frame, query.position, now_utime, out);
     } else if (query.lookup == JointLookup::kTooOld) {
       ++counters_.frames_dropped_no_joints;
+      if (first_status_utime_ && waiting_.front().frame.utime < *first_status_utime_) {
+        ++counters_.frames_before_first_status;
+      }
       Event("frame_no_joints",
             "dropped the IMAGE_FEATURES frame at utime " +
                 std::to_string(waiting_.front().frame.utime) +
@@ -233,6 +238,9 @@ void EstimatorNode::Expire(int64_t now_utime, bool all, std::vector<EstimatorNod
       Process(frame, query.position, now_utime, out);
     } else {
       ++counters_.frames_dropped_no_joints;
+      if (!first_status_utime_ || utime < *first_status_utime_) {
+        ++counters_.frames_before_first_status;
+      }
       std::string why = ToString(query.lookup);
       if (!joints_.empty()) {
         why += " (newest ROBOT_STATUS " + std::to_string(joints_.newest_utime()) + ")";

@@ -84,6 +84,9 @@ struct EstimatorNodeCounters {
   int64_t frames_waited = 0;             // had to wait for a newer ROBOT_STATUS
   int64_t frames_extrapolated = 0;       // processed with extrapolated joints
   int64_t frames_dropped_no_joints = 0;  // no joint state at the exposure time
+  // ... of which exposed before the first ROBOT_STATUS the node ever received: a start-up
+  // race between the processes (the arm's state did not exist for the node yet), not a loss.
+  int64_t frames_before_first_status = 0;
   int64_t frames_dropped_buffer_full = 0;
   int64_t frames_processed = 0;
   int64_t unknown_labels = 0;  // features whose label the target does not have
@@ -179,6 +182,7 @@ class EstimatorNode {
   std::vector<double> feature_radii_;  // m, layout order
   DecoupledEstimator estimator_;
   std::string consistency_warning_;  // the estimator's at the latest model update
+  std::optional<int64_t> first_status_utime_;  // the first ROBOT_STATUS's joint utime
   JointHistory joints_;
   std::deque<WaitingFrame> waiting_;
   EventSink event_sink_;

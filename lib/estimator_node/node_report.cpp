@@ -22,7 +22,9 @@ std::string DescribeEstimatorBus(const EstimatorBus& bus) {
        << c.pose_updates << " updates, " << c.predict_only << " predict-only, " << c.features_gated
        << " features gated (" << c.gate_overrides << " gates overridden); dropped "
        << c.frames_out_of_order << " out of order, " << c.frames_dropped_no_joints
-       << " without joints, " << c.frames_dropped_buffer_full << " buffer full; waited "
+       << " without joints (" << c.frames_before_first_status
+       << " before the first ROBOT_STATUS), " << c.frames_dropped_buffer_full
+       << " buffer full; waited "
        << c.frames_waited << ", extrapolated " << c.frames_extrapolated << "; ROBOT_STATUS "
        << c.robot_status_received << " (" << c.robot_status_out_of_order << " out of order); "
        << "invalid ROBOT_STATUS " << b.robot_status_invalid << ", IMAGE_FEATURES "

@@ -508,6 +508,17 @@ TEST(EstimatorNodeTest, FramesWaitForCoveringJointsAndAreDroppedWithoutThem) {
   short_node.OnFeatures(frame, t0 + 200000);
   EXPECT_EQ(short_node.counters().frames_dropped_no_joints, 1);
   EXPECT_EQ(short_node.num_waiting_frames(), 0);
+  // Neither was exposed before the first ROBOT_STATUS: both are real drops.
+  EXPECT_EQ(node.counters().frames_before_first_status, 0);
+  EXPECT_EQ(short_node.counters().frames_before_first_status, 0);
+  // The start-up race: an image exposed 2.5 ms before the first ROBOT_STATUS the node ever
+  // receives is dropped as older than the joint history, and counted as such.
+  EstimatorNode racing = MakeNode();
+  frame.utime = t0 + 1000;
+  racing.OnFeatures(frame, t0 + 1000);
+  racing.OnRobotStatus(status_at(frame.utime + 2500), t0 + 4000);
+  EXPECT_EQ(racing.counters().frames_dropped_no_joints, 1);
+  EXPECT_EQ(racing.counters().frames_before_first_status, 1);
 }
 
 TEST(EstimatorNodeTest, BadInputIsCountedAndNeverPublishesNaN) {

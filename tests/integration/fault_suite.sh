@@ -104,19 +104,24 @@ PY
 # fragmented message it cannot reassemble in time), which costs the recording, not the loop;
 # what it missed is printed.
 expect_nothing_lost() {
-  local tracker_line estimator_line never tracked received processed
+  local tracker_line estimator_line never tracked received processed before_start
   tracker_line="$(grep -h "images never received" "$run/tracker.log" | tail -n 1)"
   estimator_line="$(grep -h "frames .* received, .* processed" "$run/estimator.log" | tail -n 1)"
   never="$(sed -n 's/.*images never received \([0-9]*\).*/\1/p' <<< "$tracker_line")"
   tracked="$(sed -n 's/.*totals: frames \([0-9]*\),.*/\1/p' <<< "$tracker_line")"
   received="$(sed -n 's/.*frames \([0-9]*\) received, \([0-9]*\) processed.*/\1/p' <<< "$estimator_line")"
   processed="$(sed -n 's/.*frames \([0-9]*\) received, \([0-9]*\) processed.*/\2/p' <<< "$estimator_line")"
-  [ -n "$never" ] && [ -n "$tracked" ] && [ -n "$received" ] && [ -n "$processed" ] ||
+  # Frames exposed before the first ROBOT_STATUS the estimator ever had: the processes'
+  # start-up race, which no load causes and no design could process.
+  before_start="$(sed -n 's/.*(\([0-9]*\) before the first ROBOT_STATUS).*/\1/p' <<< "$estimator_line")"
+  [ -n "$never" ] && [ -n "$tracked" ] && [ -n "$received" ] && [ -n "$processed" ] &&
+    [ -n "$before_start" ] ||
     fail "expected the tracker's and the estimator's final counts in their logs, found '$tracker_line' and '$estimator_line'"
-  say "loop: tracker received every image but $never, tracked $tracked; estimator received $received, processed $processed"
+  say "loop: tracker received every image but $never, tracked $tracked; estimator received $received, processed $processed ($before_start exposed before the first ROBOT_STATUS)"
   [ "$never" -eq 0 ] || fail "the tracker never received $never image(s) the camera published"
   [ $(( tracked - received )) -le 1 ] || fail "the estimator received $received of the tracker's $tracked frames"
-  [ "$processed" -eq "$received" ] || fail "the estimator processed $processed of the $received frames it received"
+  [ $(( processed + before_start )) -eq "$received" ] ||
+    fail "the estimator processed $processed of the $received frames it received ($before_start exposed before the first ROBOT_STATUS)"
   python3 - "$run/evaluation.json" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
