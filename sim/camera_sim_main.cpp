@@ -22,7 +22,7 @@
 #include "camera/camera_sim_config.h"
 #include "camera/frame_writer.h"
 #include "camera/joint_truth_buffer.h"
-#include "camera/lcm_url.h"
+#include "runtime/lcm_url.h"
 #include "bus/bus_endpoint.h"
 #include "config/command_line.h"
 #include "lcm_bridge/image_translators.h"

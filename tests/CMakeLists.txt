@@ -49,6 +49,12 @@ add_test(NAME tracker_bad_image
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/tracker_bad_image_test.sh
                  ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(tracker_bad_image PROPERTIES TIMEOUT 60)
+# pbvs_camera on recorded footage (a folder of the camera sim's images) with the tracker, on
+# a live GStreamer pipeline, and its refusals (issue 12, docs/hardware.md).
+add_test(NAME camera_driver
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/camera_driver_test.sh
+                 ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(camera_driver PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 
 # The closed loop (sim/launch.sh) for 60 s of sim, its replay, the estimator-kill fault
 # test, and the launcher's refusals of bad input.

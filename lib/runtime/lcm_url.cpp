@@ -1,4 +1,4 @@
-#include "camera/lcm_url.h"
+#include "runtime/lcm_url.h"
 
 namespace pbvs {
 
