@@ -19,6 +19,11 @@ mode: dots
 # a quarter). The paper's features 1 and 2 are 15 mm apart, so tags above ~0.0108 m overlap
 # and are refused.
 tag_size: 0.008
+# Chessboard mode (--mode chessboard, pbvs_calibrate_camera's test scene): instead of the
+# target, a calibration chessboard in the target's plane centred on X_BO's origin, with
+# board_inner_corners [cols, rows] board_square apart and a white margin of one square.
+board_inner_corners: [9, 6]
+board_square: 0.009             # m
 
 frame_rate: 30.0         # Hz
 supersampling: 3         # sub-pixels per pixel and axis for antialiasing, 1..8

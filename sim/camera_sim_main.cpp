@@ -53,7 +53,9 @@ options:
   --config FILE        camera sim config (default: config/camera_sim.yaml)
   --lcm-url URL        LCM URL (default: $LCM_DEFAULT_URL, else LCM's default); for a udpm
                        URL without recv_buf_size, recv_buf_size=8388608 is added
-  --mode MODE          markers: dots (default from the config) or apriltag
+  --mode MODE          markers: dots (default from the config) or apriltag; chessboard
+                       renders a calibration chessboard instead of the target
+                       (board_inner_corners, board_square; for pbvs_calibrate_camera)
   --save-frames DIR    also write every published image as DIR/frame_<seq>.png
   --occlude S:D[,S:D]  fault injection: cover the lens (uniform grey images, no feature
                        visible) from S s after the first frame for D s

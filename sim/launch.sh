@@ -20,7 +20,8 @@ usage: sim/launch.sh [options]
   --lcm-url URL         LCM URL for every process (default: $LCM_DEFAULT_URL, else LCM's
                         default multicast group with a large receive buffer)
   --robot-driver CMD    run CMD instead of pbvs_robot_sim (speaks ROBOT_COMMAND/ROBOT_STATUS)
-  --camera-driver CMD   run CMD instead of pbvs_camera_sim (publishes CAMERA_IMAGE)
+  --camera-driver CMD   run CMD instead of pbvs_camera_sim (publishes CAMERA_IMAGE), e.g.
+                        "build/bin/pbvs_camera --source v4l2:/dev/video0" (docs/hardware.md)
   --viewer              also start pbvs_viewer (needs a display)
   --spy                 also start lcm-spy with the project's types (needs a display)
   --fault-grace S       keep recording S seconds after a process dies (default 1)

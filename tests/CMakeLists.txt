@@ -55,6 +55,11 @@ add_test(NAME camera_driver
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/camera_driver_test.sh
                  ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(camera_driver PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+# pbvs_calibrate_camera on the camera sim's chessboard, the arm through pbvs_calibration_poses' views.
+add_test(NAME calibrate_camera
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/calibrate_camera_test.sh
+                 ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(calibrate_camera PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 
 # The closed loop (sim/launch.sh) for 60 s of sim, its replay, the estimator-kill fault
 # test, and the launcher's refusals of bad input.

@@ -82,7 +82,8 @@ CameraSimConfig LoadCameraSimConfig(const std::string& path) {
 
 CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
   reader.RejectUnknownKeys({"bus", "camera", "robot", "target", "X_BO", "table_height", "mode",
-                            "tag_size", "frame_rate", "supersampling", "noise_std",
+                            "tag_size", "board_inner_corners", "board_square", "frame_rate",
+                            "supersampling", "noise_std",
                             "blur_sigma", "seed", "exposure_delay", "truth_timeout",
                             "max_truth_gap", "appearance"});
   CameraSimConfig config;
@@ -102,11 +103,24 @@ CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
   try {
     scene.mode = ParseMarkerMode(mode);
   } catch (const std::invalid_argument&) {
-    reader.Fail("mode", "'dots' or 'apriltag'", "'" + mode + "'");
+    reader.Fail("mode", "'dots', 'apriltag' or 'chessboard'", "'" + mode + "'");
   }
   scene.tag_size = reader.GetDouble("tag_size", scene.tag_size);
   if (!(scene.tag_size > 0.0)) {
     reader.Fail("tag_size", "a size > 0 m", std::to_string(scene.tag_size));
+  }
+  if (reader.Has("board_inner_corners")) {
+    const std::vector<int> corners = reader.GetIntList("board_inner_corners");
+    if (corners.size() != 2 || corners[0] < 2 || corners[1] < 2) {
+      reader.Fail("board_inner_corners", "[cols, rows], each >= 2",
+                  std::to_string(corners.size()) + " values");
+    }
+    scene.board_cols = corners[0];
+    scene.board_rows = corners[1];
+  }
+  scene.board_square = reader.GetDouble("board_square", scene.board_square);
+  if (!(scene.board_square > 0.0)) {
+    reader.Fail("board_square", "a size > 0 m", std::to_string(scene.board_square));
   }
   if (reader.Has("appearance")) scene.appearance = LoadAppearance(reader.Child("appearance"));
 
@@ -161,6 +175,9 @@ std::string CameraSimConfigToYaml(const CameraSimConfig& config) {
       << "table_height: " << config.scene.table_height << "  # m\n"
       << "mode: " << MarkerModeName(config.scene.mode) << "\n"
       << "tag_size: " << config.scene.tag_size << "  # m\n"
+      << "board_inner_corners: [" << config.scene.board_cols << ", " << config.scene.board_rows
+      << "]\n"
+      << "board_square: " << config.scene.board_square << "  # m\n"
       << "frame_rate: " << config.frame_rate << "  # Hz\n"
       << "supersampling: " << config.renderer.supersampling << "\n"
       << "noise_std: " << config.sensor.noise_std << "  # grey levels\n"

@@ -181,17 +181,81 @@ GrayTexture TableTexture(const SceneAppearance& look) {
   return texture;
 }
 
+// Chessboard mode: the table and the board, a textured quad a millimetre above the table in
+// the target's plane. Texel (c, r) of the texture is one square; square (a, b) counted from
+// the board's -x_O, +y_O corner with the margin is black when a + b is odd inside it.
+RenderScene BuildChessboardScene(const TargetSceneOptions& options) {
+  const SceneAppearance& look = options.appearance;
+  if (options.board_cols < 2 || options.board_rows < 2 || !(options.board_square > 0.0)) {
+    throw std::invalid_argument(
+        "BuildTargetScene: chessboard: expected at least 2 x 2 inner corners and a square > 0 "
+        "m, received " + std::to_string(options.board_cols) + " x " +
+        std::to_string(options.board_rows) + ", " + std::to_string(options.board_square) + " m");
+  }
+  const Matrix3 R_BO = options.X_BO.linear();
+  const Vector3 x = R_BO.col(0), y = R_BO.col(1), n = R_BO.col(2);
+  RenderScene scene;
+  scene.background_gray = ShadeFace(look, look.table_gray, Vector3::UnitZ());
+  // Squares: (cols + 1) x (rows + 1), and a white margin of one square around them.
+  const int across = options.board_cols + 3, down = options.board_rows + 3;
+  constexpr int kTexelsPerSquare = 8;
+  GrayTexture texture;
+  texture.width = across * kTexelsPerSquare;
+  texture.height = down * kTexelsPerSquare;
+  texture.nearest = true;
+  texture.pixels.resize(static_cast<size_t>(texture.width) * texture.height);
+  for (int r = 0; r < texture.height; ++r) {
+    for (int c = 0; c < texture.width; ++c) {
+      const int a = c / kTexelsPerSquare, b = r / kTexelsPerSquare;
+      const bool inside = a >= 1 && a <= across - 2 && b >= 1 && b <= down - 2;
+      const bool black = inside && (a + b) % 2 == 1;
+      texture.pixels[static_cast<size_t>(r) * texture.width + c] =
+          GrayLevel(black ? look.tag_black_gray : look.tag_white_gray);
+    }
+  }
+  scene.textures.push_back(texture);
+  const double hx = 0.5 * across * options.board_square;
+  const double hy = 0.5 * down * options.board_square;
+  const Vector3 c = options.X_BO.translation();
+  TexturedQuad quad;
+  // Row 0 at +y_O, column 0 at -x_O: read the right way round from above.
+  quad.corners_W = {c - hx * x + hy * y, c + hx * x + hy * y, c + hx * x - hy * y,
+                    c - hx * x - hy * y};
+  quad.texture = 0;
+  quad.gray_scale = ShadeFace(look, 1.0, n);
+  scene.quads.push_back(quad);
+  return scene;
+}
+
 }  // namespace
 
 MarkerMode ParseMarkerMode(const std::string& text) {
   if (text == "dots") return MarkerMode::kDots;
   if (text == "apriltag") return MarkerMode::kAprilTag;
-  throw std::invalid_argument("marker mode: expected 'dots' or 'apriltag', received '" + text +
-                              "'");
+  if (text == "chessboard") return MarkerMode::kChessboard;
+  throw std::invalid_argument(
+      "marker mode: expected 'dots', 'apriltag' or 'chessboard', received '" + text + "'");
 }
 
 std::string MarkerModeName(MarkerMode mode) {
-  return mode == MarkerMode::kDots ? "dots" : "apriltag";
+  switch (mode) {
+    case MarkerMode::kDots: return "dots";
+    case MarkerMode::kAprilTag: return "apriltag";
+    case MarkerMode::kChessboard: return "chessboard";
+  }
+  return "unknown";
+}
+
+Eigen::Matrix3Xd ChessboardCorners_O(const TargetSceneOptions& options) {
+  const int cols = options.board_cols, rows = options.board_rows;
+  Eigen::Matrix3Xd corners(3, cols * rows);
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < cols; ++i) {
+      corners.col(j * cols + i) = options.board_square * Vector3(i - 0.5 * (cols - 1),
+                                                                 j - 0.5 * (rows - 1), 0.0);
+    }
+  }
+  return corners;
 }
 
 void SceneAppearance::Validate() const {
@@ -279,6 +343,7 @@ RenderScene BuildTargetScene(const TargetSceneOptions& options) {
   if (!std::isfinite(options.table_height)) {
     throw std::invalid_argument("BuildTargetScene: table_height: expected a finite height (m)");
   }
+  if (options.mode == MarkerMode::kChessboard) return BuildChessboardScene(options);
   if (options.mode == MarkerMode::kAprilTag && !(options.tag_size > 0.0)) {
     throw std::invalid_argument("BuildTargetScene: tag_size: expected a size > 0 m, received " +
                                 std::to_string(options.tag_size));

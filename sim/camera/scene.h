@@ -23,9 +23,13 @@
 
 namespace pbvs {
 
-enum class MarkerMode { kDots, kAprilTag };
+// kChessboard: instead of the target, a calibration chessboard lying in the target's plane,
+// centred on X_BO's origin (pbvs_calibrate_camera's test scene): board_cols x board_rows
+// inner corners board_square apart, inner corner (i, j) at O + board_square (i - (cols-1)/2,
+// j - (rows-1)/2, 0), with a white margin of one square around the squares.
+enum class MarkerMode { kDots, kAprilTag, kChessboard };
 
-// "dots" / "apriltag" and back; ParseMarkerMode throws std::invalid_argument otherwise.
+// "dots" / "apriltag" / "chessboard" and back; ParseMarkerMode throws std::invalid_argument otherwise.
 MarkerMode ParseMarkerMode(const std::string& text);
 std::string MarkerModeName(MarkerMode mode);
 
@@ -60,6 +64,9 @@ struct TargetSceneOptions {
   double table_height = 0.0;     // m, z_B of the table top
   MarkerMode mode = MarkerMode::kDots;
   double tag_size = 0.008;       // m, edge of a tag's black square (AprilTag mode)
+  int board_cols = 9;            // chessboard mode: inner corners along x_O
+  int board_rows = 6;            // ... along y_O
+  double board_square = 0.009;   // m
   SceneAppearance appearance;
 };
 
@@ -76,6 +83,10 @@ void CheckPlateClearance(const TargetSceneOptions& options);
 // points sideways or down (the posts hold the plates from below), a plate would reach into
 // the table, or (AprilTag mode) a label is not a tag36h11 ID.
 RenderScene BuildTargetScene(const TargetSceneOptions& options);
+
+// Chessboard mode: the inner corners in O (3 x cols*rows, row by row along x_O, as OpenCV's
+// findChessboardCorners orders them for a board seen the right way round).
+Eigen::Matrix3Xd ChessboardCorners_O(const TargetSceneOptions& options);
 
 // The shade of a face with outward normal n_B (unit) and albedo in [0, 1].
 double ShadeFace(const SceneAppearance& appearance, double albedo, const Vector3& n_B);

@@ -75,7 +75,7 @@ TEST(CameraSimConfigTest, ReadsEditedValues) {
 
 TEST(CameraSimConfigTest, RejectsBadValuesNamingTheKey) {
   ExpectThrowWithMessage<ConfigError>([] { LoadEdited({{"mode: dots", "mode: blobs"}}); },
-                                      {"'mode'", "'dots' or 'apriltag'", "'blobs'"});
+                                      {"'mode'", "'dots', 'apriltag' or 'chessboard'", "'blobs'"});
   ExpectThrowWithMessage<ConfigError>(
       [] { LoadEdited({{"supersampling: 3", "supersampling: 9"}}); },
       {"supersampling", "[1, 8]", "9"});

@@ -129,7 +129,34 @@ TEST(SceneTest, ParsesMarkerModes) {
   EXPECT_EQ(ParseMarkerMode("dots"), MarkerMode::kDots);
   EXPECT_EQ(ParseMarkerMode("apriltag"), MarkerMode::kAprilTag);
   EXPECT_EQ(MarkerModeName(MarkerMode::kAprilTag), "apriltag");
+  EXPECT_EQ(ParseMarkerMode("chessboard"), MarkerMode::kChessboard);
+  EXPECT_EQ(MarkerModeName(MarkerMode::kChessboard), "chessboard");
   EXPECT_THROW(ParseMarkerMode("blobs"), std::invalid_argument);
+}
+
+// Chessboard mode: one textured quad in the target's plane, (cols + 3) x (rows + 3) squares
+// (the squares and a white margin), centred on X_BO's origin; its corners in O are centred.
+TEST(SceneTest, TheChessboardIsOneQuadCentredOnTheTargetFrame) {
+  TargetSceneOptions options = PaperScene();
+  options.mode = MarkerMode::kChessboard;
+  options.board_cols = 9;
+  options.board_rows = 6;
+  options.board_square = 0.01;
+  const RenderScene scene = BuildTargetScene(options);
+  ASSERT_EQ(scene.quads.size(), 1u);
+  ASSERT_EQ(scene.textures.size(), 1u);
+  EXPECT_EQ(scene.textures[0].width, 12 * 8);
+  EXPECT_EQ(scene.textures[0].height, 9 * 8);
+  Vector3 centre = Vector3::Zero();
+  for (const Vector3& c : scene.quads[0].corners_W) centre += 0.25 * c;
+  EXPECT_LT((centre - options.X_BO.translation()).norm(), 1e-12);
+  EXPECT_NEAR((scene.quads[0].corners_W[1] - scene.quads[0].corners_W[0]).norm(), 0.12, 1e-12);
+  const Eigen::Matrix3Xd corners = ChessboardCorners_O(options);
+  ASSERT_EQ(corners.cols(), 54);
+  EXPECT_LT(corners.rowwise().mean().norm(), 1e-15);
+  EXPECT_NEAR(corners(0, 1) - corners(0, 0), 0.01, 1e-15);
+  options.board_cols = 1;
+  EXPECT_THROW(BuildTargetScene(options), std::invalid_argument);
 }
 
 }  // namespace
