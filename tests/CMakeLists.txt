@@ -60,6 +60,12 @@ add_test(NAME calibrate_camera
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/calibrate_camera_test.sh
                  ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(calibrate_camera PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+# pbvs_calibrate_hand_eye against a camera sim whose true X_EC is 3 mm and 2.5 deg off
+# camera.yaml's.
+add_test(NAME calibrate_hand_eye
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/calibrate_hand_eye_test.sh
+                 ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(calibrate_hand_eye PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 
 # The closed loop (sim/launch.sh) for 60 s of sim, its replay, the estimator-kill fault
 # test, and the launcher's refusals of bad input.
