@@ -32,6 +32,19 @@ Fit RunCalibration(const std::vector<std::vector<cv::Point3f>>& object,
   return fit;
 }
 
+// Sum of squared reprojection errors (px^2) of view v under a fit.
+double SquaredReprojection(const Fit& fit, size_t v, const std::vector<cv::Point3f>& object,
+                           const std::vector<cv::Point2f>& image) {
+  std::vector<cv::Point2f> projected;
+  cv::projectPoints(object, fit.rvecs[v], fit.tvecs[v], fit.K, fit.distortion, projected);
+  double sq = 0.0;
+  for (size_t k = 0; k < projected.size(); ++k) {
+    const cv::Point2f d = projected[k] - image[k];
+    sq += d.x * d.x + d.y * d.y;
+  }
+  return sq;
+}
+
 }  // namespace
 
 void CameraCalibrationOptions::Validate() const {
@@ -104,19 +117,12 @@ CameraCalibrationResult CalibrateCamera(const std::vector<BoardView>& views, int
     cv::Rodrigues(pinhole.rvecs[v], R);
     const cv::Vec3d normal(R.at<double>(0, 2), R.at<double>(1, 2), R.at<double>(2, 2));
     normals.push_back(normal);
-    std::vector<cv::Point2f> projected;
-    cv::projectPoints(object[v], pinhole.rvecs[v], pinhole.tvecs[v], pinhole.K,
-                      pinhole.distortion, projected);
-    double sq = 0.0;
-    for (size_t k = 0; k < projected.size(); ++k) {
-      const cv::Point2f d = projected[k] - image[v][k];
-      sq += d.x * d.x + d.y * d.y;
-    }
+    const double sq = SquaredReprojection(pinhole, v, object[v], image[v]);
     total_sq += sq;
-    total_points += static_cast<int>(projected.size());
+    total_points += n;
     CalibratedView out;
     out.name = views[v].name;
-    out.rms_px = std::sqrt(sq / (2.0 * projected.size()));
+    out.rms_px = std::sqrt(sq / (2.0 * n));
     out.tilt_deg = std::acos(std::min(1.0, std::abs(normal[2]))) * 180.0 / M_PI;
     result.views.push_back(out);
   }
@@ -146,15 +152,7 @@ CameraCalibrationResult CalibrateCamera(const std::vector<BoardView>& views, int
   {
     // Per coordinate, as rms_px (calibrateCamera's own figure is per point, sqrt(2) larger).
     double sq = 0.0;
-    for (size_t v = 0; v < views.size(); ++v) {
-      std::vector<cv::Point2f> projected;
-      cv::projectPoints(object[v], radial.rvecs[v], radial.tvecs[v], radial.K, radial.distortion,
-                        projected);
-      for (size_t k = 0; k < projected.size(); ++k) {
-        const cv::Point2f d = projected[k] - image[v][k];
-        sq += d.x * d.x + d.y * d.y;
-      }
-    }
+    for (size_t v = 0; v < views.size(); ++v) sq += SquaredReprojection(radial, v, object[v], image[v]);
     result.rms_with_distortion_px = std::sqrt(sq / (2.0 * total_points));
   }
   {

@@ -37,6 +37,7 @@ void NisMonitorOptions::Validate() const {
 
 NisMonitor::NisMonitor(const NisMonitorOptions& options) : options_(options) {
   options_.Validate();
+  z_ = UpperNormalQuantile(options_.false_alarm);
 }
 
 void NisMonitor::Reset() {
@@ -63,8 +64,7 @@ void NisMonitor::Add(double nis, int dof) {
 }
 
 double NisMonitor::Quantile(bool upper) const {
-  const double z = UpperNormalQuantile(options_.false_alarm);
-  return ChiSquareQuantile(dof_sum_, upper ? z : -z);
+  return ChiSquareQuantile(dof_sum_, upper ? z_ : -z_);
 }
 
 bool NisMonitor::too_large() const {

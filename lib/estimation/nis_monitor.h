@@ -50,6 +50,7 @@ class NisMonitor {
   double Quantile(bool upper) const;
 
   NisMonitorOptions options_;
+  double z_ = 0.0;  // the normal quantile of 1 - false_alarm, once (model_converged asks every frame)
   std::deque<Entry> updates_;
   double nis_sum_ = 0.0;
   int dof_sum_ = 0;

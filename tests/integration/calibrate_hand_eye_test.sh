@@ -9,12 +9,7 @@ set -euo pipefail
 bin="$1"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "$@"; fi
-export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
-out="$(mktemp -d /tmp/pbvs_calibrate_hand_eye.XXXXXX)"
-"$bin/pbvs_bus_key" "$out/bus.key" 2>/dev/null
-export PBVS_BUS_KEY_FILE="$out/bus.key"
-cd "$root"
-fail() { echo "FAIL: $*"; tail -n 15 "$out"/*.log; exit 1; }
+source "$root/tests/integration/bus_test_env.sh" calibrate_hand_eye
 
 # The sim's true camera: camera.yaml with X_EC moved by (2, -2, 1.5) mm and (2, 1, -1) deg.
 sed -e 's/^  translation: \[0.0, 0.045, 0.03\]/  translation: [0.002, 0.043, 0.0315]/' \

@@ -12,12 +12,7 @@ set -euo pipefail
 bin="$1"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "$@"; fi
-export LCM_DEFAULT_URL="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
-out="$(mktemp -d /tmp/pbvs_camera_driver.XXXXXX)"
-"$bin/pbvs_bus_key" "$out/bus.key" 2>/dev/null
-export PBVS_BUS_KEY_FILE="$out/bus.key"
-cd "$root"
-fail() { echo "FAIL: $*"; tail -n 15 "$out"/*.log; exit 1; }
+source "$root/tests/integration/bus_test_env.sh" camera_driver
 
 # 1. Footage from the camera sim.
 mkdir -p "$out/frames"
