@@ -14,6 +14,10 @@ max_acceleration: 5.0        # rad/s^2, every joint (max_velocity is per joint, 
 command_expiry_s: 0.1        # s; older commands are stale, and after this long without a
                              # command the arm stops and holds
 limit_margin: 0.01           # rad; commands are clamped into [min + margin, max - margin]
+max_step: derived            # rad per joint, or 'derived': v_max * command_expiry_s +
+                             # v_max^2 / (2 max_acceleration), the farthest a target can lead
+                             # the measured joint and still be a step of a path; further
+                             # targets are pulled to it (robot_driver/driver_contract.h)
 
 encoder_noise_std: 0.0       # rad, Gaussian noise before quantisation (0 = none)
 seed: 0                      # of the encoder noise

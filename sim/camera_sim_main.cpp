@@ -27,7 +27,7 @@
 #include "config/command_line.h"
 #include "lcm_bridge/image_translators.h"
 #include "lcm_bridge/sim_translators.h"
-#include "robot/rate_limited_log.h"
+#include "runtime/rate_limited_log.h"
 #include "runtime/process.h"
 
 namespace {

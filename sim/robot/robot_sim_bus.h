@@ -1,11 +1,7 @@
 #pragma once
-// The robot sim at the bus boundary, free of LCM's transport and the clock: raw
-// ROBOT_COMMAND bytes in, signed ROBOT_STATUS, SIM_ROBOT_TRUTH and PBVS_HEALTH out. Every
-// command passes the endpoint's gate (bus/bus_gate.h) first: what it refuses (malformed,
-// unauthenticated or replayed, a second controller, out of the time window) is counted on
-// ROBOT_STATUS with the reason (RobotSim::RefuseCommand) and never moves or stops the arm;
-// a driver without the bus key refuses every command and says so. This is the part a real
-// driver reuses: the contract of ROBOT_COMMAND / ROBOT_STATUS is here and in robot_sim.h.
+// The robot sim at the bus boundary, free of LCM's transport and the clock: the driver kit's
+// DriverBus (robot_driver/driver_bus.h: the gate, the contract's refusals, ROBOT_STATUS and
+// PBVS_HEALTH) over the sim, plus the sim's own SIM_ROBOT_TRUTH.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +10,7 @@
 
 #include "bus/bus_endpoint.h"
 #include "robot/robot_sim.h"
+#include "robot_driver/driver_bus.h"
 
 namespace pbvs {
 
@@ -23,16 +20,19 @@ class RobotSimBus {
   RobotSimBus(RobotSim* sim, BusEndpoint* endpoint, RateLimitedLog::Sink note = {});
 
   void OnMessage(const std::string& channel, const void* data, std::size_t size,
-                 int64_t now_utime);
+                 int64_t now_utime) {
+    bus_.OnMessage(channel, data, size, now_utime);
+  }
 
-  BusEvent Status(int64_t now_utime);
+  BusEvent Status(int64_t now_utime) { return bus_.EncodeStatus(sim_->Status(now_utime)); }
   BusEvent Truth(int64_t now_utime);
-  std::optional<BusEvent> HealthIfDue(int64_t now_utime);
+  std::optional<BusEvent> HealthIfDue(int64_t now_utime) { return bus_.HealthIfDue(now_utime); }
+  DriverBus& driver_bus() { return bus_; }
 
  private:
   RobotSim* sim_;
   BusEndpoint* endpoint_;
-  RateLimitedLog::Sink note_;
+  DriverBus bus_;
 };
 
 }  // namespace pbvs

@@ -56,7 +56,8 @@ RobotSimConfig LoadRobotSimConfig(const std::string& path) {
 RobotSimConfig LoadRobotSimConfig(const YamlReader& reader) {
   reader.RejectUnknownKeys({"bus", "robot", "servo_rate_hz", "status_rate_hz", "truth_rate_hz",
                             "max_acceleration", "command_expiry_s", "limit_margin",
-                            "encoder_noise_std", "seed", "velocity_filter_s", "start"});
+                            "encoder_noise_std", "seed", "velocity_filter_s", "start",
+                            "max_step"});
   RobotSimConfig config;
   config.file = reader.file();
   config.bus = BusConfigOf(reader);
@@ -108,6 +109,31 @@ RobotSimConfig LoadRobotSimConfig(const YamlReader& reader) {
     }
   }
 
+  // max_step: derived (v T + v^2 / 2a per joint, robot_driver/driver_contract.h) or a list
+  // of joint distances (rad), told apart as `start` is.
+  if (reader.Has("max_step")) {
+    const int n = static_cast<int>(o.robot.arm.joints.size());
+    std::string text;
+    bool is_text = true;
+    try {
+      text = reader.GetString("max_step");
+    } catch (const ConfigError&) {
+      is_text = false;
+    }
+    if (is_text && text != "derived") {
+      reader.Fail("max_step", "'derived' or a list of " + std::to_string(n) + " distances > 0 rad",
+                  "'" + text + "'");
+    }
+    if (!is_text) {
+      o.max_step = reader.GetVector("max_step", n);
+      for (int i = 0; i < n; ++i) {
+        if (!(o.max_step[i] > 0.0)) {
+          reader.Fail("max_step", "distances > 0 rad", Format(o.max_step[i]));
+        }
+      }
+    }
+  }
+
   // What needs the robot config: the margin against each joint's range, start in the limits.
   for (size_t i = 0; i < o.robot.arm.joints.size(); ++i) {
     const DhJoint& joint = o.robot.arm.joints[i];
@@ -142,7 +168,9 @@ std::string DescribeRobotSimConfig(const RobotSimConfig& config) {
       << o.robot.arm.joints.size() << " joints), servo " << o.servo_rate_hz << " Hz, status "
       << config.status_rate_hz << " Hz, truth " << config.truth_rate_hz << " Hz, max_acceleration "
       << o.max_acceleration << " rad/s^2, command_expiry " << o.command_expiry_s
-      << " s, limit_margin " << o.limit_margin << " rad, encoder step "
+      << " s, limit_margin " << o.limit_margin << " rad, max_step "
+      << FormatVector(MakeContractOptions(o, 0).MaxStep()) << " rad"
+      << (o.max_step.size() == 0 ? " (derived)" : "") << ", encoder step "
       << o.robot.encoder_resolution << " rad, noise " << o.encoder_noise_std << " rad (seed "
       << o.seed << "), velocity_filter " << o.velocity_filter_s << " s, start "
       << (config.start_at_home ? "home " : "") << FormatVector(o.StartPosition()) << " rad";

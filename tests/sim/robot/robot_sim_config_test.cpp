@@ -115,5 +115,18 @@ TEST_F(RobotSimConfigTest, RejectsUnknownKeysAndAMissingRobotFile) {
   EXPECT_TRUE(Contains(missing, "no_such_robot.yaml"));
 }
 
+TEST_F(RobotSimConfigTest, MaxStepIsDerivedOrAListOfPositiveDistances) {
+  EXPECT_EQ(LoadRobotSimConfig(ShippedConfig()).options.max_step.size(), 0);  // derived
+  const RobotSimConfig listed =
+      Load(Edited("max_step: derived", "max_step: [0.1, 0.2, 0.3, 0.4, 0.5]"));
+  EXPECT_EQ(listed.options.max_step.size(), 5);
+  EXPECT_EQ(listed.options.max_step[4], 0.5);
+  EXPECT_TRUE(Contains(ErrorOf(Edited("max_step: derived", "max_step: big")),
+                       "'derived' or a list of 5 distances > 0 rad, received 'big'"));
+  EXPECT_TRUE(Contains(ErrorOf(Edited("max_step: derived", "max_step: [0.1, 0.2, 0, 0.4, 0.5]")),
+                       "max_step"));
+  EXPECT_TRUE(Contains(ErrorOf(Edited("max_step: derived", "max_step: [0.1, 0.2]")), "max_step"));
+}
+
 }  // namespace
 }  // namespace pbvs

@@ -276,27 +276,57 @@ TEST_F(RobotSimTest, NoFreshCommandWithinTheExpiryHoldsOnceAndResumesOnTheNext) 
   EXPECT_EQ(sim_.Status(now_).commands_stale, 1);
 }
 
-TEST_F(RobotSimTest, ClampsTargetsIntoTheLimitsWithTheMargin) {
+TEST(RobotSimLimitsTest, ClampsTargetsIntoTheLimitsWithTheMargin) {
+  RobotSimOptions options = Options();
+  options.max_step = Eigen::VectorXd::Constant(5, 10.0);  // the limits alone, no step limit
+  RobotSim sim(options);
+  int64_t now = kT0;
   const SerialArmOptions arm = test::MakeA255ArmOptions();
   Eigen::VectorXd beyond = Target();
   beyond[1] = arm.joints[1].max_position + 0.5;
   beyond[2] = arm.joints[2].min_position + 0.5 * kMargin;  // inside the limit, not the margin
-  const CommandResult result = sim_.HandleCommand(Command(beyond, now_), now_);
+  const CommandResult result = sim.HandleCommand(Command(beyond, now), now);
   EXPECT_EQ(result.outcome, CommandOutcome::kClamped);
   EXPECT_TRUE(Contains(result.reason, "joint 'shoulder'"));
   EXPECT_TRUE(Contains(result.reason, "joint 'elbow'"));
   Eigen::VectorXd expected = beyond;
   expected[1] = arm.joints[1].max_position - kMargin;
   expected[2] = arm.joints[2].min_position + kMargin;
-  EXPECT_EQ(sim_.commanded_position(), expected);
-  const RobotStatus status = sim_.Status(now_);
+  EXPECT_EQ(sim.commanded_position(), expected);
+  const RobotStatus status = sim.Status(now);
   EXPECT_EQ(status.fault_flags, kRobotFaultJointLimitClamped);
   EXPECT_EQ(status.commands_clamped, 1);
   EXPECT_EQ(status.commands_rejected, 0);
   EXPECT_EQ(status.commanded_position, expected);
-  EXPECT_EQ(status.last_command_utime, now_);  // a clamped command is accepted
-  RunFor(&sim_, &now_, 3000, beyond);
-  EXPECT_EQ(sim_.position(), expected);
+  EXPECT_EQ(status.last_command_utime, now);  // a clamped command is accepted
+  RunFor(&sim, &now, 3000, beyond);
+  EXPECT_EQ(sim.position(), expected);
+}
+
+TEST_F(RobotSimTest, AJumpIsPulledToTheStepLimitFromTheMeasuredPositionAndStillReached) {
+  // Derived: v T + v^2 / 2a = 2 * 0.1 + 4 / 10 = 0.6 rad for the 2 rad/s joints at 5 rad/s^2.
+  Eigen::VectorXd far = test::A255HomePosition();
+  far[0] += 1.5;
+  const CommandResult result = sim_.HandleCommand(Command(far, now_), now_);
+  EXPECT_EQ(result.outcome, CommandOutcome::kClamped);
+  EXPECT_TRUE(Contains(result.reason, "max_step 0.6")) << result.reason;
+  EXPECT_NEAR(sim_.commanded_position()[0], test::A255HomePosition()[0] + 0.6, kResolution);
+  // Commands that keep coming step on from where the arm is, so the target is reached.
+  RunFor(&sim_, &now_, 3000, far);
+  EXPECT_NEAR(sim_.position()[0], far[0], 1e-12);
+  EXPECT_GT(sim_.Status(now_).commands_clamped, 1);
+}
+
+TEST_F(RobotSimTest, ACommandStampedBeforeTheDriverStartedIsNeverActedOn) {
+  RobotSim sim(Options(), {}, /*start_utime=*/now_);
+  // Within the expiry, but from before the start: sent to an earlier driver, or buffered.
+  const CommandResult result = sim.HandleCommand(Command(Target(), now_ - 20 * kMs), now_);
+  EXPECT_EQ(result.outcome, CommandOutcome::kStale);
+  EXPECT_TRUE(Contains(result.reason, "before this driver started")) << result.reason;
+  EXPECT_EQ(sim.mode(), RobotMode::kIdle);
+  EXPECT_EQ(sim.commanded_position(), test::A255HomePosition());
+  EXPECT_EQ(sim.HandleCommand(Command(Target(), now_ + kMs), now_ + kMs).outcome,
+            CommandOutcome::kAccepted);
 }
 
 TEST_F(RobotSimTest, StatusReportsEncodersCommandAndCountersAtTheReadTime) {

@@ -1,4 +1,4 @@
-#include "robot/rate_limited_log.h"
+#include "runtime/rate_limited_log.h"
 
 #include <gtest/gtest.h>
 
