@@ -37,6 +37,15 @@ if(TARGET pbvs_lcm_java)
 endif()
 add_test(NAME robot_sim_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/robot_sim_process_test.sh $<TARGET_FILE_DIR:pbvs_robot_sim>)
 
+# pbvs_driver_check passes the robot sim and fails, naming the rule, three drivers broken on
+# purpose (robot_driver/broken_driver_main.cpp) and the arm driver template over its emulator.
+add_executable(pbvs_broken_driver robot_driver/broken_driver_main.cpp)
+target_link_libraries(pbvs_broken_driver PRIVATE pbvs_sim)
+add_test(NAME driver_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/driver_check_test.sh
+                 ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(driver_check PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+
 # Robot sim + camera sim + tracker + exciter as real processes in a private network
 # namespace for 20 s, recorded and checked from the log (both tracker front-ends).
 foreach(mode dots apriltag)

@@ -8,7 +8,6 @@
 #include "lcm_bridge/robot_translators.h"
 
 namespace pbvs {
-namespace {
 
 CommandRefusal RefusalOf(BusRefusal refusal) {
   switch (refusal) {
@@ -23,8 +22,6 @@ CommandRefusal RefusalOf(BusRefusal refusal) {
       return CommandRefusal::kMalformed;
   }
 }
-
-}  // namespace
 
 const char* ModeName(RobotMode mode) {
   switch (mode) {
@@ -74,6 +71,8 @@ void DriverBus::OnMessage(const std::string& channel, const void* data, std::siz
     return;
   }
   if (!admission.note.empty()) {
+    // A new stream is followed (a takeover comes after stream_takeover_s of silence, so
+    // the old stream's stamps, older than that, could not have refused this one).
     driver_->SetCommandSource(admission.message->auth.source);
     if (note_) note_(admission.note);
   }

@@ -32,6 +32,9 @@ class CommandHandler {
   virtual RobotMode mode() const = 0;
 };
 
+// How the contract counts a command the bus gate refused.
+CommandRefusal RefusalOf(BusRefusal refusal);
+
 // "IDLE", "HOLDING", "TRACKING" or "FAULT".
 const char* ModeName(RobotMode mode);
 

@@ -201,8 +201,9 @@ CommandResult DriverContract::RefuseCommand(CommandRefusal kind, const std::stri
 void DriverContract::SetCommandSource(const std::string& source) {
   command_source_ = source;
   // The new stream's stamps are ordered among themselves (the gate checks its sequence);
-  // the old stream's last stamp must not lock them out.
-  if (mode_ != RobotMode::kIdle) last_command_utime_ = 0;
+  // the old stream's last stamp must not lock them out. The timeout still runs from the
+  // last accepted command.
+  order_utime_ = 0;
 }
 
 CommandResult DriverContract::HandleCommand(const RobotCommand& command,
@@ -254,10 +255,9 @@ CommandResult DriverContract::HandleCommand(const RobotCommand& command,
                   Milliseconds(expiry_utime);
     return RefuseStale("expired", reason, /*stop=*/true, now_utime);
   }
-  if (mode_ != RobotMode::kIdle && last_command_utime_ > 0 &&
-      command.utime < last_command_utime_) {
+  if (order_utime_ > 0 && command.utime < order_utime_) {
     return RefuseStale("superseded",
-                       "utime " + Milliseconds(last_command_utime_ - command.utime) +
+                       "utime " + Milliseconds(order_utime_ - command.utime) +
                            " older than the last accepted command (reordered?)",
                        /*stop=*/false, now_utime);
   }
@@ -319,6 +319,7 @@ CommandResult DriverContract::HandleCommand(const RobotCommand& command,
   mode_ = RobotMode::kTracking;
   ever_accepted_ = true;
   last_command_utime_ = command.utime;
+  order_utime_ = command.utime;
   return result;
 }
 

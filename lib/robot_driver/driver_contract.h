@@ -130,6 +130,7 @@ class DriverContract {
   int64_t commands_clamped_ = 0;
   int64_t commands_stale_ = 0;
   int64_t last_command_utime_ = 0;  // us; 0 until a command is accepted
+  int64_t order_utime_ = 0;         // us; later commands of the stream may not be older
   int64_t commands_unauthenticated_ = 0;
   int64_t commands_foreign_ = 0;
   std::string command_source_;

@@ -153,5 +153,15 @@ TEST(DriverContractTest, TheTimeoutHoldsOnceAndAnExpiredCommandStopsATrackingArm
   EXPECT_EQ(contract.mode(), RobotMode::kHolding);
 }
 
+TEST(DriverContractTest, ANewStreamDoesNotSetOffTheTimeout) {
+  DriverContract contract(Options());
+  const Eigen::VectorXd home = test::A255HomePosition();
+  EXPECT_TRUE(contract.HandleCommand(Command(home, kT0), home, kT0).move);
+  contract.SetCommandSource("pbvs_controller pid 7");  // the gate follows its stream
+  EXPECT_FALSE(contract.CheckTimeout(kT0 + 50 * kMs));
+  EXPECT_EQ(contract.mode(), RobotMode::kTracking);
+  EXPECT_EQ(contract.Status(Joints(home, kT0), home).commands_stale, 0);
+}
+
 }  // namespace
 }  // namespace pbvs

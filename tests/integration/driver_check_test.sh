@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# pbvs_driver_check on real processes over real LCM in a private network namespace: it must
+# pass the robot sim, and fail each of three drivers broken on purpose
+# (tests/robot_driver/broken_driver_main.cpp) naming the rule the flaw breaks, while the
+# rules the flaw leaves alone still pass.
+#   driver_check_test.sh BIN_DIR
+set -euo pipefail
+bin="$1"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "$@"; fi
+source "$root/tests/integration/bus_test_env.sh" driver_check
+
+# check NAME COMMAND EXPECTED_EXIT: runs the check, its report in $out/NAME.txt.
+check() {
+  local name="$1" command="$2" want="$3" code=0
+  "$bin/pbvs_driver_check" --driver "$command" --driver-log "$out/$name.log" \
+    > "$out/$name.txt" 2> "$out/$name.err" || code=$?
+  cat "$out/$name.txt"
+  [ "$code" = "$want" ] || fail "$name: pbvs_driver_check exited $code, expected $want"
+}
+# failed NAME RULE: the report says RULE failed.
+failed() { grep -q "^FAIL  $2" "$out/$1.txt" || fail "$1: no FAIL line for '$2'"; }
+passed() { grep -q "^PASS  $2" "$out/$1.txt" || fail "$1: no PASS line for '$2'"; }
+
+echo "== the robot sim"
+check sim "$bin/pbvs_robot_sim" 0
+grep -q "driver check PASSED: 17 of 17" "$out/sim.txt" || fail "sim: not every rule passed"
+
+echo "== ignores the expiry"
+check expiry "$bin/pbvs_broken_driver --flaw expiry" 1
+failed expiry "stale commands"
+failed expiry "HOLD within"
+passed expiry "commands with a NaN angle rejected"
+passed expiry "encoder stamps are read times"
+
+echo "== acts on NaN"
+check nan "$bin/pbvs_broken_driver --flaw nan" 1
+failed nan "commands with a NaN angle rejected"
+passed nan "start guard"
+passed nan "commands with the wrong joint count"
+passed nan "stale commands"
+passed nan "encoder stamps are read times"
+
+echo "== stamps with the send time"
+check send_stamp "$bin/pbvs_broken_driver --flaw send_stamp" 1
+failed send_stamp "encoder stamps are read times"
+passed send_stamp "commands with a NaN angle rejected"
+passed send_stamp "stale commands"
+
+echo "== a driver that never speaks, and bad usage"
+code=0
+"$bin/pbvs_driver_check" --driver "sleep 30" > "$out/silent.txt" 2>&1 || code=$?
+[ "$code" = 1 ] || fail "silent driver: exit $code, expected 1"
+grep -q "^FAIL  ROBOT_STATUS within" "$out/silent.txt" || fail "silent driver: no FAIL for the first status"
+code=0
+"$bin/pbvs_driver_check" > "$out/usage.txt" 2>&1 || code=$?
+[ "$code" = 2 ] && grep -q "driver: expected the driver's command" "$out/usage.txt" ||
+  fail "no --driver: exit $code, $(cat "$out/usage.txt" | head -2)"
+
+rm -rf "$out"
+echo "driver_check: PASS"
