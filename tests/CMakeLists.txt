@@ -44,7 +44,7 @@ target_link_libraries(pbvs_broken_driver PRIVATE pbvs_sim)
 add_test(NAME driver_check
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/driver_check_test.sh
                  ${PROJECT_BINARY_DIR}/bin)
-set_tests_properties(driver_check PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(driver_check PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # Robot sim + camera sim + tracker + exciter as real processes in a private network
 # namespace for 20 s, recorded and checked from the log (both tracker front-ends).

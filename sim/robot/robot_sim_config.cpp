@@ -1,5 +1,7 @@
 #include "robot/robot_sim_config.h"
 
+#include "robot_driver/arm_driver_config.h"
+
 #include <sstream>
 #include <stdexcept>
 
@@ -109,30 +111,8 @@ RobotSimConfig LoadRobotSimConfig(const YamlReader& reader) {
     }
   }
 
-  // max_step: derived (v T + v^2 / 2a per joint, robot_driver/driver_contract.h) or a list
-  // of joint distances (rad), told apart as `start` is.
-  if (reader.Has("max_step")) {
-    const int n = static_cast<int>(o.robot.arm.joints.size());
-    std::string text;
-    bool is_text = true;
-    try {
-      text = reader.GetString("max_step");
-    } catch (const ConfigError&) {
-      is_text = false;
-    }
-    if (is_text && text != "derived") {
-      reader.Fail("max_step", "'derived' or a list of " + std::to_string(n) + " distances > 0 rad",
-                  "'" + text + "'");
-    }
-    if (!is_text) {
-      o.max_step = reader.GetVector("max_step", n);
-      for (int i = 0; i < n; ++i) {
-        if (!(o.max_step[i] > 0.0)) {
-          reader.Fail("max_step", "distances > 0 rad", Format(o.max_step[i]));
-        }
-      }
-    }
-  }
+  // max_step: derived (v T + v^2 / 2a per joint, robot_driver/driver_contract.h) or a list.
+  o.max_step = ReadMaxStep(reader, static_cast<int>(o.robot.arm.joints.size()));
 
   // What needs the robot config: the margin against each joint's range, start in the limits.
   for (size_t i = 0; i < o.robot.arm.joints.size(); ++i) {

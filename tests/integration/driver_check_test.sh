@@ -47,6 +47,22 @@ failed send_stamp "encoder stamps are read times"
 passed send_stamp "commands with a NaN angle rejected"
 passed send_stamp "stale commands"
 
+echo "== the arm driver template over TCP to the arm emulator"
+check arm_tcp "$bin/pbvs_arm_emulator --listen tcp:127.0.0.1:7700 & exec $bin/pbvs_arm_driver --arm tcp:127.0.0.1:7700" 0
+grep -q "driver check PASSED: 17 of 17" "$out/arm_tcp.txt" || fail "arm_tcp: not every rule passed"
+
+echo "== the arm driver template over a serial line (a pseudo-terminal)"
+# A pty's kernel hop each way has its own latency, so its stamps' error (half the round trip
+# at worst) is reported, not judged here: every other rule must pass.
+code=0
+"$bin/pbvs_driver_check" --driver "$bin/pbvs_arm_emulator --pty $out/arm_pty & exec $bin/pbvs_arm_driver --arm serial:$out/arm_pty:115200" \
+  --driver-log "$out/arm_pty.log" > "$out/arm_pty.txt" 2> "$out/arm_pty.err" || code=$?
+cat "$out/arm_pty.txt"
+if grep "^FAIL" "$out/arm_pty.txt" | grep -v "encoder stamps are read times" | grep -q .; then
+  fail "arm_pty: a rule other than the stamp error failed"
+fi
+grep -q "link serial $out/arm_pty at 115200 baud" "$out/arm_pty.log" || fail "arm_pty: not over the serial link"
+
 echo "== a driver that never speaks, and bad usage"
 code=0
 "$bin/pbvs_driver_check" --driver "sleep 30" > "$out/silent.txt" 2>&1 || code=$?
