@@ -32,6 +32,13 @@ usage: sim/launch.sh [options]
                         else normal priority, saying which; or fifo, nice, none
   --no-watchdog         do not stop the run when a process stops producing its output
   --camera-sim-args A   extra arguments for pbvs_camera_sim (e.g. "--occlude 12:3")
+  --only LIST           start only these parts on this host, comma separated, of robot,
+                        camera, tracker, estimator, controller, logger (e.g. "camera,tracker"
+                        here, "robot,estimator,controller,logger" on the other host); the
+                        watchdog watches only them. Every host needs the same --bus-key and
+                        an LCM URL with ttl=1 (docs/hardware.md "Several hosts")
+  --bus-key FILE        sign with this key (copied to every host, mode 0600) instead of a
+                        fresh one per run
   --build-dir DIR       where the binaries are (default: build/)
   -h, --help            this text
 TXT
@@ -42,7 +49,7 @@ duration=""; headless=0; scenario="closed_loop"; config_dir="$root/config"; run_
 lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608}"
 robot_driver=""; camera_driver=""; viewer=0; spy=0; fault_grace=1; grace=3; evaluate=1
 build_dir="$root/build"
-priority="auto"; watchdog=1; camera_sim_args=""
+priority="auto"; watchdog=1; camera_sim_args=""; only=""; bus_key=""
 
 die() { echo "launch: $*" >&2; exit 2; }
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1: expected a value, received nothing"; }
@@ -67,10 +74,25 @@ while [ $# -gt 0 ]; do
     --priority) need_value "$@"; case "$2" in auto|fifo|nice|none) priority="$2" ;; *) die "--priority: expected auto, fifo, nice or none, received '$2'" ;; esac; shift 2 ;;
     --no-watchdog) watchdog=0; shift ;;
     --camera-sim-args) need_value "$@"; camera_sim_args="$2"; shift 2 ;;
+    --only) need_value "$@"; only="$2"; shift 2 ;;
+    --bus-key) need_value "$@"; bus_key="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; die "unknown option '$1'" ;;
   esac
 done
+
+# --only: the parts this host runs (all when empty).
+if [ -n "$only" ]; then
+  for part in ${only//,/ }; do
+    case "$part" in robot|camera|tracker|estimator|controller|logger) ;;
+      *) die "--only: expected parts among robot,camera,tracker,estimator,controller,logger, received '$part'" ;;
+    esac
+  done
+fi
+want() { [ -z "$only" ] || [[ ",$only," == *",$1,"* ]]; }
+if [ -n "$bus_key" ] && [ ! -r "$bus_key" ]; then
+  die "--bus-key: expected a readable key file (pbvs_bus_key FILE makes one), received '$bus_key'"
+fi
 
 bin="$build_dir/bin"
 [ -d "$config_dir" ] || die "--config: expected a directory, received '$config_dir' (not found)"
@@ -90,10 +112,26 @@ export LCM_DEFAULT_URL="$lcm_url"
 # A fresh key per run (mode 0600): every process signs what it publishes and refuses what
 # the key did not sign, so nothing outside this run can command the arm (docs/DESIGN.md,
 # "Authentication"). Offline tools find it beside run.lcmlog.
-"$bin/pbvs_bus_key" "$run_dir/bus.key" || die "cannot create the run's bus key $run_dir/bus.key"
+if [ -n "$bus_key" ]; then
+  # The key every host of the run shares: a copy beside the recording for the offline tools.
+  cp "$bus_key" "$run_dir/bus.key" && chmod 600 "$run_dir/bus.key" || die "--bus-key: cannot copy '$bus_key'"
+else
+  "$bin/pbvs_bus_key" "$run_dir/bus.key" || die "cannot create the run's bus key $run_dir/bus.key"
+fi
 export PBVS_BUS_KEY_FILE="$run_dir/bus.key"
 echo "launch: scenario '$scenario' ($PBVS_SCENARIO_FILE), run directory $run_dir"
 echo "launch: LCM_DEFAULT_URL=$LCM_DEFAULT_URL"
+if [ -n "$only" ]; then
+  echo "launch: this host runs: $only"
+  [ -n "$bus_key" ] || echo "launch: WARNING: --only without --bus-key: this host's fresh key is not the other hosts'; every message between them will be refused (pass the same --bus-key on every host)"
+fi
+# Start-up checks of the network: the multicast route, ttl, and the receive buffer for images.
+if [ -x "$bin/pbvs_net_check" ]; then
+  net_check_args=(--lcm-url "$LCM_DEFAULT_URL" --camera "$config_dir/camera.yaml")
+  { want tracker || [ "$viewer" = 1 ] || { want logger && [ -z "$only" ]; }; } && net_check_args+=(--images)
+  [ -n "$only" ] && net_check_args+=(--several-hosts)
+  "$bin/pbvs_net_check" "${net_check_args[@]}" 2>&1 | sed 's/^/launch: /'
+fi
 
 # The real-time path gets the CPU first, so a loaded machine delays other work, not the loop
 # (docs/DESIGN.md, "Load"). SCHED_FIFO where permitted (root or CAP_SYS_NICE; the kernel's RT
@@ -190,29 +228,42 @@ stop_all() {
 interrupted=0
 trap 'interrupted=1' INT TERM
 
-start logger 10 lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
-if [ -n "$robot_driver" ]; then
-  start robot 30 bash -c "$robot_driver"
-else
-  start robot_sim 30 "$bin/pbvs_robot_sim" --config "$PBVS_ROBOT_SIM_CONFIG"
+want logger && start logger 10 lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
+robot_name=$([ -n "$robot_driver" ] && echo robot || echo robot_sim)
+camera_name=$([ -n "$camera_driver" ] && echo camera || echo camera_sim)
+if want robot; then
+  if [ -n "$robot_driver" ]; then
+    start robot 30 bash -c "$robot_driver"
+  else
+    start robot_sim 30 "$bin/pbvs_robot_sim" --config "$PBVS_ROBOT_SIM_CONFIG"
+  fi
 fi
-if [ -n "$camera_driver" ]; then
-  start camera 15 bash -c "$camera_driver"
-else
-  # shellcheck disable=SC2086  # the extra arguments are words
-  start camera_sim 15 "$bin/pbvs_camera_sim" --config "$PBVS_CAMERA_SIM_CONFIG" $camera_sim_args
+if want camera; then
+  if [ -n "$camera_driver" ]; then
+    start camera 15 bash -c "$camera_driver"
+  else
+    # shellcheck disable=SC2086  # the extra arguments are words
+    start camera_sim 15 "$bin/pbvs_camera_sim" --config "$PBVS_CAMERA_SIM_CONFIG" $camera_sim_args
+  fi
 fi
-start tracker 20 "$bin/pbvs_tracker" --config "$PBVS_TRACKER_CONFIG"
-start estimator 20 "$bin/pbvs_estimator" --config "$PBVS_ESTIMATOR_CONFIG"
-start controller 25 "$bin/pbvs_controller" --config "$PBVS_CONTROLLER_CONFIG"
+want tracker && start tracker 20 "$bin/pbvs_tracker" --config "$PBVS_TRACKER_CONFIG"
+want estimator && start estimator 20 "$bin/pbvs_estimator" --config "$PBVS_ESTIMATOR_CONFIG"
+want controller && start controller 25 "$bin/pbvs_controller" --config "$PBVS_CONTROLLER_CONFIG"
 [ "$viewer" = 1 ] && start viewer 0 "$bin/pbvs_viewer"
 [ "$spy" = 1 ] && start spy 0 "$root/sim/spy.sh" --build-dir "$build_dir"
 if [ "$watchdog" = 1 ]; then
-  robot_name=$([ -n "$robot_driver" ] && echo robot || echo robot_sim)
-  camera_name=$([ -n "$camera_driver" ] && echo camera || echo camera_sim)
-  start watchdog 0 "$bin/pbvs_watchdog" \
-    --watch "$robot_name=ROBOT_STATUS,$camera_name=CAMERA_IMAGE,tracker=IMAGE_FEATURES,estimator=TARGET_POSE,controller=PBVS_STATUS"
+  # This host's parts only: another host's watchdog watches its own.
+  watch=()
+  want robot && watch+=("$robot_name=ROBOT_STATUS")
+  want camera && watch+=("$camera_name=CAMERA_IMAGE")
+  want tracker && watch+=("tracker=IMAGE_FEATURES")
+  want estimator && watch+=("estimator=TARGET_POSE")
+  want controller && watch+=("controller=PBVS_STATUS")
+  if [ "${#watch[@]}" -gt 0 ]; then
+    start watchdog 0 "$bin/pbvs_watchdog" --watch "$(IFS=,; echo "${watch[*]}")"
+  fi
 fi
+[ "${#names[@]}" -gt 0 ] || die "--only '$only': nothing to start"
 
 start_time=$(date +%s.%N)
 dead=""; dead_code=0; dead_reason="died"
@@ -250,7 +301,7 @@ fi
 record_memory
 stop_all
 echo "launch: all processes stopped; recording $run_dir/run.lcmlog"
-if [ "$evaluate" = 1 ] && [ -z "$camera_driver" ] && [ -s "$run_dir/run.lcmlog" ]; then
+if [ "$evaluate" = 1 ] && [ -z "$camera_driver" ] && [ -z "$only" ] && [ -s "$run_dir/run.lcmlog" ]; then
   "$bin/pbvs_evaluate" "$run_dir/run.lcmlog" --out "$run_dir" --json "$run_dir/evaluation.json" \
     | tee "$run_dir/evaluation.md"
 fi
