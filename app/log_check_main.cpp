@@ -18,6 +18,8 @@ constexpr const char* kUsage = R"(usage: pbvs_log_check LOG [options]
 
 options:
   --min-rate CH=HZ[,CH=HZ...]   fail if a channel's rate is below HZ (e.g. ROBOT_STATUS=95)
+  --max-loss CH=F[,CH=F...]     fail if a channel lost more than the fraction F of its
+                                messages (gaps in the publishers' auth_t sequence numbers)
   --max-track-rms PX            fail if the tracked-feature RMS error exceeds PX
   --max-track-max PX            fail if any tracked-feature error exceeds PX
   --max-encoder-error RAD       fail if any encoder reading is further than RAD from the truth
@@ -52,7 +54,7 @@ double ParseNumber(const std::string& flag, const std::string& text) {
 int main(int argc, char** argv) {
   try {
     const pbvs::CommandLine cli(argc, argv,
-                                {"min-rate", "max-track-rms", "max-track-max", "max-encoder-error",
+                                {"min-rate", "max-loss", "max-track-rms", "max-track-max", "max-encoder-error",
                                  "max-image-drops", "json"},
                                 {"help"});
     if (cli.Has("help")) {
@@ -69,13 +71,20 @@ int main(int argc, char** argv) {
     Check check;
     std::ostringstream json;
     json << std::setprecision(8) << "{\n  \"channels\": {";
-    std::cout << "| channel | messages | invalid | rate (Hz) |\n|---|---|---|---|\n";
+    std::cout << "| channel | messages | invalid | rate (Hz) | lost (sequence) | reordered |\n"
+                 "|---|---|---|---|---|---|\n";
     bool first = true;
     for (const auto& [channel, record] : log.channels) {
       std::cout << "| " << channel << " | " << record.count << " | " << record.invalid << " | "
-                << std::fixed << std::setprecision(1) << record.Rate() << " |\n";
+                << std::fixed << std::setprecision(1) << record.Rate() << " | "
+                << record.sequence_lost << " of " << record.sequence_span << " ("
+                << std::setprecision(2) << 100.0 * record.LossRate() << " %) | "
+                << record.sequence_reordered << " |\n";
       json << (first ? "" : ",") << "\n    \"" << channel << "\": {\"count\": " << record.count
-           << ", \"invalid\": " << record.invalid << ", \"rate_hz\": " << record.Rate() << "}";
+           << ", \"invalid\": " << record.invalid << ", \"rate_hz\": " << record.Rate()
+           << ", \"sequence_span\": " << record.sequence_span << ", \"lost\": "
+           << record.sequence_lost << ", \"loss_rate\": " << record.LossRate()
+           << ", \"reordered\": " << record.sequence_reordered << "}";
       first = false;
       check.Expect(record.invalid == 0, channel + ": " + std::to_string(record.invalid) +
                                             " invalid messages (first: " + record.first_error +
@@ -96,6 +105,27 @@ int main(int argc, char** argv) {
         const double rate = it == log.channels.end() ? 0.0 : it->second.Rate();
         check.Expect(rate >= min_rate, channel + ": expected >= " + std::to_string(min_rate) +
                                            " Hz, received " + std::to_string(rate) + " Hz");
+      }
+    }
+    if (cli.Has("max-loss")) {
+      std::stringstream list(cli.Get("max-loss", ""));
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        const size_t equals = item.find('=');
+        if (equals == std::string::npos) {
+          throw pbvs::CommandLineError("--max-loss: expected CH=FRACTION, received '" + item + "'");
+        }
+        const std::string channel = item.substr(0, equals);
+        const double max_loss = ParseNumber("max-loss", item.substr(equals + 1));
+        const auto it = log.channels.find(channel);
+        check.Expect(it != log.channels.end() && it->second.sequence_span > 0,
+                     channel + ": expected messages with sequence numbers, received none");
+        if (it != log.channels.end()) {
+          check.Expect(it->second.LossRate() <= max_loss,
+                       channel + ": lost " + std::to_string(it->second.sequence_lost) + " of " +
+                           std::to_string(it->second.sequence_span) + ", expected at most " +
+                           std::to_string(max_loss) + " of them");
+        }
       }
     }
     // Image drops: gaps in the camera's sequence numbers.

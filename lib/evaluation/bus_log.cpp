@@ -1,5 +1,7 @@
 #include "evaluation/bus_log.h"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -66,6 +68,11 @@ int64_t DecodeImageHeader(BusGate* gate, const LogRecord& event, std::vector<Ima
 
 }  // namespace
 
+double ChannelRecord::LossRate() const {
+  return sequence_span > 0 ? static_cast<double>(sequence_lost) / static_cast<double>(sequence_span)
+                           : 0.0;
+}
+
 double ChannelRecord::Rate() const {
   // Receive times: message utimes need not be monotonic (e.g. a status repeating the utime
   // of the pose it acted on).
@@ -73,6 +80,55 @@ double ChannelRecord::Rate() const {
   const double span = 1e-6 * static_cast<double>(receive_utime.back() - receive_utime.front());
   return span > 0.0 ? static_cast<double>(receive_utime.size() - 1) / span : 0.0;
 }
+
+namespace {
+
+// Per channel and publisher stream, the auth_t sequence numbers seen: every project message
+// ends with auth_t {source, stream_id, sequence, mac[32]}, so stream_id and sequence are the
+// 16 bytes before the last 32 (big-endian int64, LCM's encoding).
+class SequenceCounts {
+ public:
+  void Add(const LogRecord& event) {
+    if (event.data.size() < 48) return;
+    const uint8_t* tail = event.data.data() + event.data.size() - 48;
+    const int64_t stream = BigEndian(tail);
+    const int64_t sequence = BigEndian(tail + 8);
+    if (sequence <= 0) return;
+    Stream& s = streams_[event.channel][stream];
+    if (s.count == 0) {
+      s.first = s.last_max = sequence;
+    } else if (sequence < s.last_max) {
+      ++s.reordered;
+    }
+    s.first = std::min(s.first, sequence);
+    s.last_max = std::max(s.last_max, sequence);
+    ++s.count;
+  }
+  void Fill(std::map<std::string, ChannelRecord>* channels) const {
+    for (const auto& [channel, streams] : streams_) {
+      ChannelRecord& record = (*channels)[channel];
+      for (const auto& [id, s] : streams) {
+        const int64_t span = s.last_max - s.first + 1;
+        record.sequence_span += span;
+        record.sequence_lost += std::max<int64_t>(0, span - s.count);
+        record.sequence_reordered += s.reordered;
+      }
+    }
+  }
+
+ private:
+  struct Stream {
+    int64_t first = 0, last_max = 0, count = 0, reordered = 0;
+  };
+  static int64_t BigEndian(const uint8_t* p) {
+    uint64_t v = 0;
+    for (int k = 0; k < 8; ++k) v = (v << 8) | p[k];
+    return static_cast<int64_t>(v);
+  }
+  std::map<std::string, std::map<int64_t, Stream>> streams_;
+};
+
+}  // namespace
 
 BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
   LogReader file(path);
@@ -109,16 +165,21 @@ BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
       {"PBVS_STATUS",
        [&](const LogRecord& e) { return DecodeInto<servo_status_t>(g, e, &log.servo_status); }},
   };
+  SequenceCounts sequences;
   LogRecord event;
   while (file.Next(&event)) {
     ChannelRecord& record = log.channels[event.channel];
     ++record.count;
     const auto decoder = decoders.find(event.channel);
-    if (decoder == decoders.end()) continue;
+    if (decoder == decoders.end()) {
+      sequences.Add(event);  // a project channel without a decoder here (PBVS_HEALTH)
+      continue;
+    }
     try {
       const int64_t utime = decoder->second(event);
       record.receive_utime.push_back(event.timestamp);
       record.message_utime.push_back(utime);
+      sequences.Add(event);
     } catch (const Refused& e) {
       if (record.invalid == 0) record.first_error = e.what();
       ++record.invalid;
@@ -126,6 +187,7 @@ BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
     }
   }
   log.reader_problems = file.Problems();
+  sequences.Fill(&log.channels);
   return log;
 }
 

@@ -24,6 +24,14 @@ struct ChannelRecord {
   std::vector<int64_t> message_utime;  // the message's own utime
   std::string first_error;             // why the first invalid event was refused
   std::map<std::string, int64_t> refusals;  // invalid events by kind (BusRefusal names)
+  // From the auth_t sequence numbers of the valid events, per publisher stream: the
+  // messages its numbers say were sent between the first and last recorded, how many of
+  // those never arrived, and how many arrived after a later one (reordered on the way).
+  int64_t sequence_span = 0;
+  int64_t sequence_lost = 0;
+  int64_t sequence_reordered = 0;
+  // Lost as a fraction of the span, 0 if there is none.
+  double LossRate() const;
   // Events per second over the span of the valid events' receive times.
   double Rate() const;
 };
