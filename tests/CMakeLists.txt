@@ -46,6 +46,15 @@ add_test(NAME driver_check
                  ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(driver_check PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
+# Two hosts: two network namespaces joined by a link that loses and reorders packets
+# (integration/lossy_link_main.cpp: this kernel has no netem), camera and tracker on one,
+# robot, estimator and controller on the other, sim/launch.sh --only on each.
+add_executable(pbvs_lossy_link integration/lossy_link_main.cpp)
+target_link_libraries(pbvs_lossy_link PRIVATE pbvs)
+add_test(NAME two_hosts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/two_hosts_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(two_hosts PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+
 # Robot sim + camera sim + tracker + exciter as real processes in a private network
 # namespace for 20 s, recorded and checked from the log (both tracker front-ends).
 foreach(mode dots apriltag)

@@ -181,6 +181,8 @@ BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
       record.message_utime.push_back(utime);
       sequences.Add(event);
     } catch (const Refused& e) {
+      // Authentic but behind a later one of its stream: it arrived, reordered on the way.
+      if (e.kind == BusRefusal::kReplayed) sequences.Add(event);
       if (record.invalid == 0) record.first_error = e.what();
       ++record.invalid;
       ++record.refusals[ToString(e.kind)];

@@ -24,9 +24,11 @@ struct ChannelRecord {
   std::vector<int64_t> message_utime;  // the message's own utime
   std::string first_error;             // why the first invalid event was refused
   std::map<std::string, int64_t> refusals;  // invalid events by kind (BusRefusal names)
-  // From the auth_t sequence numbers of the valid events, per publisher stream: the
-  // messages its numbers say were sent between the first and last recorded, how many of
-  // those never arrived, and how many arrived after a later one (reordered on the way).
+  // From the auth_t sequence numbers of the valid events (and of the authentic ones the
+  // gate refused as replayed: behind a later one), per publisher stream: the messages its
+  // numbers say were sent between the first and last recorded, how many of those never
+  // arrived, and how many arrived after a later one (reordered on the way: a live receiver's
+  // gate refuses those too, so for it they are lost as well).
   int64_t sequence_span = 0;
   int64_t sequence_lost = 0;
   int64_t sequence_reordered = 0;
