@@ -9,7 +9,7 @@ packages=(
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless
   libosmesa6-dev libgtest-dev libbenchmark-dev
   libssl-dev iproute2 util-linux python3 maven
-  gstreamer1.0-plugins-base
+  gstreamer1.0-plugins-base faketime
 )
 
 missing=()

@@ -7,10 +7,11 @@
 # SIM_ROBOT_TRUTH and the statuses B->A (the images cross too; B needs none of them).
 # Run 1, a clean link: the loop converges and no feature or command message is lost. Run 2,
 # 1 % loss and 25 % reordering (each way): the loss per channel is reported from both
-# hosts' recordings (the publishers' sequence numbers) and the loop still converges.
+# hosts' recordings (the publishers' sequence numbers) and the loop still converges. Run 3,
+# host A's clock 20 ms ahead (faketime): host B's watchdog must say so, naming the process.
 #   two_hosts_test.sh BUILD_DIR [DURATION]
 set -euo pipefail
-build="$(cd "$1" && pwd)"; duration="${2:-30}"
+build="$(cd "$1" && pwd)"; duration="${2:-20}"
 bin="$build/bin"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 if [ "$(id -u)" != 0 ]; then
@@ -69,11 +70,14 @@ launch() {  # HOST_CMD NAME PARTS
     > "$out/$name.txt" 2>&1
 }
 
-# run NAME LOSS REORDER: both hosts for DURATION s; the evaluation and the loss per channel.
+# run NAME LOSS REORDER [A_CLOCK]: both hosts for DURATION s; the evaluation and the loss
+# per channel. A_CLOCK (e.g. +0.02s) runs host A's processes with their clock that far off
+# (faketime; network namespaces share the kernel's clock).
 run() {
-  local name="$1"
+  local name="$1" a_prefix="inA"
+  [ -n "${4:-}" ] && a_prefix="inA env FAKETIME_DONT_FAKE_MONOTONIC=1 faketime -f $4"
   start_link "$2" "$3"
-  launch inA "${name}_a" camera,tracker,logger & local a=$!
+  launch "$a_prefix" "${name}_a" camera,tracker,logger & local a=$!
   launch "" "${name}_b" robot,estimator,controller,logger & local b=$!
   local code_a=0 code_b=0
   wait "$a" || code_a=$?
@@ -129,5 +133,14 @@ echo "== run 1: a clean link"
 run clean 0 0 || fail "clean link"
 echo "== run 2: 1 % loss and 25 % reordering each way"
 run lossy 0.01 0.25 || fail "lossy link"
+echo "== run 3: host A's clock 20 ms ahead (a clean link)"
+if command -v faketime > /dev/null; then
+  run offset 0 0 +0.02s || echo "offset: the loop's figures with the clocks 20 ms apart are above (not judged)"
+  grep "WARNING: the clock of" "$out/offset_b/watchdog.log" | head -n 3
+  grep -q "WARNING: the clock of 'pbvs_tracker pid [0-9]*' is 1[5-9]\.[0-9] ms ahead\|WARNING: the clock of 'pbvs_tracker pid [0-9]*' is 2[0-5]\.[0-9] ms ahead" \
+    "$out/offset_b/watchdog.log" || fail "offset: host B's watchdog did not warn of the tracker's clock 20 ms ahead"
+else
+  fail "needs faketime (scripts/install_deps.sh installs it) to put a host's clock off"
+fi
 rm -rf "$out"
 echo "two_hosts: PASS"
