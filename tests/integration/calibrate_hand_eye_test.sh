@@ -61,5 +61,10 @@ print(f'written X_EC against the sim\'s true one: {dist:.3f} mm, {angle:.3f} deg
 assert dist < 1.5 and angle < 0.3
 PY
 grep -q "pixel_noise_std" "$out/camera.yaml" || fail "the rest of camera.yaml was not kept"
+# scripts/run_hand_eye_loop.sh runs the closed loop with what this test calibrated.
+if [ -n "${PBVS_HAND_EYE_KEEP:-}" ]; then
+  cp "$out/camera.yaml" "$PBVS_HAND_EYE_KEEP/camera_calibrated.yaml"
+  cp "$out/camera_true.yaml" "$PBVS_HAND_EYE_KEEP/camera_true.yaml"
+fi
 rm -rf "$out"
 echo "calibrate hand-eye test passed"
