@@ -77,6 +77,9 @@ def images(path):
 saved = sorted(int(f[6:12]) for f in os.listdir(f'{out}/frames'))
 live = features(f'{out}/live/run.lcmlog')
 print(f"live run: {len(live)} feature frames, {len(saved)} frames saved")
+folder_replay, video_replay = features(f'{out}/folder.lcmlog'), features(f'{out}/video.lcmlog')
+print(f"folder against video: {sum(folder_replay.get(i) == video_replay.get(i) for i in folder_replay)} "
+      f"of {len(folder_replay)} frames' features identical")
 for name in ['folder', 'video']:
     replay = features(f'{out}/{name}.lcmlog')
     imgs = images(f'{out}/{name}.lcmlog')
@@ -105,10 +108,13 @@ PY
 echo "camera replay: a live source that stalls after 30 frames ..."
 lcm-logger -q -f "$out/stall.lcmlog" > /dev/null 2>&1 & logger=$!
 sleep 0.5
-(head -c $((640 * 480 * 30)) /dev/urandom; sleep 10) | \
-  "$bin/pbvs_camera" --source "gstreamer:fdsrc fd=0 ! rawvideoparse width=640 height=480 format=gray8 framerate=30/1 ! appsink" \
-  > "$out/stall_camera.log" 2>&1 && code=0 || code=$?
+mkfifo "$out/stall.fifo"
+"$bin/pbvs_camera" --source "gstreamer:fdsrc fd=0 ! rawvideoparse width=640 height=480 format=gray8 framerate=30/1 ! appsink" \
+  < "$out/stall.fifo" > "$out/stall_camera.log" 2>&1 & camera=$!
+(head -c $((640 * 480 * 30)) /dev/urandom; sleep 10) > "$out/stall.fifo" & feeder=$!
+wait "$camera" && code=0 || code=$?
 exit_utime=$(date +%s%6N)
+kill "$feeder" 2> /dev/null || true
 kill -INT "$logger"; wait "$logger" || true
 grep -o "no frame from .* for 2 s (stall_timeout_s): stopping.*" "$out/stall_camera.log" | head -n 1
 python3 - "$out/stall.lcmlog" "$exit_utime" "$code" <<'PY'

@@ -14,20 +14,42 @@
 #include "geometry/roll_pitch_yaw.h"
 #include "geometry/visp_adapter.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+
 namespace pbvs {
 namespace {
 
 double AngleOf(const Matrix3& R) { return Eigen::AngleAxisd(R).angle(); }
 
-// Redirects std::cout while alive: vpHandEyeCalibration prints its intermediate results.
+// Redirects std::cout, and stdout underneath it, while alive: vpHandEyeCalibration prints
+// its intermediate results ("Rotation and translation after VVS") with printf as well.
 class Silence {
  public:
-  Silence() : saved_(std::cout.rdbuf(sink_.rdbuf())) {}
-  ~Silence() { std::cout.rdbuf(saved_); }
+  Silence() : saved_(std::cout.rdbuf(sink_.rdbuf())) {
+    std::fflush(stdout);
+    saved_fd_ = dup(STDOUT_FILENO);
+    const int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_fd_ >= 0 && null >= 0) dup2(null, STDOUT_FILENO);
+    if (null >= 0) close(null);
+  }
+  ~Silence() {
+    std::fflush(stdout);
+    if (saved_fd_ >= 0) {
+      dup2(saved_fd_, STDOUT_FILENO);
+      close(saved_fd_);
+    }
+    std::cout.rdbuf(saved_);
+  }
+  Silence(const Silence&) = delete;
+  Silence& operator=(const Silence&) = delete;
 
  private:
   std::ostringstream sink_;
   std::streambuf* saved_;
+  int saved_fd_ = -1;
 };
 
 }  // namespace

@@ -1,11 +1,12 @@
 #include "calibration/hand_eye_collector.h"
 
+#include "calibration/board_pose.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
-#include <opencv2/calib3d.hpp>
 
 namespace pbvs {
 
@@ -90,41 +91,19 @@ bool HandEyeCollector::OnImage(const GrayImage& image) {
     status_ = "at rest, but the whole board is not in image " + std::to_string(image.seq);
     return false;
   }
-  const Eigen::Matrix3Xd board = board_.Points();
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> pixels;
-  for (int k = 0; k < board.cols(); ++k) {
-    object.emplace_back(board(0, k), board(1, k), 0.0);
-    pixels.emplace_back((*points)[static_cast<size_t>(k)].x(), (*points)[static_cast<size_t>(k)].y());
-  }
-  const CameraIntrinsics& ki = camera_.intrinsics();
-  const cv::Matx33d K(ki.px, 0, ki.u0, 0, ki.py, ki.v0, 0, 0, 1);
-  cv::Vec3d rvec, tvec;
-  if (!cv::solvePnP(object, pixels, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_ITERATIVE)) {
+  const std::optional<BoardPose> pose = EstimateBoardPose(*points, board_, camera_.intrinsics());
+  if (!pose) {
     status_ = "solvePnP failed on image " + std::to_string(image.seq);
     return false;
   }
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, rvec, tvec, K, cv::noArray(), projected);
-  double sq = 0.0;
-  for (size_t k = 0; k < projected.size(); ++k) {
-    const cv::Point2d d = projected[k] - pixels[k];
-    sq += d.x * d.x + d.y * d.y;
-  }
-  const double rms = std::sqrt(sq / (2.0 * projected.size()));
+  const double rms = pose->rms_px;
   if (rms > options_.max_pnp_rms_px) {
     status_ = "the board's pose in image " + std::to_string(image.seq) + " reprojects at " +
               std::to_string(rms) + " px RMS, above " + std::to_string(options_.max_pnp_rms_px) +
               ": not kept";
     return false;
   }
-  cv::Matx33d R;
-  cv::Rodrigues(rvec, R);
-  Matrix3 R_CO;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) R_CO(r, c) = R(r, c);
-  }
-  const Pose X_CO = MakePose(R_CO, Vector3(tvec[0], tvec[1], tvec[2]));
+  const Pose X_CO = pose->X_CO;
   samples_.push_back({X_BE, X_CO, "image " + std::to_string(image.seq)});
   pnp_rms_.push_back(rms);
   taken_at_this_rest_ = true;
