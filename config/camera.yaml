@@ -1,5 +1,5 @@
 # Wrist camera: intrinsics, hand-eye calibration and pixel noise (lib/config/camera_config.h).
-# Frames (DESIGN.md): E the end-effector flange, C the camera (x right, y down, z along the
+# Frames (docs/DESIGN.md): E the end-effector flange, C the camera (x right, y down, z along the
 # optical axis). SI units: m and rad, or degrees under keys ending in _deg.
 
 # Pinhole u = u0 + px X/Z, v = v0 + py Y/Z, all in pixels. Instead of these keys the section

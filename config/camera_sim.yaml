@@ -1,6 +1,6 @@
 # The simulated wrist camera (pbvs_camera_sim; sim/camera/camera_sim_config.h). It renders the
 # target from the true joint angles (SIM_ROBOT_TRUTH) with OSMesa and publishes CAMERA_IMAGE
-# and SIM_TRUTH. Frames (DESIGN.md): B the robot base (z up, table top at z_B = table_height),
+# and SIM_TRUTH. Frames (docs/DESIGN.md): B the robot base (z up, table top at z_B = table_height),
 # O the target. SI units: m, s; degrees only under keys ending in _deg.
 
 bus: bus.yaml                # the bus contract: time window, authentication, limits

@@ -1,5 +1,5 @@
 # pbvs_controller (lib/control/controller_config.h): PBVS of the flange towards the target.
-# SI units (m, rad, s) except keys ending in _deg. Frames (DESIGN.md): B base, E flange,
+# SI units (m, rad, s) except keys ending in _deg. Frames (docs/DESIGN.md): B base, E flange,
 # C camera, O target; E* is the flange where it should end up.
 bus: bus.yaml                # the bus contract: time window, authentication, limits
 robot: robot.yaml              # the arm (DH, joint limits, max_velocity, home)

@@ -5,7 +5,7 @@
 # ~0.254 m, wrist centre to flange ~0.05 m); the limits and speeds are plausible, not the
 # vendor's figures.
 #
-# Frames (DESIGN.md): B the robot base, on the table top (z up, x forward); E the flange,
+# Frames (docs/DESIGN.md): B the robot base, on the table top (z up, x forward); E the flange,
 # z_E along the wrist roll axis, out of the flange.
 # The offsets make q = 0 the A255's "ready" pose: upper arm vertical, forearm horizontal
 # forward, flange pointing straight down (z_E = -z_B). Positive shoulder, elbow and wrist
@@ -56,7 +56,7 @@ joints:
     max_velocity: 3.0              # rad/s
 
 # DH frame 0 in B and the flange E in the last DH frame. rpy = (phi, theta, psi) in rad with
-# R = Rz(phi) Ry(theta) Rx(psi) (the paper's convention, DESIGN.md).
+# R = Rz(phi) Ry(theta) Rx(psi) (the paper's convention, docs/DESIGN.md).
 X_B0:
   translation: [0.0, 0.0, 0.0]     # m
   rpy: [0.0, 0.0, 0.0]             # rad

@@ -3,7 +3,7 @@
 # with Universal Robots' published DH table for the UR5e (d1 0.1625, a2 -0.425, a3 -0.3922,
 # d4 0.1333, d5 0.0997, d6 0.0996 m) and its joint ranges (+-360 deg) and speeds (180 deg/s),
 # the ones the controller and the sims read; nothing else of the robot is modelled.
-# Frames (DESIGN.md): B the robot base on the table top (z up), E the tool flange (z_E out
+# Frames (docs/DESIGN.md): B the robot base on the table top (z up), E the tool flange (z_E out
 # of it). Units: m, rad, rad/s.
 
 joints:

@@ -1,4 +1,4 @@
-# One static library; each subfolder is one concern (see DESIGN.md "Layout").
+# One static library; each subfolder is one concern (see docs/DESIGN.md "Layout").
 file(GLOB_RECURSE PBVS_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pbvs STATIC ${PBVS_LIB_SOURCES})
 target_include_directories(pbvs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

@@ -1,6 +1,6 @@
 #pragma once
 // Pinhole camera. The paper's eq. (1) images on a plane behind the focal point with metric
-// pixel spacings (f, Px, Py); we use the ordinary pinhole in pixels instead (DESIGN.md):
+// pixel spacings (f, Px, Py); we use the ordinary pinhole in pixels instead (docs/DESIGN.md):
 //   u = u0 + px * X/Z,  v = v0 + py * Y/Z,  with px = f/Px, py = f/Py,
 // in the camera frame C (x right, y down, z along the optical axis).
 

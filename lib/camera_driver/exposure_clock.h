@@ -1,6 +1,6 @@
 #pragma once
 // A driver's frame stamp converted to the bus clock (wall-clock us since the epoch, the
-// clock of every utime on the bus: DESIGN.md "Time").
+// clock of every utime on the bus: docs/DESIGN.md "Time").
 //
 // - V4L2 stamps its buffers with CLOCK_MONOTONIC at the end of the frame's transfer
 //   (V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC, the only kind the kernel's drivers set today). The

@@ -2,7 +2,7 @@
 // The position-based visual servoing law, computed by ViSP's vpServo (only pbvs_law.cpp
 // includes ViSP).
 //
-// Frames (DESIGN.md): B base, E the current flange, E* the flange where it should end up, O
+// Frames (docs/DESIGN.md): B base, E the current flange, E* the flange where it should end up, O
 // the target. The estimator gives X_EO; the config gives the desired X_E*O (written
 // X_EO_desired). Since the estimate is of O in E, the "camera" of vpServo is the flange E:
 //   X_E*E = X_E*O * X_EO^-1                      (ViSP's cdMc with c = E, cd = E*)

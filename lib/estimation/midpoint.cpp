@@ -34,7 +34,7 @@ RayPairMidpoint MidpointOfRays(const Vector3& o1, const Vector3& d1, const Vecto
   }
   const Vector3 foot1 = o1 + result.t1 * d1;
   const Vector3 foot2 = o2 + result.t2 * d2;
-  // DESIGN.md: eq. (5) as printed uses t1 in the second term; the midpoint uses each ray's
+  // docs/DESIGN.md: eq. (5) as printed uses t1 in the second term; the midpoint uses each ray's
   // own parameter.
   result.p_A = 0.5 * (foot1 + foot2);
   result.gap = (foot1 - foot2).norm();

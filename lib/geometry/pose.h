@@ -1,5 +1,5 @@
 #pragma once
-// Poses in monogram notation (DESIGN.md "Frames and notation"): X_AB is the pose of frame B
+// Poses in monogram notation (docs/DESIGN.md "Frames and notation"): X_AB is the pose of frame B
 // in frame A, so p_A = X_AB * p_B, and X_AC = X_AB * X_BC.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// The one place where ViSP's poses meet ours (DESIGN.md): ViSP's aMb is our X_AB. Only the
+// The one place where ViSP's poses meet ours (docs/DESIGN.md): ViSP's aMb is our X_AB. Only the
 // .cpp includes ViSP, so callers stay free of its heavy headers.
 
 #include "geometry/pose.h"

@@ -1,6 +1,6 @@
 #pragma once
 // Library-side twins of the LCM messages in lcm_types/: plain structs in SI units with
-// monogram frame names (DESIGN.md "Frames and notation"), free of any LCM header, so the
+// monogram frame names (docs/DESIGN.md "Frames and notation"), free of any LCM header, so the
 // estimator, tracker and controller never see an LCM struct. The translators
 // (lcm_bridge/*_translators.h) convert and validate at the bus boundary. Units and frames of
 // every field are documented once, in the .lcm file of the same message.
@@ -131,7 +131,7 @@ struct ModelEstimate {
   int skips_low_parallax = 0;
   int skips_degenerate = 0;
   std::string last_skip_reason;
-  // The features that define O (DESIGN.md): origin, +x axis, xy-plane.
+  // The features that define O (docs/DESIGN.md): origin, +x axis, xy-plane.
   int origin_label = 0;
   int axis_label = 0;
   int plane_label = 0;

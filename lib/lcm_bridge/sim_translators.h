@@ -1,6 +1,6 @@
 #pragma once
 // SIM_ROBOT_TRUTH (sim_robot_truth_t) <-> SimRobotTruth and SIM_TRUTH (sim_truth_t) <->
-// SimTruth. Only the sim and the evaluation tools may use these (DESIGN.md: the estimator
+// SimTruth. Only the sim and the evaluation tools may use these (docs/DESIGN.md: the estimator
 // and the controller never read SIM_*). Throws std::invalid_argument("...: expected X,
 // received Y") on malformed input.
 

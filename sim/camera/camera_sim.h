@@ -20,7 +20,7 @@ struct CameraFrame {
 };
 
 // The truth of one view: X_EO = X_BE^-1 X_BO, X_BC = X_BE X_EC, the model points and their
-// pinhole projections (DESIGN.md: u = u0 + px X/Z, v = v0 + py Y/Z); a feature is visible if
+// pinhole projections (docs/DESIGN.md: u = u0 + px X/Z, v = v0 + py Y/Z); a feature is visible if
 // it is in front of the camera and its centre inside the image (occlusion is not checked).
 // uv is 0 for a feature behind the camera.
 SimTruth ComputeViewTruth(const PinholeCamera& camera, const Pose& X_BE, const Pose& X_EC,

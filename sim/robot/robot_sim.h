@@ -1,7 +1,7 @@
 #pragma once
 // The simulated arm and its controller, free of LCM: what a CRS-style driver does with
 // ROBOT_COMMAND and what it reports on ROBOT_STATUS, so that pbvs_robot_sim and a real
-// driver are interchangeable on the bus (DESIGN.md "Processes").
+// driver are interchangeable on the bus (docs/DESIGN.md "Processes").
 //
 // What it does with each command, and what it reports, is the driver kit's contract
 // (robot_driver/driver_contract.h), which a real driver shares: start guard, rejection,

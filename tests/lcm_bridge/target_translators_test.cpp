@@ -73,7 +73,7 @@ TEST(TargetTranslatorsTest, PoseRoundTripThroughBytes) {
 }
 
 TEST(TargetTranslatorsTest, PoseFieldsFollowThePaperConvention) {
-  // rpy_EO = (phi, theta, psi) with R_EO = Rz(phi) Ry(theta) Rx(psi) (DESIGN.md).
+  // rpy_EO = (phi, theta, psi) with R_EO = Rz(phi) Ry(theta) Rx(psi) (docs/DESIGN.md).
   target_pose_t message = ToLcm(MakePoseEstimate());
   const double phi = 0.4, theta = -0.3, psi = 1.2;
   message.rpy_EO[0] = phi;
