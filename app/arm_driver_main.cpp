@@ -15,8 +15,8 @@
 #include <string>
 
 #include "bus/bus_endpoint.h"
-#include "bus/channels.h"
-#include "lcm_bridge/live_bus.h"
+#include "lcm_bridge/channels.h"
+#include "runtime/live_bus.h"
 #include "robot_driver/arm_driver.h"
 #include "robot_driver/arm_driver_config.h"
 #include "robot_driver/driver_bus.h"

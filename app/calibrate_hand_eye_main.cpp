@@ -26,6 +26,7 @@
 #include "runtime/lcm_url.h"
 #include "runtime/process.h"
 #include "runtime/throttled_log.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -71,8 +72,8 @@ class Listener {
   Listener(pbvs::HandEyeCollector* collector, pbvs::BusGate* gate, pbvs::ThrottledLog* log,
            int num_joints)
       : collector_(collector), gate_(gate), log_(log), num_joints_(num_joints) {
-    gate_->Watch("ROBOT_STATUS");
-    gate_->Watch("CAMERA_IMAGE");
+    gate_->Watch(pbvs::kRobotStatusChannel);
+    gate_->Watch(pbvs::kCameraImageChannel);
   }
   void OnStatus(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
     const auto admission = gate_->Admit<pbvs::robot_status_t>(
@@ -139,8 +140,8 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
       {kName, static_cast<int>(getpid()), gate, bus.health_period_s, 0}, pbvs::NowUtime());
   pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ");
   Listener listener(&collector, &endpoint.gate(), &log, arm.num_joints());
-  lcm.subscribe("ROBOT_STATUS", &Listener::OnStatus, &listener);
-  lcm.subscribe("CAMERA_IMAGE", &Listener::OnImage, &listener);
+  lcm.subscribe(pbvs::kRobotStatusChannel, &Listener::OnStatus, &listener);
+  lcm.subscribe(pbvs::kCameraImageChannel, &Listener::OnImage, &listener);
   std::cerr << kName << ": " << pbvs::Describe(board) << ", " << wanted << " samples; camera "
             << camera_file << "; LCM " << lcm_url << ": ROBOT_STATUS + CAMERA_IMAGE -> "
             << "PBVS_HEALTH (never commands the arm)\n"

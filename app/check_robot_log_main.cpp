@@ -16,6 +16,7 @@
 
 #include "evaluation/bus_log.h"
 #include "runtime/process.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -59,24 +60,6 @@ struct Stream {
   }
 };
 
-double ParseDouble(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(value)) {
-    throw pbvs::CommandLineError("--" + flag + ": expected a number, received '" + text + "'");
-  }
-  return value;
-}
-
-std::vector<double> ParseList(const std::string& flag, const std::string& text) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) values.push_back(ParseDouble(flag, item));
-  return values;
-}
-
 const char* ModeName(pbvs::RobotMode mode) {
   switch (mode) {
     case pbvs::RobotMode::kIdle:
@@ -116,7 +99,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     truth_by_utime[truth.utime] = truth.position;
   }
   int64_t undecodable = 0;
-  for (const char* channel : {"ROBOT_STATUS", "SIM_ROBOT_TRUTH"}) {
+  for (const char* channel : {pbvs::kRobotStatusChannel, pbvs::kSimRobotTruthChannel}) {
     const auto it = log.channels.find(channel);
     if (it == log.channels.end() || it->second.invalid == 0) continue;
     undecodable += it->second.invalid;
@@ -164,12 +147,12 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     if (!ok) failures.push_back(what);
   };
   expect(undecodable == 0, std::to_string(undecodable) + " messages failed to decode");
-  const double tolerance = ParseDouble("rate-tolerance", cli.Get("rate-tolerance", "0.1"));
+  const double tolerance = pbvs::ParseNumber("rate-tolerance", cli.Get("rate-tolerance", "0.1"));
   for (const auto& [flag, stream] :
        {std::pair<const char*, const Stream*>{"status-rate", &status_stream},
         std::pair<const char*, const Stream*>{"truth-rate", &truth_stream}}) {
     if (!cli.Has(flag)) continue;
-    const double expected = ParseDouble(flag, cli.Get(flag, ""));
+    const double expected = pbvs::ParseNumber(flag, cli.Get(flag, ""));
     std::ostringstream what;
     what << "--" << flag << ": expected " << expected << " Hz +- " << tolerance * 100
          << " %, received " << stream->RateHz() << " Hz";
@@ -205,9 +188,9 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     }
     if (cli.Has("final-position")) {
       const std::vector<double> expected =
-          ParseList("final-position", cli.Get("final-position", ""));
+          pbvs::ParseNumberList("final-position", cli.Get("final-position", ""));
       const double position_tolerance =
-          ParseDouble("position-tolerance", cli.Get("position-tolerance", "1e-3"));
+          pbvs::ParseNumber("position-tolerance", cli.Get("position-tolerance", "1e-3"));
       const Eigen::VectorXd& measured = last_status.joints.position;
       if (static_cast<int>(expected.size()) != measured.size()) {
         expect(false, "--final-position: expected " + std::to_string(expected.size()) +
@@ -223,7 +206,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
     }
   }
   if (cli.Has("max-encoder-error")) {
-    const double limit = ParseDouble("max-encoder-error", cli.Get("max-encoder-error", ""));
+    const double limit = pbvs::ParseNumber("max-encoder-error", cli.Get("max-encoder-error", ""));
     std::ostringstream what;
     what << "--max-encoder-error: expected status/truth pairs with error <= " << limit
          << " rad, received " << paired << " pairs, max " << max_encoder_error << " rad";

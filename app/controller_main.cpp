@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "bus/bus_endpoint.h"
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "control/controller_bus.h"
 #include "control/controller_config.h"
 #include "control/pbvs_controller.h"
-#include "lcm_bridge/live_bus.h"
+#include "runtime/live_bus.h"
 #include "runtime/process.h"
 #include "runtime/throttled_log.h"
 

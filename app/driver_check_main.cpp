@@ -18,7 +18,7 @@
 
 #include "bus/bus_endpoint.h"
 #include "bus/bus_key.h"
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/robot_translators.h"
 #include "pbvs/process_health_t.hpp"
 #include "robot_driver/driver_check_config.h"

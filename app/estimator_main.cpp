@@ -22,7 +22,7 @@
 #include "estimator_node/node_report.h"
 #include "estimator_node/replay.h"
 #include "runtime/throttled_log.h"
-#include "lcm_bridge/live_bus.h"
+#include "runtime/live_bus.h"
 #include "runtime/process.h"
 
 namespace {

@@ -12,11 +12,12 @@
 
 #include "config/command_line.h"
 #include "evaluation/bus_log.h"
-#include "evaluation/plot.h"
+#include "metrics/plot.h"
 #include "experiment/json_format.h"
 #include "evaluation/run_evaluation.h"
 #include "experiment/json_format.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
     out << "latency image exposure -> command: p50 " << exposure_p50 << " ms, p99 " << exposure_p99
         << " ms (includes the camera's exposure-to-publish time)\n\n";
     if (!r.channels.empty()) {
-      const auto images = r.channels.find("CAMERA_IMAGE");
+      const auto images = r.channels.find(pbvs::kCameraImageChannel);
       out << "images: " << (images == r.channels.end() ? 0 : images->second.dropped)
           << " missing from the recording, " << r.images_not_tracked
           << " without a recorded IMAGE_FEATURES frame (never tracked, or the recorder missed "

@@ -19,6 +19,7 @@
 #include "lcm_bridge/robot_translators.h"
 #include "robot/camera_motion.h"
 #include "runtime/process.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
             pbvs::NowUtime());
         std::cerr << "pbvs_excite: " << endpoint.Describe() << "\n";
         StatusReceiver receiver{&endpoint, arm.num_joints(), {}};
-        lcm.subscribe("ROBOT_STATUS", &StatusReceiver::OnMessage, &receiver);
+        lcm.subscribe(pbvs::kRobotStatusChannel, &StatusReceiver::OnMessage, &receiver);
         std::optional<pbvs::RobotStatus>& status = receiver.status;
         std::cerr << "pbvs_excite: " << config_path << ": ellipse centre ["
                   << motion.center_B.transpose() << "] m, radii [" << motion.radii.transpose()
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
           command.source_utime = status->joints.utime;
           command.position = q;
           command.velocity = pbvs::JointVector::Zero(q.size());
-          const pbvs::BusEvent event = endpoint.Encode("ROBOT_COMMAND", pbvs::ToLcm(command));
+          const pbvs::BusEvent event = endpoint.Encode(pbvs::kRobotCommandChannel, pbvs::ToLcm(command));
           lcm.publish(event.channel, event.data.data(), static_cast<unsigned>(event.data.size()));
           next += period_us;
           while (pbvs::MonotonicUtime() < next && !pbvs::ShutdownRequested()) {

@@ -9,6 +9,7 @@
 
 #include "config/command_line.h"
 #include "evaluation/bus_log.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -21,18 +22,12 @@ that HOLD, any true joint (SIM_ROBOT_TRUTH) moves more than RAD (default 0.001) 
 end of the log (which must go on for at least 0.5 s). The braking distance is reported.
 )";
 
-double ParseNumber(const pbvs::CommandLine& cli, const std::string& flag, double fallback) {
-  if (!cli.Has(flag)) return fallback;
-  const std::string text = cli.Get(flag, "");
-  size_t used = 0;
-  double value = std::nan("");
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !(value >= 0.0)) {
-    throw pbvs::CommandLineError("--" + flag + ": expected a number >= 0, received '" + text + "'");
+// --flag as a number >= 0 (fallback if absent).
+double NonNegative(const pbvs::CommandLine& cli, const std::string& flag, double fallback) {
+  const double value = cli.GetDouble(flag, fallback);
+  if (value < 0.0) {
+    throw pbvs::CommandLineError("--" + flag + ": expected a number >= 0, received '" +
+                                 cli.Get(flag, "") + "'");
   }
   return value;
 }
@@ -52,12 +47,12 @@ int main(int argc, char** argv) {
                 << kUsage;
       return 2;
     }
-    const double max_delay_ms = ParseNumber(cli, "max-hold-delay-ms", 250.0);
-    const double max_motion = ParseNumber(cli, "max-joint-motion", 0.001);
+    const double max_delay_ms = NonNegative(cli, "max-hold-delay-ms", 250.0);
+    const double max_motion = NonNegative(cli, "max-joint-motion", 0.001);
     const pbvs::BusLog log = pbvs::ReadBusLog(cli.positional()[0]);
-    const auto& poses = log.channels.find("TARGET_POSE");
-    const auto& statuses = log.channels.find("PBVS_STATUS");
-    const auto& truths = log.channels.find("SIM_ROBOT_TRUTH");
+    const auto& poses = log.channels.find(pbvs::kTargetPoseChannel);
+    const auto& statuses = log.channels.find(pbvs::kServoStatusChannel);
+    const auto& truths = log.channels.find(pbvs::kSimRobotTruthChannel);
     if (poses == log.channels.end() || statuses == log.channels.end() ||
         truths == log.channels.end()) {
       throw std::runtime_error("expected TARGET_POSE, PBVS_STATUS and SIM_ROBOT_TRUTH in the log");

@@ -14,7 +14,7 @@
 
 #include <unistd.h>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "bus/log_reader.h"
 #include "bus/message_fuzzer.h"
 #include "runtime/process.h"

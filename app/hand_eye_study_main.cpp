@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,21 +51,8 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   options.max_views = cli.GetInt("views", options.max_views, 3);
   options.seed = static_cast<uint64_t>(cli.GetInt("seed", 1, 0));
   options.board = pbvs::ParseBoardSpec(cli.Get("board", "chessboard:9x6:0.009"));
-  auto list = [&](const std::string& flag, std::vector<double>* out) {
-    if (!cli.Has(flag)) return;
-    out->clear();
-    std::stringstream text(cli.Get(flag, ""));
-    for (std::string item; std::getline(text, item, ',');) {
-      try {
-        out->push_back(std::stod(item));
-      } catch (const std::exception&) {
-        throw pbvs::CommandLineError("--" + flag + ": expected degrees separated by commas, received '" +
-                                     cli.Get(flag, "") + "'");
-      }
-    }
-  };
-  list("tilts", &options.plan.tilts_deg);
-  list("rolls", &options.plan.rolls_deg);
+  if (cli.Has("tilts")) options.plan.tilts_deg = pbvs::ParseNumberList("tilts", cli.Get("tilts", ""));
+  if (cli.Has("rolls")) options.plan.rolls_deg = pbvs::ParseNumberList("rolls", cli.Get("rolls", ""));
   const pbvs::SerialArm arm(robot.arm);
   std::cerr << kName << ": " << options.trials << " trials at " << options.pixel_noise_px
             << " px ..." << std::endl;

@@ -35,20 +35,6 @@ struct Check {
   }
 };
 
-double ParseNumber(const std::string& flag, const std::string& text) {
-  size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value)) {
-    throw pbvs::CommandLineError("--" + flag + ": expected a number, received '" + text + "'");
-  }
-  return value;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -100,7 +86,7 @@ int main(int argc, char** argv) {
           throw pbvs::CommandLineError("--min-rate: expected CH=HZ, received '" + item + "'");
         }
         const std::string channel = item.substr(0, equals);
-        const double min_rate = ParseNumber("min-rate", item.substr(equals + 1));
+        const double min_rate = pbvs::ParseNumber("min-rate", item.substr(equals + 1));
         const auto it = log.channels.find(channel);
         const double rate = it == log.channels.end() ? 0.0 : it->second.Rate();
         check.Expect(rate >= min_rate, channel + ": expected >= " + std::to_string(min_rate) +
@@ -116,7 +102,7 @@ int main(int argc, char** argv) {
           throw pbvs::CommandLineError("--max-loss: expected CH=FRACTION, received '" + item + "'");
         }
         const std::string channel = item.substr(0, equals);
-        const double max_loss = ParseNumber("max-loss", item.substr(equals + 1));
+        const double max_loss = pbvs::ParseNumber("max-loss", item.substr(equals + 1));
         const auto it = log.channels.find(channel);
         check.Expect(it != log.channels.end() && it->second.sequence_span > 0,
                      channel + ": expected messages with sequence numbers, received none");
@@ -138,7 +124,7 @@ int main(int argc, char** argv) {
     json << ",\n  \"images\": {\"received\": " << log.images.size()
          << ", \"missing\": " << image_drops << "}";
     if (cli.Has("max-image-drops")) {
-      const double max_drops = ParseNumber("max-image-drops", cli.Get("max-image-drops", ""));
+      const double max_drops = pbvs::ParseNumber("max-image-drops", cli.Get("max-image-drops", ""));
       check.Expect(image_drops <= max_drops, "images: " + std::to_string(image_drops) + " missing");
     }
 
@@ -150,7 +136,7 @@ int main(int argc, char** argv) {
     json << ",\n  \"encoders\": {\"samples\": " << encoders.samples
          << ", \"rms_rad\": " << encoders.rms_rad << ", \"max_rad\": " << encoders.max_rad << "}";
     if (cli.Has("max-encoder-error")) {
-      const double limit = ParseNumber("max-encoder-error", cli.Get("max-encoder-error", ""));
+      const double limit = pbvs::ParseNumber("max-encoder-error", cli.Get("max-encoder-error", ""));
       check.Expect(encoders.samples > 0, "encoders: no status with truth around it");
       check.Expect(encoders.max_rad <= limit,
                    "encoders: max error " + std::to_string(encoders.max_rad) + " rad");
@@ -179,12 +165,12 @@ int main(int argc, char** argv) {
                    "tracking: " + std::to_string(tracking.label_swaps) + " label swaps");
     }
     if (cli.Has("max-track-rms")) {
-      const double limit = ParseNumber("max-track-rms", cli.Get("max-track-rms", ""));
+      const double limit = pbvs::ParseNumber("max-track-rms", cli.Get("max-track-rms", ""));
       check.Expect(tracking.rms_px <= limit,
                    "tracking: RMS " + std::to_string(tracking.rms_px) + " px");
     }
     if (cli.Has("max-track-max")) {
-      const double limit = ParseNumber("max-track-max", cli.Get("max-track-max", ""));
+      const double limit = pbvs::ParseNumber("max-track-max", cli.Get("max-track-max", ""));
       check.Expect(tracking.max_px <= limit,
                    "tracking: max " + std::to_string(tracking.max_px) + " px");
     }

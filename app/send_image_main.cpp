@@ -13,6 +13,7 @@
 #include "bus/message_auth.h"
 #include "pbvs/image_t.hpp"
 #include "runtime/process.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -47,8 +48,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < count && !pbvs::ShutdownRequested(); ++i) {
       image.utime = pbvs::NowUtime();
       image.seq = i;
-      const std::vector<uint8_t> bytes = signer.Encode("CAMERA_IMAGE", image);
-      lcm.publish("CAMERA_IMAGE", bytes.data(), static_cast<unsigned>(bytes.size()));
+      const std::vector<uint8_t> bytes = signer.Encode(pbvs::kCameraImageChannel, image);
+      lcm.publish(pbvs::kCameraImageChannel, bytes.data(), static_cast<unsigned>(bytes.size()));
       std::this_thread::sleep_for(std::chrono::milliseconds(1000 / rate));
     }
     std::cerr << "pbvs_send_image: sent " << count << (cli.Has("bad-size") ? " malformed" : "")

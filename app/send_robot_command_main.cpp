@@ -21,11 +21,12 @@
 #include "bus/message_auth.h"
 #include "lcm_bridge/robot_translators.h"
 #include "runtime/process.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
 constexpr const char* kName = "pbvs_send_robot_command";
-constexpr const char* kChannel = "ROBOT_COMMAND";
+constexpr const char* kChannel = pbvs::kRobotCommandChannel;
 
 constexpr const char* kUsage = R"(usage: pbvs_send_robot_command --joints "q1,q2,...,qn" [options]
 
@@ -47,11 +48,10 @@ Messages are signed with the run's bus key from $PBVS_BUS_KEY_FILE if it is set 
 refuses unsigned commands).
 )";
 
+// text as a number >= min_value (CommandLine's parser, then the bound).
 double ParseDouble(const std::string& flag, const std::string& text, double min_value) {
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(value) || value < min_value) {
+  const double value = pbvs::ParseNumber(flag, text);
+  if (value < min_value) {
     std::ostringstream expected;
     expected << "a number >= " << min_value;
     throw pbvs::CommandLineError("--" + flag + ": expected " + expected.str() + ", received '" +

@@ -16,20 +16,21 @@
 #include <vector>
 
 #include "bus/bus_endpoint.h"
-#include "lcm_bridge/live_bus.h"
+#include "runtime/live_bus.h"
 #include "runtime/process.h"
 #include "runtime/throttled_log.h"
 #include "tracking/feature_tracker.h"
 #include "tracking/frame_timing.h"
 #include "tracking/tracker_bus.h"
 #include "tracking/tracker_config.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
 constexpr const char* kName = "pbvs_tracker";
-constexpr const char* kImageChannel = "CAMERA_IMAGE";
-constexpr const char* kPredictionChannel = "FEATURE_PREDICTION";
-constexpr const char* kFeaturesChannel = "IMAGE_FEATURES";
+constexpr const char* kImageChannel = pbvs::kCameraImageChannel;
+constexpr const char* kPredictionChannel = pbvs::kFeaturePredictionChannel;
+constexpr const char* kFeaturesChannel = pbvs::kImageFeaturesChannel;
 constexpr int64_t kReportIntervalUtime = 5000000;  // the periodic log line, us
 constexpr int kReceiveTimeoutMs = 100;             // bounds the reaction to SIGINT / SIGTERM
 // Images queued in LCM at most: a tracker that falls behind drops old frames rather than

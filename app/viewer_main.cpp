@@ -26,6 +26,7 @@
 #include "lcm_bridge/target_translators.h"
 #include "runtime/process.h"
 #include "viewer/overlay.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
@@ -60,31 +61,31 @@ class Receiver {
     const void* data = buffer->data;
     const std::size_t size = static_cast<std::size_t>(buffer->data_size);
     Latest* l = latest_;
-    if (channel == "CAMERA_IMAGE") {
+    if (channel == pbvs::kCameraImageChannel) {
       if (auto image = Take<pbvs::image_t, pbvs::GrayImage>(channel, data, size, now)) {
         l->inputs.image = std::move(*image);
         l->have_image = true;
       }
-    } else if (channel == "IMAGE_FEATURES") {
+    } else if (channel == pbvs::kImageFeaturesChannel) {
       if (auto frame = Take<pbvs::image_features_t, pbvs::FeatureFrame>(channel, data, size, now)) {
         l->features_by_utime[frame->utime] = *frame;
         while (l->features_by_utime.size() > 30) l->features_by_utime.erase(l->features_by_utime.begin());
       }
-    } else if (channel == "FEATURE_PREDICTION") {
+    } else if (channel == pbvs::kFeaturePredictionChannel) {
       if (auto frame = Take<pbvs::image_features_t, pbvs::FeatureFrame>(channel, data, size, now)) {
         l->inputs.prediction = std::move(*frame);
       }
-    } else if (channel == "TARGET_POSE") {
+    } else if (channel == pbvs::kTargetPoseChannel) {
       if (auto pose = Take<pbvs::target_pose_t, pbvs::PoseEstimate>(channel, data, size, now)) {
         l->inputs.pose = *pose;
         l->poses_by_utime[pose->utime] = *pose;
         while (l->poses_by_utime.size() > 30) l->poses_by_utime.erase(l->poses_by_utime.begin());
       }
-    } else if (channel == "TARGET_MODEL") {
+    } else if (channel == pbvs::kTargetModelChannel) {
       if (auto model = Take<pbvs::target_model_t, pbvs::ModelEstimate>(channel, data, size, now)) {
         l->inputs.model = std::move(*model);
       }
-    } else if (channel == "PBVS_STATUS") {
+    } else if (channel == pbvs::kServoStatusChannel) {
       if (auto servo = Take<pbvs::servo_status_t, pbvs::ServoStatus>(channel, data, size, now)) {
         l->inputs.servo = std::move(*servo);
       }
@@ -144,8 +145,8 @@ int main(int argc, char** argv) {
         pbvs::BusGate gate(gate_options, key, why);
         if (!key) std::cerr << "pbvs_viewer: " << why << ": showing unauthenticated messages\n";
         Receiver receiver(&gate, &latest);
-        for (const char* channel : {"CAMERA_IMAGE", "IMAGE_FEATURES", "FEATURE_PREDICTION",
-                                    "TARGET_POSE", "TARGET_MODEL", "PBVS_STATUS"}) {
+        for (const char* channel : {pbvs::kCameraImageChannel, pbvs::kImageFeaturesChannel, pbvs::kFeaturePredictionChannel,
+                                    pbvs::kTargetPoseChannel, pbvs::kTargetModelChannel, pbvs::kServoStatusChannel}) {
           lcm.subscribe(channel, &Receiver::OnMessage, &receiver);
         }
         std::cerr << "pbvs_viewer: camera " << camera_config.intrinsics.width << "x"

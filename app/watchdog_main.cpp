@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "bus/bus_key.h"
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "bus/message_auth.h"
 #include "bus/process_health.h"
 #include "bus/clock_offset.h"

@@ -29,13 +29,14 @@
 #include "lcm_bridge/sim_translators.h"
 #include "runtime/rate_limited_log.h"
 #include "runtime/process.h"
+#include "lcm_bridge/channels.h"
 
 namespace {
 
 constexpr const char* kName = "pbvs_camera_sim";
-constexpr const char* kTruthChannel = "SIM_ROBOT_TRUTH";
-constexpr const char* kImageChannel = "CAMERA_IMAGE";
-constexpr const char* kSimTruthChannel = "SIM_TRUTH";
+constexpr const char* kTruthChannel = pbvs::kSimRobotTruthChannel;
+constexpr const char* kImageChannel = pbvs::kCameraImageChannel;
+constexpr const char* kSimTruthChannel = pbvs::kSimTruthChannel;
 
 constexpr int64_t kTruthHistoryUtime = 2000000;    // us of joint truth kept
 constexpr int64_t kLogIntervalUtime = 2000000;     // us between repeats of one warning

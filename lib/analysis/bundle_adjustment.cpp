@@ -1,5 +1,7 @@
 #include "analysis/bundle_adjustment.h"
 
+#include "geometry/so3.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -31,12 +33,7 @@ struct NormalEquations {
 };
 
 void CheckFinitePose(const Pose& X, const std::string& what) {
-  if (!X.matrix().allFinite()) {
-    std::ostringstream msg;
-    msg << kWhere << ": " << what << ": expected a finite pose, received\n" << X.matrix();
-    throw std::invalid_argument(msg.str());
-  }
-  CheckRotation(X.linear(), (std::string(kWhere) + ": " + what).c_str());
+  CheckRigid(X, std::string(kWhere) + ": " + what);
 }
 
 // The retraction whose first order ProjectionJacobian differentiates:

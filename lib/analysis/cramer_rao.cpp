@@ -1,21 +1,13 @@
 #include "analysis/cramer_rao.h"
 
+#include "geometry/so3.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <sstream>
 #include <stdexcept>
 
 namespace pbvs {
-namespace {
-
-Matrix3 Skew(const Vector3& v) {
-  Matrix3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
-}  // namespace
-
 Eigen::MatrixXd ProjectionJacobian(const PinholeCamera& camera, const TargetLayout& layout,
                                    const Eigen::Matrix3Xd& points_O, const Pose& X_BO,
                                    const Pose& X_BC, int j) {

@@ -1,6 +1,6 @@
 #include "bus/bus_endpoint.h"
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "bus/stream_follower.h"
 #include "lcm_bridge/lcm_codec.h"
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "pbvs/image_features_t.hpp"
 #include "pbvs/image_t.hpp"
 #include "pbvs/process_health_t.hpp"
@@ -145,7 +145,7 @@ process_health_t Health(int64_t now_utime) {
   m.note = "fuzzing";
   m.num_inputs = 1;
   m.inputs.resize(1);
-  m.inputs[0].channel = "ROBOT_STATUS";
+  m.inputs[0].channel = kRobotStatusChannel;
   return m;
 }
 

@@ -3,7 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/image_translators.h"
 
 namespace pbvs {

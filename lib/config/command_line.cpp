@@ -1,5 +1,7 @@
 #include "config/command_line.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -75,20 +77,34 @@ int CommandLine::GetInt(const std::string& flag, int default_value, int min_valu
   return value;
 }
 
-double CommandLine::GetDouble(const std::string& flag, double default_value) const {
-  const auto it = values_.find(flag);
-  if (it == values_.end()) return default_value;
+double ParseNumber(const std::string& flag, const std::string& text) {
   size_t used = 0;
   double value = 0.0;
   try {
-    value = std::stod(it->second, &used);
+    value = std::stod(text, &used);
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != it->second.size() || !std::isfinite(value)) {
-    throw CommandLineError("--" + flag + ": expected a number, received '" + it->second + "'");
+  if (used == 0 || used != text.size() || !std::isfinite(value)) {
+    throw CommandLineError("--" + flag + ": expected a number, received '" + text + "'");
   }
   return value;
+}
+
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) values.push_back(ParseNumber(flag, item));
+  if (values.empty()) {
+    throw CommandLineError("--" + flag + ": expected numbers separated by commas, received '" +
+                           text + "'");
+  }
+  return values;
+}
+
+double CommandLine::GetDouble(const std::string& flag, double default_value) const {
+  const auto it = values_.find(flag);
+  return it == values_.end() ? default_value : ParseNumber(flag, it->second);
 }
 
 }  // namespace pbvs

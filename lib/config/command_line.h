@@ -15,6 +15,12 @@ class CommandLineError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Parses text (the value of --flag, or one item of it) as a finite number. Throws
+// CommandLineError "--flag: expected a number, received 'text'".
+double ParseNumber(const std::string& flag, const std::string& text);
+// Comma-separated finite numbers ("0.1,-0.3,2"), each as ParseNumber.
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text);
+
 class CommandLine {
  public:
   // `value_flags` take a value, `switch_flags` do not (names without the leading --).

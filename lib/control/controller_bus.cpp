@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/bus_names.h"
 #include "lcm_bridge/robot_translators.h"
 #include "lcm_bridge/servo_translators.h"

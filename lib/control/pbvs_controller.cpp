@@ -1,5 +1,7 @@
 #include "control/pbvs_controller.h"
 
+#include "geometry/so3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -26,16 +28,6 @@ std::string Fixed(double value, int digits) {
   std::ostringstream text;
   text << std::fixed << std::setprecision(digits) << value;
   return text.str();
-}
-
-bool IsRigid(const Pose& X) {
-  if (!X.matrix().allFinite()) return false;
-  try {
-    CheckRotation(X.linear(), "pose");
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-  return true;
 }
 
 // RequireOption with this file's prefix.

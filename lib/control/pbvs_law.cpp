@@ -1,5 +1,7 @@
 #include "control/pbvs_law.h"
 
+#include "geometry/so3.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -23,11 +25,7 @@ namespace pbvs {
 namespace {
 
 void CheckPoseArgument(const Pose& X, const char* name) {
-  if (!X.matrix().allFinite()) {
-    throw std::invalid_argument(std::string("PBVS law: ") + name +
-                                ": expected finite numbers, received NaN or infinity");
-  }
-  CheckRotation(X.linear(), (std::string("PBVS law: ") + name + " rotation").c_str());
+  CheckRigid(X, std::string("PBVS law: ") + name);
 }
 
 // Moore-Penrose pseudo-inverse by SVD; singular values below 1e-9 of the largest count as

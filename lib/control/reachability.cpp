@@ -1,5 +1,7 @@
 #include "control/reachability.h"
 
+#include "geometry/so3.h"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,16 +13,6 @@ namespace pbvs {
 namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
-
-bool IsRigid(const Pose& X) {
-  if (!X.matrix().allFinite()) return false;
-  try {
-    CheckRotation(X.linear(), "pose");
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-  return true;
-}
 
 }  // namespace
 

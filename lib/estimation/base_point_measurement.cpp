@@ -1,18 +1,10 @@
 #include "estimation/base_point_measurement.h"
 
+#include "geometry/so3.h"
+
 #include <Eigen/Geometry>
 
 namespace pbvs {
-namespace {
-
-Matrix3 Skew(const Vector3& v) {
-  Matrix3 S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
-
-}  // namespace
-
 BasePointMeasurement BasePointMeasurementOf(const ModelMeasurement& measurement) {
   BasePointMeasurement result;
   for (size_t j = 0; j < measurement.triangulated.size(); ++j) {

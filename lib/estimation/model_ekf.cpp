@@ -1,5 +1,7 @@
 #include "estimation/model_ekf.h"
 
+#include "geometry/so3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -40,12 +42,6 @@ void RequirePositive(double value, const char* name) {
     msg << "model EKF: " << name << ": expected a finite number > 0, received " << value;
     throw std::invalid_argument(msg.str());
   }
-}
-
-Matrix3 Skew(const Vector3& v) {
-  Matrix3 S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
 }
 
 // The right Jacobian of SO(3): Exp(omega + d) = Exp(omega) Exp(Jr(omega) d) to first order.

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "bus/bus_endpoint.h"
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "estimator_node/estimator_node.h"
 #include "runtime/throttled_log.h"
 

@@ -7,6 +7,7 @@
 
 #include "estimator_node/end_effector_motion.h"
 #include "lcm_bridge/bus_names.h"
+#include "lcm_bridge/channels.h"
 
 namespace pbvs {
 namespace {
@@ -72,9 +73,9 @@ void EstimatorNodeOptions::Validate() const {
 }
 
 const char* ChannelOf(const EstimatorNodeMessage& message) {
-  if (std::holds_alternative<ModelEstimate>(message)) return "TARGET_MODEL";
-  if (std::holds_alternative<PoseEstimate>(message)) return "TARGET_POSE";
-  return "FEATURE_PREDICTION";
+  if (std::holds_alternative<ModelEstimate>(message)) return kTargetModelChannel;
+  if (std::holds_alternative<PoseEstimate>(message)) return kTargetPoseChannel;
+  return kFeaturePredictionChannel;
 }
 
 bool IsFinite(const PoseEstimate& estimate) {

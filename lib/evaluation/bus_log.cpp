@@ -23,6 +23,7 @@
 #include "pbvs/sim_truth_t.hpp"
 #include "pbvs/target_model_t.hpp"
 #include "pbvs/target_pose_t.hpp"
+#include "lcm_bridge/channels.h"
 
 namespace pbvs {
 namespace {
@@ -145,24 +146,24 @@ BusLog ReadBusLog(const std::string& path, const BusLogOptions& options) {
   BusGate* g = &gate;
   using Decoder = std::function<int64_t(const LogRecord&)>;
   const std::map<std::string, Decoder> decoders = {
-      {"ROBOT_STATUS",
+      {kRobotStatusChannel,
        [&](const LogRecord& e) { return DecodeInto<robot_status_t>(g, e, &log.robot_status); }},
-      {"ROBOT_COMMAND",
+      {kRobotCommandChannel,
        [&](const LogRecord& e) { return DecodeInto<robot_command_t>(g, e, &log.robot_command); }},
-      {"SIM_ROBOT_TRUTH",
+      {kSimRobotTruthChannel,
        [&](const LogRecord& e) { return DecodeInto<sim_robot_truth_t>(g, e, &log.robot_truth); }},
-      {"CAMERA_IMAGE", [&](const LogRecord& e) { return DecodeImageHeader(g, e, &log.images); }},
-      {"IMAGE_FEATURES",
+      {kCameraImageChannel, [&](const LogRecord& e) { return DecodeImageHeader(g, e, &log.images); }},
+      {kImageFeaturesChannel,
        [&](const LogRecord& e) { return DecodeInto<image_features_t>(g, e, &log.features); }},
-      {"FEATURE_PREDICTION",
+      {kFeaturePredictionChannel,
        [&](const LogRecord& e) { return DecodeInto<image_features_t>(g, e, &log.predictions); }},
-      {"SIM_TRUTH",
+      {kSimTruthChannel,
        [&](const LogRecord& e) { return DecodeInto<sim_truth_t>(g, e, &log.sim_truth); }},
-      {"TARGET_POSE",
+      {kTargetPoseChannel,
        [&](const LogRecord& e) { return DecodeInto<target_pose_t>(g, e, &log.target_pose); }},
-      {"TARGET_MODEL",
+      {kTargetModelChannel,
        [&](const LogRecord& e) { return DecodeInto<target_model_t>(g, e, &log.target_model); }},
-      {"PBVS_STATUS",
+      {kServoStatusChannel,
        [&](const LogRecord& e) { return DecodeInto<servo_status_t>(g, e, &log.servo_status); }},
   };
   SequenceCounts sequences;

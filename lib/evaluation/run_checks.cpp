@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "lcm_bridge/bus_names.h"
+#include "lcm_bridge/channels.h"
 
 namespace pbvs {
 namespace {
@@ -25,7 +26,7 @@ std::string At(int64_t utime, int64_t origin) {
 }  // namespace
 
 std::optional<double> MaxJointMotion(const BusLog& log, int64_t from_utime, int64_t to_utime) {
-  const std::vector<int64_t>& t = ReceiveTimes(log, "SIM_ROBOT_TRUTH");
+  const std::vector<int64_t>& t = ReceiveTimes(log, kSimRobotTruthChannel);
   std::optional<Eigen::VectorXd> start;
   double motion = 0.0;
   for (std::size_t i = 0; i < t.size() && i < log.robot_truth.size(); ++i) {
@@ -39,7 +40,7 @@ std::optional<double> MaxJointMotion(const BusLog& log, int64_t from_utime, int6
 }
 
 std::optional<int64_t> FirstFaultFlag(const BusLog& log, int flags, int64_t from_utime) {
-  const std::vector<int64_t>& t = ReceiveTimes(log, "ROBOT_STATUS");
+  const std::vector<int64_t>& t = ReceiveTimes(log, kRobotStatusChannel);
   for (std::size_t i = 0; i < t.size() && i < log.robot_status.size(); ++i) {
     if (t[i] >= from_utime && (log.robot_status[i].fault_flags & flags) != 0) return t[i];
   }
@@ -48,9 +49,9 @@ std::optional<int64_t> FirstFaultFlag(const BusLog& log, int flags, int64_t from
 
 ServoSafety CheckServoSafety(const BusLog& log, int min_features) {
   ServoSafety safety;
-  const std::vector<int64_t>& status_t = ReceiveTimes(log, "PBVS_STATUS");
-  const std::vector<int64_t>& pose_t = ReceiveTimes(log, "TARGET_POSE");
-  const std::vector<int64_t>& model_t = ReceiveTimes(log, "TARGET_MODEL");
+  const std::vector<int64_t>& status_t = ReceiveTimes(log, kServoStatusChannel);
+  const std::vector<int64_t>& pose_t = ReceiveTimes(log, kTargetPoseChannel);
+  const std::vector<int64_t>& model_t = ReceiveTimes(log, kTargetModelChannel);
   const int64_t origin = status_t.empty() ? 0 : status_t.front();
   // Each pose with what was known of its model version when it arrived: the estimator
   // publishes a new version's TARGET_MODEL before the first pose made with it.
@@ -102,7 +103,7 @@ ServoSafety CheckServoSafety(const BusLog& log, int min_features) {
 
 ModeHistory DescribeModes(const BusLog& log) {
   ModeHistory history;
-  const std::vector<int64_t>& t = ReceiveTimes(log, "PBVS_STATUS");
+  const std::vector<int64_t>& t = ReceiveTimes(log, kServoStatusChannel);
   if (log.servo_status.empty() || t.empty()) return history;
   std::ostringstream changes;
   bool servoed = false;

@@ -6,9 +6,10 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "lcm_bridge/bus_names.h"
 #include "target/target_layout.h"
+#include "lcm_bridge/channels.h"
 
 namespace pbvs {
 namespace {
@@ -114,7 +115,7 @@ void EvaluateChannels(const BusLog& log, RunEvaluation* r) {
     for (size_t i = 1; i < log.images.size(); ++i) {
       gaps += std::max<int64_t>(0, log.images[i].seq - log.images[i - 1].seq - 1);
     }
-    r->channels["CAMERA_IMAGE"].dropped = gaps;
+    r->channels[kCameraImageChannel].dropped = gaps;
     std::unordered_set<int64_t> feature_times, truth_times, pose_times;
     for (const FeatureFrame& f : log.features) feature_times.insert(f.utime);
     for (const SimTruth& t : log.sim_truth) truth_times.insert(t.utime);
@@ -128,9 +129,9 @@ void EvaluateChannels(const BusLog& log, RunEvaluation* r) {
     for (size_t i = 0; i + 1 < log.features.size(); ++i) {
       no_pose += pose_times.count(log.features[i].utime) ? 0 : 1;
     }
-    if (log.channels.count("IMAGE_FEATURES")) r->channels["IMAGE_FEATURES"].dropped = no_features;
-    if (log.channels.count("SIM_TRUTH")) r->channels["SIM_TRUTH"].dropped = no_truth;
-    if (log.channels.count("TARGET_POSE")) r->channels["TARGET_POSE"].dropped = no_pose;
+    if (log.channels.count(kImageFeaturesChannel)) r->channels[kImageFeaturesChannel].dropped = no_features;
+    if (log.channels.count(kSimTruthChannel)) r->channels[kSimTruthChannel].dropped = no_truth;
+    if (log.channels.count(kTargetPoseChannel)) r->channels[kTargetPoseChannel].dropped = no_pose;
   }
   if (!log.features.empty()) {
     std::vector<int64_t> seqs;
@@ -139,7 +140,7 @@ void EvaluateChannels(const BusLog& log, RunEvaluation* r) {
     seqs.erase(std::unique(seqs.begin(), seqs.end()), seqs.end());
     for (size_t i = 1; i < seqs.size(); ++i) r->images_not_tracked += seqs[i] - seqs[i - 1] - 1;
   }
-  const auto status = log.channels.find("ROBOT_STATUS");
+  const auto status = log.channels.find(kRobotStatusChannel);
   if (status != log.channels.end() && status->second.message_utime.size() > 2) {
     std::vector<int64_t> intervals;
     const std::vector<int64_t>& t = status->second.message_utime;
@@ -149,7 +150,7 @@ void EvaluateChannels(const BusLog& log, RunEvaluation* r) {
     const int64_t median = sorted[sorted.size() / 2];
     int64_t long_gaps = 0;
     for (const int64_t dt : intervals) long_gaps += dt > 2 * median ? 1 : 0;
-    r->channels["ROBOT_STATUS"].dropped = long_gaps;
+    r->channels[kRobotStatusChannel].dropped = long_gaps;
   }
 }
 
@@ -173,7 +174,7 @@ RunEvaluation EvaluateRun(const BusLog& log, const EvaluationOptions& options) {
   }
   // When each image reached the bus (the logger's receive time), by exposure utime.
   std::unordered_map<int64_t, int64_t> image_arrival;
-  const auto images = log.channels.find("CAMERA_IMAGE");
+  const auto images = log.channels.find(kCameraImageChannel);
   if (images != log.channels.end()) {
     for (size_t i = 0; i < log.images.size() && i < images->second.receive_utime.size(); ++i) {
       image_arrival[log.images[i].utime] = images->second.receive_utime[i];

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "lcm_bridge/bus_types.h"
 
 namespace pbvs {

@@ -6,7 +6,7 @@
 
 #include "analysis/bundle_adjustment.h"
 #include "analysis/cramer_rao.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "experiment/estimator_trial.h"
 #include "experiment/view_simulator.h"
 

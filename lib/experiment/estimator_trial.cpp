@@ -10,7 +10,7 @@
 #include <string>
 
 #include "estimation/estimator_factory.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 
 namespace pbvs {
 namespace {

@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "experiment/json_format.h"
 
 namespace pbvs {

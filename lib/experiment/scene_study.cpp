@@ -12,7 +12,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/bundle_adjustment.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "experiment/estimator_trial.h"
 #include "experiment/json_format.h"
 #include "experiment/scene_distribution.h"

@@ -5,8 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "evaluation/plot.h"
-#include "experiment/error_metrics.h"
+#include "metrics/plot.h"
+#include "metrics/error_metrics.h"
 
 namespace pbvs {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "estimation/model_measurement.h"
 #include "estimation/rough_estimator.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "experiment/view_simulator.h"
 #include "target/target_frame.h"
 

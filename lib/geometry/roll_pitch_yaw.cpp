@@ -1,5 +1,7 @@
 #include "geometry/roll_pitch_yaw.h"
 
+#include "geometry/so3.h"
+
 #include <cmath>
 
 namespace pbvs {
@@ -24,12 +26,6 @@ Matrix3 Rz(double a) {
   return R;
 }
 // d/da of the elementary rotations: R'(a) = R(a) * [e]x for the rotation axis e.
-Matrix3 Skew(const Vector3& v) {
-  Matrix3 S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
-
 }  // namespace
 
 Matrix3 RotationFromRpy(const Vector3& rpy) { return Rz(rpy[0]) * Ry(rpy[1]) * Rx(rpy[2]); }

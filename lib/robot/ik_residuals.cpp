@@ -1,5 +1,7 @@
 #include "robot/ik_residuals.h"
 
+#include "geometry/so3.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -8,12 +10,6 @@
 
 namespace pbvs {
 namespace {
-
-Matrix3 Skew(const Vector3& v) {
-  Matrix3 S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
 
 // Rotation vector (axis times angle, angle in [0, pi]) of R, through the quaternion so that
 // small angles keep full precision (acos of the trace would lose half the digits).

@@ -1,5 +1,7 @@
 #include "robot/inverse_kinematics.h"
 
+#include "geometry/so3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -29,15 +31,7 @@ constexpr double kMinRelativeCostDecrease = 1e-14;
 // 1 rad, because the short steps follow the gradient into local minima.)
 constexpr double kMaxJointStep = 1.0;
 
-void CheckPoseArgument(const Pose& X, const char* name) {
-  CheckRotation(X.linear(), (std::string(name) + " rotation").c_str());
-  if (!X.translation().allFinite()) {
-    std::ostringstream msg;
-    msg << name << " translation: expected finite numbers (m), received ["
-        << X.translation().transpose() << "]";
-    throw std::invalid_argument(msg.str());
-  }
-}
+void CheckPoseArgument(const Pose& X, const char* name) { CheckRigid(X, name); }
 
 void CheckPointArgument(const Vector3& p, const char* name) {
   if (!p.allFinite()) {

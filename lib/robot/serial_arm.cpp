@@ -1,5 +1,7 @@
 #include "robot/serial_arm.h"
 
+#include "geometry/so3.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -36,15 +38,7 @@ void CheckFinite(const DhJoint& joint, int index, const char* field, double valu
   }
 }
 
-void CheckPose(const Pose& X, const char* name) {
-  CheckRotation(X.linear(), (std::string(name) + " rotation").c_str());
-  if (!X.translation().allFinite()) {
-    std::ostringstream msg;
-    msg << name << " translation: expected finite numbers (m), received ["
-        << X.translation().transpose() << "]";
-    throw std::invalid_argument(msg.str());
-  }
-}
+void CheckPose(const Pose& X, const char* name) { CheckRigid(X, name); }
 
 void CheckMargin(double margin) {
   if (!std::isfinite(margin)) {

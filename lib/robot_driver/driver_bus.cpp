@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/bus_names.h"
 #include "lcm_bridge/robot_translators.h"
 

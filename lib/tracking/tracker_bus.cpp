@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/image_translators.h"
 

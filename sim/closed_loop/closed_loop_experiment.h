@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "closed_loop/closed_loop_scenario.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 
 namespace pbvs {
 

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/sim_translators.h"
 
 namespace pbvs {

@@ -10,8 +10,8 @@
 
 #include <unistd.h>
 
-#include "bus/channels.h"
-#include "lcm_bridge/live_bus.h"
+#include "lcm_bridge/channels.h"
+#include "runtime/live_bus.h"
 
 namespace pbvs {
 namespace {

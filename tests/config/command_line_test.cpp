@@ -124,5 +124,20 @@ TEST(CommandLineTest, GetDoubleParsesFiniteNumbersAndNamesTheFlag) {
   }
 }
 
+TEST(CommandLineTest, NumbersAndListsParseOrSayWhatCame) {
+  EXPECT_EQ(ParseNumber("rate", "2.5e1"), 25.0);
+  EXPECT_EQ(ParseNumberList("joints", "0.1,-0.3,2"), (std::vector<double>{0.1, -0.3, 2.0}));
+  for (const char* bad : {"", "1x", "nan", "inf", "--3"}) {
+    try {
+      ParseNumber("rate", bad);
+      ADD_FAILURE() << bad;
+    } catch (const CommandLineError& e) {
+      EXPECT_EQ(std::string(e.what()), std::string("--rate: expected a number, received '") + bad + "'");
+    }
+  }
+  EXPECT_THROW(ParseNumberList("joints", "0.1,,2"), CommandLineError);
+  EXPECT_THROW(ParseNumberList("joints", ""), CommandLineError);
+}
+
 }  // namespace
 }  // namespace pbvs

@@ -286,7 +286,7 @@ TEST(PbvsLawTest, RejectsInvalidInputsAndGains) {
   bad.translation().x() = std::numeric_limits<double>::quiet_NaN();
   ExpectThrowWithMessage<std::invalid_argument>(
       [&] { law.Compute(bad, Pose::Identity(), FlangeJacobian(arm, q)); },
-      {"X_EO", "expected finite numbers"});
+      {"X_EO", "expected a finite pose"});
   ArmJacobian J = FlangeJacobian(arm, q);
   J(2, 3) = std::numeric_limits<double>::infinity();
   ExpectThrowWithMessage<std::invalid_argument>(

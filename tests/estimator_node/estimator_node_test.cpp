@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "estimator_node/synthetic_bus_stream.h"
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/target_translators.h"
 #include "test_support/test_checks.h"

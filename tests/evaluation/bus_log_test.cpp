@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/robot_translators.h"
 #include "robot/a255_test_arm.h"
 #include "test_support/bus_test_support.h"

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 #include "test_support/scenario_fixtures.h"
 
 namespace pbvs {

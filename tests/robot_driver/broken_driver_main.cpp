@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/robot_translators.h"
 #include "robot/robot_sim_process.h"
 #include "runtime/process.h"

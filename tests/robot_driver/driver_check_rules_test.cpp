@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "robot/a255_test_arm.h"
 #include "robot/robot_sim.h"
 #include "robot/robot_sim_bus.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/image_translators.h"
 #include "test_support/bus_test_support.h"
 #include "tracking/dot_tracker.h"

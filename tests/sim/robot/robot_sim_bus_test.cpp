@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "bus/channels.h"
+#include "lcm_bridge/channels.h"
 #include "lcm_bridge/lcm_codec.h"
 #include "lcm_bridge/robot_translators.h"
 #include "robot/a255_test_arm.h"

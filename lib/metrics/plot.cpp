@@ -1,4 +1,4 @@
-#include "evaluation/plot.h"
+#include "metrics/plot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "experiment/error_metrics.h"
+#include "metrics/error_metrics.h"
 
 #include <algorithm>
 #include <cmath>
