@@ -275,7 +275,7 @@ std::vector<RuleResult> JudgeDriver(const DriverTrace& trace, const DriverCheckO
                                  std::to_string(errors.size()) +
                                  " samples (a constant offset cannot be seen)"));
     }
-    // The speed the joint reached, from the same fits, against its limit.
+    // The fastest the joint moved between two statuses, against its limit.
     double top = 0.0;
     for (size_t k = 1; k < t.size(); ++k) {
       if (t[k] > t[k - 1]) top = std::max(top, std::abs(q[k] - q[k - 1]) / (t[k] - t[k - 1]));

@@ -7,24 +7,6 @@
 namespace pbvs {
 namespace {
 
-JointServoOptions ServoOptions(const RobotSimOptions& options) {
-  const int n = static_cast<int>(options.robot.arm.joints.size());
-  JointServoOptions servo;
-  servo.max_velocity.resize(n);
-  for (int i = 0; i < n; ++i) servo.max_velocity[i] = options.robot.arm.joints[i].max_velocity;
-  servo.max_acceleration = Eigen::VectorXd::Constant(n, options.max_acceleration);
-  servo.rate_hz = options.servo_rate_hz;
-  return servo;
-}
-
-EncoderModelOptions EncoderOptions(const RobotSimOptions& options) {
-  EncoderModelOptions encoder;
-  encoder.resolution = options.robot.encoder_resolution;
-  encoder.noise_std = options.encoder_noise_std;
-  encoder.seed = options.seed;
-  return encoder;
-}
-
 const RobotSimOptions& Validated(const RobotSimOptions& options) {
   options.Validate();
   return options;
@@ -34,8 +16,8 @@ const RobotSimOptions& Validated(const RobotSimOptions& options) {
 
 ArmEmulator::ArmEmulator(const RobotSimOptions& options)
     : options_(Validated(options)),
-      servo_(ServoOptions(options_), options_.StartPosition()),
-      encoder_(EncoderOptions(options_), static_cast<int>(options_.robot.arm.joints.size())) {}
+      servo_(MakeServoOptions(options_), options_.StartPosition()),
+      encoder_(MakeEncoderOptions(options_), static_cast<int>(options_.robot.arm.joints.size())) {}
 
 std::string ArmEmulator::Handle(const std::string& line, int64_t now_utime) {
   ++requests_;

@@ -21,6 +21,14 @@ void Check(bool ok, const std::string& where, const std::string& expected, doubl
   }
 }
 
+// Validates before the members built from the options see them.
+const RobotSimOptions& Validated(const RobotSimOptions& options) {
+  options.Validate();
+  return options;
+}
+
+}  // namespace
+
 JointServoOptions MakeServoOptions(const RobotSimOptions& options) {
   const int n = static_cast<int>(options.robot.arm.joints.size());
   JointServoOptions servo;
@@ -39,14 +47,6 @@ EncoderModelOptions MakeEncoderOptions(const RobotSimOptions& options) {
   encoder.velocity_filter_time_constant = options.velocity_filter_s;
   return encoder;
 }
-
-// Validates before the members built from the options see them.
-const RobotSimOptions& Validated(const RobotSimOptions& options) {
-  options.Validate();
-  return options;
-}
-
-}  // namespace
 
 DriverContractOptions MakeContractOptions(const RobotSimOptions& options, int64_t start_utime) {
   DriverContractOptions contract;

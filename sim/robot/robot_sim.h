@@ -49,6 +49,9 @@ struct RobotSimOptions {
 
 // The contract's options for this sim (limits, expiry, margin, step) and start time.
 DriverContractOptions MakeContractOptions(const RobotSimOptions& options, int64_t start_utime);
+// The servo's and the encoders' options of the sim (also the arm emulator's arm).
+JointServoOptions MakeServoOptions(const RobotSimOptions& options);
+EncoderModelOptions MakeEncoderOptions(const RobotSimOptions& options);
 
 class RobotSim : public CommandHandler {
  public:
