@@ -139,10 +139,5 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"arm"};
-  spec.default_config = "arm_driver.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess({kName, kUsage, {"arm"}, {}, "arm_driver.yaml"}, argc, argv, Run);
 }

@@ -109,10 +109,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"images", "board", "out", "camera-name", "report", "min-images", "max-rms"};
-  spec.switch_flags = {"force"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"images", "board", "out", "camera-name", "report", "min-images", "max-rms"}, {"force"}}, argc, argv, Run);
 }

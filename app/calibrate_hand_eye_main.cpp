@@ -188,9 +188,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout"}, {}}, argc, argv, Run);
 }

@@ -39,35 +39,18 @@ options:
   --help            this text
 )";
 
-std::vector<double> ParseList(const std::string& flag, const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw pbvs::CommandLineError("--" + flag + ": expected comma-separated numbers, received '" +
-                                   text + "'");
-    }
-  }
-  return values;
-}
-
 int Run(const pbvs::CommandLine& cli, const std::string&) {
   if (!cli.Has("look-at")) throw pbvs::CommandLineError("--look-at: required, received none");
-  const std::vector<double> point = ParseList("look-at", cli.Get("look-at", ""));
+  const std::vector<double> point = pbvs::ParseNumberList("look-at", cli.Get("look-at", ""));
   if (point.size() != 3) {
     throw pbvs::CommandLineError("--look-at: expected X,Y,Z, received " +
                                  std::to_string(point.size()) + " numbers");
   }
   pbvs::ViewPlanOptions options;
   options.distance = cli.GetDouble("distance", options.distance);
-  if (cli.Has("tilts")) options.tilts_deg = ParseList("tilts", cli.Get("tilts", ""));
+  if (cli.Has("tilts")) options.tilts_deg = pbvs::ParseNumberList("tilts", cli.Get("tilts", ""));
   options.azimuths = cli.GetInt("azimuths", options.azimuths, 1);
-  if (cli.Has("rolls")) options.rolls_deg = ParseList("rolls", cli.Get("rolls", ""));
+  if (cli.Has("rolls")) options.rolls_deg = pbvs::ParseNumberList("rolls", cli.Get("rolls", ""));
   const pbvs::RobotConfig robot = pbvs::LoadRobotConfig(
       cli.Get("robot", pbvs::DefaultConfigPath("robot.yaml")));
   const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(
@@ -89,9 +72,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"look-at", "distance", "tilts", "azimuths", "rolls", "robot", "camera"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"look-at", "distance", "tilts", "azimuths", "rolls", "robot", "camera"}, {}}, argc, argv, Run);
 }

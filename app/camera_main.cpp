@@ -215,11 +215,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"source", "rate"};
-  spec.switch_flags = {"loop"};
-  spec.default_config = "camera_driver.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"source", "rate"}, {"loop"}, "camera_driver.yaml"}, argc, argv, Run);
 }

@@ -221,12 +221,13 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"status-rate",        "truth-rate",       "rate-tolerance", "min-received",
-                      "min-rejected",       "min-stale",        "final-mode",     "final-position",
-                      "min-unauthenticated", "min-foreign",
-                      "position-tolerance", "max-encoder-error"};
+  const pbvs::ProcessSpec spec{kName,
+                               kUsage,
+                               {"status-rate", "truth-rate", "rate-tolerance", "min-received",
+                                "min-rejected", "min-stale", "final-mode", "final-position",
+                                "min-unauthenticated", "min-foreign", "position-tolerance",
+                                "max-encoder-error"},
+                               {},
+                               ""};
   return pbvs::RunProcess(spec, argc, argv, Run);
 }

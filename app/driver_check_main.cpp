@@ -199,10 +199,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"driver", "driver-log"};
-  spec.default_config = "driver_check.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"driver", "driver-log"}, {}, "driver_check.yaml"}, argc, argv, Run);
 }

@@ -177,11 +177,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"replay", "out", "bus-key"};
-  spec.switch_flags = {"copy-input", "quiet"};
-  spec.default_config = "estimator_node.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"replay", "out", "bus-key"}, {"copy-input", "quiet"}, "estimator_node.yaml"}, argc, argv, Run);
 }

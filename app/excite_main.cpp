@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <lcm/lcm-cpp.hpp>
 #include <optional>
 #include <thread>
@@ -67,7 +68,8 @@ int main(int argc, char** argv) {
         if (!(approach_time >= 0.0))
           config.Fail("approach_time", "a time >= 0 s", std::to_string(approach_time));
         const pbvs::EllipseMotion motion = pbvs::LoadEllipseMotion(config.Child("motion"));
-        const double duration = std::stod(cli.Get("duration", "inf"));
+        const double duration = cli.Has("duration") ? cli.GetDouble("duration", 0.0, 0.0)
+                                                      : std::numeric_limits<double>::infinity();
         const pbvs::SerialArm arm(robot.arm);
         // Fails here, before moving anything, if the ellipse's start is out of reach.
         pbvs::JointVector q =

@@ -40,9 +40,5 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"frames", "out", "codec", "fps"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess({kName, kUsage, {"frames", "out", "codec", "fps"}, {}}, argc, argv, Run);
 }

@@ -72,9 +72,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"noise", "trials", "views", "board", "robot", "camera", "seed", "tilts", "rolls"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"noise", "trials", "views", "board", "robot", "camera", "seed", "tilts", "rolls"}, {}}, argc, argv, Run);
 }

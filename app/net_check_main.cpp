@@ -68,10 +68,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"camera"};
-  spec.switch_flags = {"images", "several-hosts", "strict"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"camera"}, {"images", "several-hosts", "strict"}}, argc, argv, Run);
 }

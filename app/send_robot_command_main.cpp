@@ -151,10 +151,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& /*config_path*/) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"joints", "rate", "duration", "age"};
-  spec.switch_flags = {"nan", "wrong-count", "unsigned"};
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"joints", "rate", "duration", "age"}, {"nan", "wrong-count", "unsigned"}}, argc, argv, Run);
 }

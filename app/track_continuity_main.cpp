@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "config/command_line.h"
+#include "runtime/process.h"
 #include "evaluation/bus_log.h"
 #include "evaluation/joint_motion.h"
 #include "evaluation/pose_error_stats.h"
@@ -32,119 +33,94 @@ options:
   --help
 )";
 
-double ParseSeconds(const std::string& flag, const std::string& text) {
-  size_t used = 0;
-  double value = -1.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !(value >= 0.0) || !std::isfinite(value)) {
-    throw pbvs::CommandLineError("--" + flag + ": expected seconds >= 0, received '" + text + "'");
-  }
-  return value;
-}
-
 int MaxIndex(const Eigen::VectorXd& v) {
   Eigen::Index i = 0;
   if (v.size() > 0) v.maxCoeff(&i);
   return static_cast<int>(i);
 }
 
+int Run(const pbvs::CommandLine& cli) {
+  const double from = cli.GetDouble("from", 0.0, 0.0);
+  const double pose_after = cli.GetDouble("pose-after", 10.0, 0.0);
+  std::cout << std::fixed
+            << "| run | frames | frames with a feature missing | losses | reacquisitions | "
+               "label swaps | prediction error px (mean / p95 / max) | outside window "
+               "(max fraction) | pose error RMS (max) | LOST poses | peak joint speed, "
+               "acceleration |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream json;
+  json << std::setprecision(8) << "[";
+  for (size_t i = 0; i < cli.positional().size(); ++i) {
+    const std::string& arg = cli.positional()[i];
+    const size_t equals = arg.find('=');
+    const std::string name = equals == std::string::npos ? arg : arg.substr(0, equals);
+    const std::string path = equals == std::string::npos ? arg : arg.substr(equals + 1);
+    const pbvs::BusLog log = pbvs::ReadBusLog(path);
+    const int64_t start = log.images.empty() ? 0 : log.images.front().utime;
+    const int64_t from_utime = start + static_cast<int64_t>(std::llround(from * 1e6));
+    const pbvs::TrackContinuity tracks =
+        pbvs::EvaluateTrackContinuity(log.features, log.predictions, from_utime);
+    const int width = log.images.empty() ? 640 : log.images.front().width;
+    const int height = log.images.empty() ? 480 : log.images.front().height;
+    std::vector<pbvs::FeatureFrame> counted;
+    for (const pbvs::FeatureFrame& f : log.features) {
+      if (f.utime >= from_utime) counted.push_back(f);
+    }
+    const pbvs::TrackingAccuracy accuracy =
+        pbvs::EvaluateTracking(counted, log.sim_truth, width, height);
+    const pbvs::PoseErrorStats pose = pbvs::EvaluatePoseErrors(log, pose_after);
+    std::vector<pbvs::SimRobotTruth> moving;
+    for (const pbvs::SimRobotTruth& t : log.robot_truth) {
+      if (t.utime >= from_utime) moving.push_back(t);
+    }
+    const pbvs::JointMotionPeaks motion = pbvs::EvaluateJointMotion(moving);
+    const double peak_speed = motion.samples > 0 ? motion.max_speed.maxCoeff() : 0.0;
+    const double peak_acceleration =
+        motion.samples > 0 ? motion.max_acceleration.maxCoeff() : 0.0;
+    const pbvs::SampleStatistics& error = tracks.prediction_error_px;
+    std::cout << std::setprecision(2) << "| " << name << " | " << tracks.frames << " | "
+              << tracks.frames_with_missing << " | " << tracks.losses << " | "
+              << tracks.reacquisitions << " | " << accuracy.label_swaps << " | " << error.mean
+              << " / " << error.p95 << " / " << error.max << " | " << tracks.outside_window
+              << " of " << tracks.window_fraction.count << " (" << tracks.window_fraction.max
+              << ") | " << 1e3 * pose.translation_rms_m << " mm (" << 1e3 * pose.translation_max_m
+              << "), " << pose.rotation_rms_rad * 180.0 / M_PI << " deg ("
+              << pose.rotation_max_rad * 180.0 / M_PI << ") | " << pose.lost << " | "
+              << peak_speed << " rad/s (joint " << MaxIndex(motion.max_speed) << "), "
+              << peak_acceleration << " rad/s^2 (joint " << MaxIndex(motion.max_acceleration)
+              << ") |\n";
+    json << (i == 0 ? "" : ",") << "\n  {\"name\": \"" << name << "\", \"log\": \"" << path
+         << "\", \"frames\": " << tracks.frames
+         << ", \"frames_with_missing\": " << tracks.frames_with_missing
+         << ", \"missing\": " << tracks.missing << ", \"losses\": " << tracks.losses
+         << ", \"reacquisitions\": " << tracks.reacquisitions
+         << ", \"label_swaps\": " << accuracy.label_swaps
+         << ", \"frames_predicted\": " << tracks.frames_predicted
+         << ", \"prediction_error_px\": {\"mean\": " << error.mean << ", \"p95\": " << error.p95
+         << ", \"max\": " << error.max << ", \"count\": " << error.count << "}"
+         << ", \"outside_window\": " << tracks.outside_window
+         << ", \"window_fraction_max\": " << tracks.window_fraction.max
+         << ", \"predicted_lost\": " << tracks.predicted_lost
+         << ", \"pose\": {\"compared\": " << pose.compared << ", \"lost\": " << pose.lost
+         << ", \"initialising\": " << pose.initialising
+         << ", \"translation_rms_m\": " << pose.translation_rms_m
+         << ", \"translation_max_m\": " << pose.translation_max_m
+         << ", \"rotation_rms_rad\": " << pose.rotation_rms_rad
+         << ", \"rotation_max_rad\": " << pose.rotation_max_rad << "}"
+         << ", \"peak_joint_speed_rad_s\": " << peak_speed
+         << ", \"peak_joint_acceleration_rad_s2\": " << peak_acceleration << "}";
+  }
+  json << "\n]\n";
+  if (cli.Has("json")) {
+    std::ofstream out(cli.Get("json", ""));
+    if (!out) throw std::runtime_error("cannot write '" + cli.Get("json", "") + "'");
+    out << json.str();
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    const pbvs::CommandLine cli(argc, argv, {"from", "pose-after", "json"}, {"help"});
-    if (cli.Has("help")) {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (cli.positional().empty()) {
-      throw pbvs::CommandLineError("expected at least one log file, received none");
-    }
-    const double from = ParseSeconds("from", cli.Get("from", "0"));
-    const double pose_after = ParseSeconds("pose-after", cli.Get("pose-after", "10"));
-    std::cout << std::fixed
-              << "| run | frames | frames with a feature missing | losses | reacquisitions | "
-                 "label swaps | prediction error px (mean / p95 / max) | outside window "
-                 "(max fraction) | pose error RMS (max) | LOST poses | peak joint speed, "
-                 "acceleration |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::ostringstream json;
-    json << std::setprecision(8) << "[";
-    for (size_t i = 0; i < cli.positional().size(); ++i) {
-      const std::string& arg = cli.positional()[i];
-      const size_t equals = arg.find('=');
-      const std::string name = equals == std::string::npos ? arg : arg.substr(0, equals);
-      const std::string path = equals == std::string::npos ? arg : arg.substr(equals + 1);
-      const pbvs::BusLog log = pbvs::ReadBusLog(path);
-      const int64_t start = log.images.empty() ? 0 : log.images.front().utime;
-      const int64_t from_utime = start + static_cast<int64_t>(std::llround(from * 1e6));
-      const pbvs::TrackContinuity tracks =
-          pbvs::EvaluateTrackContinuity(log.features, log.predictions, from_utime);
-      const int width = log.images.empty() ? 640 : log.images.front().width;
-      const int height = log.images.empty() ? 480 : log.images.front().height;
-      std::vector<pbvs::FeatureFrame> counted;
-      for (const pbvs::FeatureFrame& f : log.features) {
-        if (f.utime >= from_utime) counted.push_back(f);
-      }
-      const pbvs::TrackingAccuracy accuracy =
-          pbvs::EvaluateTracking(counted, log.sim_truth, width, height);
-      const pbvs::PoseErrorStats pose = pbvs::EvaluatePoseErrors(log, pose_after);
-      std::vector<pbvs::SimRobotTruth> moving;
-      for (const pbvs::SimRobotTruth& t : log.robot_truth) {
-        if (t.utime >= from_utime) moving.push_back(t);
-      }
-      const pbvs::JointMotionPeaks motion = pbvs::EvaluateJointMotion(moving);
-      const double peak_speed = motion.samples > 0 ? motion.max_speed.maxCoeff() : 0.0;
-      const double peak_acceleration =
-          motion.samples > 0 ? motion.max_acceleration.maxCoeff() : 0.0;
-      const pbvs::SampleStatistics& error = tracks.prediction_error_px;
-      std::cout << std::setprecision(2) << "| " << name << " | " << tracks.frames << " | "
-                << tracks.frames_with_missing << " | " << tracks.losses << " | "
-                << tracks.reacquisitions << " | " << accuracy.label_swaps << " | " << error.mean
-                << " / " << error.p95 << " / " << error.max << " | " << tracks.outside_window
-                << " of " << tracks.window_fraction.count << " (" << tracks.window_fraction.max
-                << ") | " << 1e3 * pose.translation_rms_m << " mm (" << 1e3 * pose.translation_max_m
-                << "), " << pose.rotation_rms_rad * 180.0 / M_PI << " deg ("
-                << pose.rotation_max_rad * 180.0 / M_PI << ") | " << pose.lost << " | "
-                << peak_speed << " rad/s (joint " << MaxIndex(motion.max_speed) << "), "
-                << peak_acceleration << " rad/s^2 (joint " << MaxIndex(motion.max_acceleration)
-                << ") |\n";
-      json << (i == 0 ? "" : ",") << "\n  {\"name\": \"" << name << "\", \"log\": \"" << path
-           << "\", \"frames\": " << tracks.frames
-           << ", \"frames_with_missing\": " << tracks.frames_with_missing
-           << ", \"missing\": " << tracks.missing << ", \"losses\": " << tracks.losses
-           << ", \"reacquisitions\": " << tracks.reacquisitions
-           << ", \"label_swaps\": " << accuracy.label_swaps
-           << ", \"frames_predicted\": " << tracks.frames_predicted
-           << ", \"prediction_error_px\": {\"mean\": " << error.mean << ", \"p95\": " << error.p95
-           << ", \"max\": " << error.max << ", \"count\": " << error.count << "}"
-           << ", \"outside_window\": " << tracks.outside_window
-           << ", \"window_fraction_max\": " << tracks.window_fraction.max
-           << ", \"predicted_lost\": " << tracks.predicted_lost
-           << ", \"pose\": {\"compared\": " << pose.compared << ", \"lost\": " << pose.lost
-           << ", \"initialising\": " << pose.initialising
-           << ", \"translation_rms_m\": " << pose.translation_rms_m
-           << ", \"translation_max_m\": " << pose.translation_max_m
-           << ", \"rotation_rms_rad\": " << pose.rotation_rms_rad
-           << ", \"rotation_max_rad\": " << pose.rotation_max_rad << "}"
-           << ", \"peak_joint_speed_rad_s\": " << peak_speed
-           << ", \"peak_joint_acceleration_rad_s2\": " << peak_acceleration << "}";
-    }
-    json << "\n]\n";
-    if (cli.Has("json")) {
-      std::ofstream out(cli.Get("json", ""));
-      if (!out) throw std::runtime_error("cannot write '" + cli.Get("json", "") + "'");
-      out << json.str();
-    }
-    return 0;
-  } catch (const pbvs::CommandLineError& e) {
-    std::cerr << "pbvs_track_continuity: " << e.what() << "\n\n" << kUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "pbvs_track_continuity: " << e.what() << "\n";
-    return 1;
-  }
+  const pbvs::ToolSpec spec{"pbvs_track_continuity", kUsage, {"from", "pose-after", "json"}, {}, 1, pbvs::kAnyCount, "at least one log file"};
+  return pbvs::RunTool(spec, argc, argv, Run);
 }

@@ -133,10 +133,5 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"mode"};
-  spec.default_config = "tracker.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess({kName, kUsage, {"mode"}, {}, "tracker.yaml"}, argc, argv, Run);
 }

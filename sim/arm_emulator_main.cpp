@@ -140,10 +140,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"listen", "pty"};
-  spec.default_config = "robot_sim.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"listen", "pty"}, {}, "robot_sim.yaml"}, argc, argv, Run);
 }

@@ -339,10 +339,6 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"mode", "save-frames", "occlude"};
-  spec.default_config = "camera_sim.yaml";
-  return pbvs::RunProcess(spec, argc, argv, Run);
+  return pbvs::RunProcess(
+      {kName, kUsage, {"mode", "save-frames", "occlude"}, {}, "camera_sim.yaml"}, argc, argv, Run);
 }

@@ -29,10 +29,7 @@ options:
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.default_config = "robot_sim.yaml";
+  const pbvs::ProcessSpec spec{kName, kUsage, {}, {}, "robot_sim.yaml"};
   return pbvs::RunProcess(spec, argc, argv, [](const pbvs::CommandLine& cli, const std::string& config) {
     return pbvs::RunRobotSimProcess(kName, cli, config);
   });

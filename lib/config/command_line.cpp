@@ -107,4 +107,16 @@ double CommandLine::GetDouble(const std::string& flag, double default_value) con
   return it == values_.end() ? default_value : ParseNumber(flag, it->second);
 }
 
+double CommandLine::GetDouble(const std::string& flag, double default_value,
+                              double min_value) const {
+  const double value = GetDouble(flag, default_value);
+  if (value < min_value) {
+    std::ostringstream expected;
+    expected << "--" << flag << ": expected a number >= " << min_value << ", received '"
+             << Get(flag, "") << "'";
+    throw CommandLineError(expected.str());
+  }
+  return value;
+}
+
 }  // namespace pbvs

@@ -33,6 +33,8 @@ class CommandLine {
   int GetInt(const std::string& flag, int default_value, int min_value) const;
   // Parses a finite number; throws CommandLineError "--flag: expected a number, received ...".
   double GetDouble(const std::string& flag, double default_value) const;
+  // The same, also refusing a value below min_value: "--flag: expected a number >= min, ...".
+  double GetDouble(const std::string& flag, double default_value, double min_value) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:

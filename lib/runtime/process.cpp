@@ -20,6 +20,20 @@ int64_t ClockUtime(clockid_t clock) {
   return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
+// The one place an exception becomes an exit: a command-line error is the caller's (exit 2,
+// with the usage), anything else the run's (exit 1).
+int Guarded(const std::string& name, const std::string& usage, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const CommandLineError& e) {
+    std::cerr << name << ": " << e.what() << "\n\n" << usage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 std::string ResolveLcmUrl(const CommandLine& cli) {
@@ -59,7 +73,7 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
   value_flags.push_back("lcm-url");
   std::vector<std::string> switch_flags = spec.switch_flags;
   switch_flags.push_back("help");
-  try {
+  return Guarded(spec.name, spec.usage, [&] {
     const CommandLine cli(argc, argv, value_flags, switch_flags);
     if (cli.Has("help")) {
       std::cout << spec.usage;
@@ -69,13 +83,26 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
         cli.Get("config", spec.default_config.empty() ? "" : DefaultConfigPath(spec.default_config));
     InstallShutdownHandlers();
     return body(cli, config_path);
-  } catch (const CommandLineError& e) {
-    std::cerr << spec.name << ": " << e.what() << "\n\n" << spec.usage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << spec.name << ": " << e.what() << "\n";
-    return 1;
-  }
+  });
+}
+
+int RunTool(const ToolSpec& spec, int argc, const char* const* argv,
+            const std::function<int(const CommandLine&)>& body) {
+  std::vector<std::string> switch_flags = spec.switch_flags;
+  switch_flags.push_back("help");
+  return Guarded(spec.name, spec.usage, [&] {
+    const CommandLine cli(argc, argv, spec.value_flags, switch_flags);
+    if (cli.Has("help")) {
+      std::cout << spec.usage;
+      return 0;
+    }
+    const size_t count = cli.positional().size();
+    if (count < spec.min_positional || count > spec.max_positional) {
+      throw CommandLineError("expected " + spec.positional_what + ", received " +
+                             std::to_string(count) + (count == 1 ? " argument" : " arguments"));
+    }
+    return body(cli);
+  });
 }
 
 }  // namespace pbvs

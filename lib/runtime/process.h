@@ -41,6 +41,26 @@ struct ProcessSpec {
 int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
                const std::function<int(const CommandLine&, const std::string&)>& body);
 
+// An offline tool: reads logs or files, never the bus. Besides its own flags it takes --help,
+// and `min_positional` to `max_positional` positional arguments (what they are, for the
+// error: "one log file", "two logs").
+struct ToolSpec {
+  std::string name;
+  std::string usage;
+  std::vector<std::string> value_flags;
+  std::vector<std::string> switch_flags;  // besides help
+  size_t min_positional = 0;
+  size_t max_positional = 0;
+  std::string positional_what;
+};
+inline constexpr size_t kAnyCount = static_cast<size_t>(-1);
+
+// Parses the command line, prints --help, checks the positional count and runs body(cli),
+// with the exits of RunProcess: 2 with the usage for a command-line error (a wrong count is
+// one), 1 with "<name>: <what>" for any other exception.
+int RunTool(const ToolSpec& spec, int argc, const char* const* argv,
+            const std::function<int(const CommandLine&)>& body);
+
 // The default config file of a process: config/<file> under the working directory if it
 // exists, else under the source tree the binary was built from.
 std::string DefaultConfigPath(const std::string& file);

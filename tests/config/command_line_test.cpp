@@ -141,3 +141,22 @@ TEST(CommandLineTest, NumbersAndListsParseOrSayWhatCame) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(CommandLineTest, BoundedGetDoubleRefusesValuesBelowTheMinimum) {
+  const char* argv[] = {"prog", "--delay", "-0.5", "--from", "0"};
+  const CommandLine cli(5, argv, {"delay", "from", "unset"}, {});
+  EXPECT_EQ(cli.GetDouble("from", 3.0, 0.0), 0.0);
+  EXPECT_EQ(cli.GetDouble("unset", 3.0, 0.0), 3.0);
+  try {
+    cli.GetDouble("delay", 1.0, 0.0);
+    ADD_FAILURE() << "a negative delay was accepted";
+  } catch (const CommandLineError& e) {
+    EXPECT_STREQ(e.what(), "--delay: expected a number >= 0, received '-0.5'");
+  }
+}
+
+}  // namespace
+}  // namespace pbvs

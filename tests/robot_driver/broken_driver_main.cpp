@@ -78,11 +78,7 @@ pbvs::RobotSimProcessHooks Hooks(const std::string& flaw) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pbvs::ProcessSpec spec;
-  spec.name = kName;
-  spec.usage = kUsage;
-  spec.value_flags = {"flaw"};
-  spec.default_config = "robot_sim.yaml";
+  const pbvs::ProcessSpec spec{kName, kUsage, {"flaw"}, {}, "robot_sim.yaml"};
   return pbvs::RunProcess(spec, argc, argv,
                           [](const pbvs::CommandLine& cli, const std::string& config) {
                             return pbvs::RunRobotSimProcess(kName, cli, config,
