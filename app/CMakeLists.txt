@@ -12,6 +12,10 @@ foreach(main ${PBVS_APP_MAINS})
     target_link_libraries(pbvs_${name} PRIVATE pbvs_sim)
   endif()
 endforeach()
+# The plots' drawing script (lib/metrics/plot.cpp runs it; matplotlib): bin/pbvs_plot.
+configure_file(${PROJECT_SOURCE_DIR}/tools/pbvs_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pbvs_plot
+               COPYONLY FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
+               GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 if(PBVS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   # The stages and their targets are in bench/; bench_main.cpp is the runner.

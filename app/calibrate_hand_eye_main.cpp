@@ -25,7 +25,7 @@
 #include "lcm_bridge/robot_translators.h"
 #include "runtime/lcm_url.h"
 #include "runtime/process.h"
-#include "runtime/throttled_log.h"
+#include "runtime/rate_limited_log.h"
 #include "lcm_bridge/channels.h"
 
 namespace {
@@ -69,7 +69,7 @@ std::string ReadFile(const std::string& path) {
 
 class Listener {
  public:
-  Listener(pbvs::HandEyeCollector* collector, pbvs::BusGate* gate, pbvs::ThrottledLog* log,
+  Listener(pbvs::HandEyeCollector* collector, pbvs::BusGate* gate, pbvs::RateLimitedLog* log,
            int num_joints)
       : collector_(collector), gate_(gate), log_(log), num_joints_(num_joints) {
     gate_->Watch(pbvs::kRobotStatusChannel);
@@ -104,11 +104,11 @@ class Listener {
 
  private:
   void Refused(const std::string& channel, const std::string& why) {
-    log_->Report(channel, "refused a " + channel + " message: " + why, pbvs::MonotonicUtime());
+    log_->Log(channel, "refused a " + channel + " message: " + why, pbvs::MonotonicUtime());
   }
   pbvs::HandEyeCollector* collector_;
   pbvs::BusGate* gate_;
-  pbvs::ThrottledLog* log_;
+  pbvs::RateLimitedLog* log_;
   int num_joints_;
   int64_t last_sample_us_ = pbvs::MonotonicUtime();
 };
@@ -138,7 +138,7 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   gate = pbvs::ForCamera(gate, camera.intrinsics.width, camera.intrinsics.height);
   pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
       {kName, static_cast<int>(getpid()), gate, bus.health_period_s, 0}, pbvs::NowUtime());
-  pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ");
+  pbvs::RateLimitedLog log(&std::cerr, std::string(kName) + ": ");
   Listener listener(&collector, &endpoint.gate(), &log, arm.num_joints());
   lcm.subscribe(pbvs::kRobotStatusChannel, &Listener::OnStatus, &listener);
   lcm.subscribe(pbvs::kCameraImageChannel, &Listener::OnImage, &listener);
@@ -152,7 +152,7 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
       throw std::runtime_error("LCM receive failed");
     }
     const int64_t now_us = pbvs::MonotonicUtime();
-    log.Report("status", collector.status(), now_us);
+    log.Log("status", collector.status(), now_us);
     if (auto health = endpoint.HealthIfDue(collector.status(), pbvs::NowUtime())) {
       lcm.publish(health->channel, health->data.data(), static_cast<unsigned>(health->data.size()));
     }

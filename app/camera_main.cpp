@@ -26,7 +26,7 @@
 #include "config/camera_config.h"
 #include "runtime/lcm_url.h"
 #include "runtime/process.h"
-#include "runtime/throttled_log.h"
+#include "runtime/rate_limited_log.h"
 
 namespace {
 
@@ -119,7 +119,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
        config.bus.health_period_s, 0},
       pbvs::NowUtime());
   pbvs::CameraBus bus(&endpoint, &driver, described);
-  pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ", kLogIntervalUtime);
+  pbvs::RateLimitedLog log(&std::cerr, std::string(kName) + ": ", kLogIntervalUtime);
   std::cerr << kName << ": " << described << ", " << k.width << "x" << k.height
             << " expected (camera " << config.camera_file << "), "
             << (spec.live() ? "live: the newest frame only"
@@ -175,7 +175,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
           Publish(&lcm, *event);
         }
       }
-      if (!why.empty()) log.Report("refused", why, now_us);
+      if (!why.empty()) log.Log("refused", why, now_us);
     } else if (slot.closed()) {
       const std::string reason = slot.close_reason();
       if (!reason.empty()) throw std::runtime_error(reason);

@@ -11,7 +11,6 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include <filesystem>
 #include <unistd.h>
 
 #include "bus/bus_endpoint.h"
@@ -20,8 +19,8 @@
 #include "estimator_node/estimator_bus.h"
 #include "estimator_node/estimator_node_config.h"
 #include "estimator_node/node_report.h"
-#include "estimator_node/replay.h"
-#include "runtime/throttled_log.h"
+#include "bus/log_replay.h"
+#include "runtime/rate_limited_log.h"
 #include "runtime/live_bus.h"
 #include "runtime/process.h"
 
@@ -89,27 +88,12 @@ int Replay(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config
   const bool quiet = cli.Has("quiet");
   if (!quiet) PrintStart(config, config_path, "replaying " + input + " -> " + output);
   pbvs::EstimatorNode node = pbvs::MakeEstimatorNode(config);
-  pbvs::ThrottledLog log(quiet ? nullptr : &std::cerr, std::string(kName) + ": ");
-  // The key of the recorded run, so the replay refuses exactly what the live process did.
-  std::string key_path = cli.Get("bus-key", "");
-  if (key_path.empty()) {
-    const std::filesystem::path beside = std::filesystem::path(input).parent_path() / "bus.key";
-    if (std::filesystem::exists(beside)) key_path = beside.string();
-  }
-  pbvs::BusEndpointOptions endpoint_options{kName, 0, EstimatorGateOptions(config), 1.0,
-                                            /*stream_id=*/1};
-  std::optional<pbvs::BusKey> key;
-  if (key_path.empty()) {
-    endpoint_options.gate.require_authentication = false;
-    std::cerr << kName << ": warning: replaying without the run's bus key (no --bus-key, no "
-              << "bus.key beside the log): messages are not authenticated, so any a rogue "
-              << "publisher left in the log are used\n";
-  } else {
-    key = pbvs::LoadBusKey(key_path);
-  }
-  // Log time is the clock: the replay's PBVS_HEALTH schedule starts at the log's first event,
-  // whatever it is; the reports are not written to OUTLOG.
-  pbvs::BusEndpoint endpoint(endpoint_options, key, "no bus key for the replay", 0);
+  pbvs::RateLimitedLog log(quiet ? nullptr : &std::cerr, std::string(kName) + ": ");
+  std::string warning;
+  pbvs::BusEndpoint endpoint = pbvs::ReplayEndpoint(
+      {kName, 0, EstimatorGateOptions(config), 1.0, /*stream_id=*/1}, input,
+      cli.Get("bus-key", ""), &warning);
+  if (!warning.empty()) std::cerr << kName << ": warning: " << warning << "\n";
   pbvs::EstimatorBus bus(&node, &endpoint, &log);
   pbvs::ReplayOptions options;
   options.copy_inputs = cli.Has("copy-input");
@@ -131,7 +115,7 @@ int Live(const pbvs::CommandLine& cli, const pbvs::EstimatorNodeConfig& config,
                  pbvs::kRobotStatusChannel + " -> " + pbvs::kTargetPoseChannel + ", " +
                  pbvs::kTargetModelChannel + ", " + pbvs::kFeaturePredictionChannel);
   pbvs::EstimatorNode node = pbvs::MakeEstimatorNode(config);
-  pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ");
+  pbvs::RateLimitedLog log(&std::cerr, std::string(kName) + ": ");
   pbvs::BusEndpoint endpoint = pbvs::BusEndpoint::FromEnvironment(
       {kName, static_cast<int>(getpid()), EstimatorGateOptions(config),
        config.bus.health_period_s, 0},

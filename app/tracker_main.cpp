@@ -18,7 +18,7 @@
 #include "bus/bus_endpoint.h"
 #include "runtime/live_bus.h"
 #include "runtime/process.h"
-#include "runtime/throttled_log.h"
+#include "runtime/rate_limited_log.h"
 #include "tracking/feature_tracker.h"
 #include "tracking/frame_timing.h"
 #include "tracking/tracker_bus.h"
@@ -104,7 +104,7 @@ int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
       {kName, static_cast<int>(getpid()), gate_options, config.bus.health_period_s, 0},
       pbvs::NowUtime());
   std::cerr << kName << ": " << endpoint.Describe() << "\n" << pbvs::BusConfigToYaml(config.bus);
-  pbvs::ThrottledLog log(&std::cerr, std::string(kName) + ": ", kReportIntervalUtime);
+  pbvs::RateLimitedLog log(&std::cerr, std::string(kName) + ": ", kReportIntervalUtime);
   pbvs::TrackerBus bus(tracker.get(), &endpoint, &log, config.prediction_max_age_s,
                        [] { return pbvs::NowUtime(); });
   pbvs::LiveBus<pbvs::TrackerBus> live(&lcm, &bus);

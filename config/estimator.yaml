@@ -65,12 +65,12 @@ model_ekf:
   noise_at_estimate: true
   # Pairs re-solved together at every update (Gauss-Newton on their MAP around the newest
   # estimate), then folded into the prior: the first linearisation, made around the rough
-  # start, is never kept (cost per update ~ 30 pairs; lib/estimation/model_ekf.h).
+  # start, is never kept (cost per update ~ 30 pairs; lib/estimation/core/model_ekf.h).
   relinearisation_window: 30
 
 # The model updates' innovations against pixel_std: over the last `window` updates, NIS
 # above chi-square's 1 - false_alarm quantile withholds `converged` and says why (log and
-# PBVS_HEALTH), naming the pixel noise the innovations fit (lib/estimation/nis_monitor.h).
+# PBVS_HEALTH), naming the pixel noise the innovations fit (lib/estimation/core/nis_monitor.h).
 nis_monitor:
   window: 30                   # model updates (1 s of pairs at 30 Hz); 0: off
   false_alarm: 0.001           # per side

@@ -25,6 +25,17 @@ if(TARGET pbvs_experiment)
   set_tests_properties(experiment_runner PROPERTIES TIMEOUT 120)
 endif()
 
+# tools/pbvs_plot.py on its own: without matplotlib (python3 -S hides dist-packages) it exits
+# 3 with its one line; a CSV column that is not there exits 2 naming it.
+find_program(PBVS_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(PBVS_PYTHON3 python3)
+add_test(NAME plot_script_no_matplotlib
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/metrics/plot_script_test.sh no_matplotlib
+                 ${PBVS_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/pbvs_plot.py)
+add_test(NAME plot_script_csv_missing_column
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/metrics/plot_script_test.sh csv_missing_column
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pbvs_plot)
+
 # The Java types jar (for lcm-spy) decodes every project type from a recorded log.
 add_executable(pbvs_write_sample_log lcm_types/write_sample_log.cpp)
 target_link_libraries(pbvs_write_sample_log PRIVATE pbvs)

@@ -15,11 +15,11 @@
 #include "config/estimator_config.h"
 #include "estimation/decoupled_estimator.h"
 #include "experiment/scenario_lookup.h"
-#include "estimation/estimator_factory.h"
-#include "estimation/model_ekf.h"
-#include "estimation/model_measurement.h"
-#include "estimation/pose_ekf.h"
-#include "estimation/rough_estimator.h"
+#include "estimation/baselines/estimator_factory.h"
+#include "estimation/core/model_ekf.h"
+#include "estimation/core/model_measurement.h"
+#include "estimation/core/pose_ekf.h"
+#include "estimation/init/rough_estimator.h"
 
 namespace pbvs::bench {
 namespace {
@@ -116,7 +116,7 @@ void BM_EstimatorFrameShipped(benchmark::State& state) {
   const std::filesystem::path config =
       std::filesystem::path(FindScenarioFile("paper_dekf")).parent_path().parent_path() /
       "estimator.yaml";
-  const DecoupledEstimatorOptions options = LoadEstimatorOptions(config.string());
+  const EstimatorOptions options = LoadEstimatorOptions(config.string());
   std::vector<double> frame_us;
   for (auto _ : state) {
     DecoupledEstimator estimator(f.simulator->camera(), f.simulator->layout(),

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "camera/pinhole_camera.h"
-#include "estimation/model_measurement.h"
+#include "estimation/core/model_measurement.h"
 #include "geometry/pose.h"
 #include "target/target_layout.h"
 
@@ -69,7 +69,7 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
                                     const BundleAdjustmentOptions& options = {});
 
 // The start pose in the base from an estimate X_EO made in the end-effector frame of
-// start_view (estimation/estimator_start.h): X_BO = X_BE * X_EO.
+// start_view (estimation/init/estimator_start.h): X_BO = X_BE * X_EO.
 Pose InitialTargetPose(const View& start_view, const Pose& X_EO);
 
 }  // namespace pbvs

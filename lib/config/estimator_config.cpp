@@ -10,11 +10,11 @@
 namespace pbvs {
 namespace {}  // namespace
 
-DecoupledEstimatorOptions LoadEstimatorOptions(const std::string& path) {
+EstimatorOptions LoadEstimatorOptions(const std::string& path) {
   return LoadEstimatorOptions(YamlReader::FromFile(path));
 }
 
-DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
+EstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   reader.RejectUnknownKeys({"initialization", "target_plane_height", "rough", "pose_ekf",
                             "model_ekf", "model_update_interval", "min_parallax_deg",
                             "init_min_parallax_deg", "rough_initial_model_std",
@@ -22,7 +22,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
                             "midpoint_after_rough", "model_update_pairs",
                             "overlapping_pairs_noise_scale", "retry_skipped_updates",
                             "nis_monitor"});
-  DecoupledEstimatorOptions o;
+  EstimatorOptions o;
   const std::string init = reader.GetString("initialization", "rough");
   if (init == "rough") {
     o.initialization = InitializationMethod::kRough;
@@ -114,7 +114,7 @@ DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader) {
   return o;
 }
 
-std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& o) {
+std::string EstimatorOptionsToYaml(const EstimatorOptions& o) {
   std::ostringstream out;
   out << "initialization: "
       << (o.initialization == InitializationMethod::kRough ? "rough" : "midpoint") << "\n"

@@ -1,18 +1,18 @@
 #pragma once
-// Loads config/estimator.yaml into DecoupledEstimatorOptions (every key optional; the
+// Loads config/estimator.yaml into EstimatorOptions (every key optional; the
 // defaults are those of the option structs).
 
 #include <string>
 
 #include "config/yaml_reader.h"
-#include "estimation/decoupled_estimator.h"
+#include "estimation/estimator_options.h"
 
 namespace pbvs {
 
-DecoupledEstimatorOptions LoadEstimatorOptions(const std::string& path);
-DecoupledEstimatorOptions LoadEstimatorOptions(const YamlReader& reader);
+EstimatorOptions LoadEstimatorOptions(const std::string& path);
+EstimatorOptions LoadEstimatorOptions(const YamlReader& reader);
 
 // The options as YAML, for the start-up echo of every process.
-std::string EstimatorOptionsToYaml(const DecoupledEstimatorOptions& options);
+std::string EstimatorOptionsToYaml(const EstimatorOptions& options);
 
 }  // namespace pbvs

@@ -10,91 +10,98 @@
 
 namespace pbvs {
 
-ControllerBus::ControllerBus(PbvsController* controller, BusEndpoint* endpoint, ThrottledLog* log)
-    : controller_(controller), endpoint_(endpoint), log_(log) {
+ControllerBus::ControllerBus(PbvsController* controller, BusEndpoint* endpoint, RateLimitedLog* log,
+                             int64_t status_period_utime)
+    : controller_(controller),
+      endpoint_(endpoint),
+      log_(log),
+      status_period_utime_(status_period_utime) {
+  if (status_period_utime <= 0) {
+    throw std::invalid_argument("controller bus: status period: expected > 0 us, received " +
+                                std::to_string(status_period_utime));
+  }
   endpoint_->gate().Watch(kRobotStatusChannel);
   endpoint_->gate().Watch(kTargetModelChannel);
   endpoint_->gate().Watch(kTargetPoseChannel);
 }
 
+bool ControllerBus::IsInputChannel(const std::string& channel) const {
+  return channel == kRobotStatusChannel || channel == kTargetModelChannel ||
+         channel == kTargetPoseChannel;
+}
+
+bool ControllerBus::IsOutputChannel(const std::string& channel) const {
+  return channel == kRobotCommandChannel || channel == kServoStatusChannel;
+}
+
 void ControllerBus::Refused(const std::string& kind, const std::string& reason,
                             int64_t now_utime) {
-  if (log_ != nullptr) log_->Report(kind, "ignoring " + reason, now_utime);
+  if (log_ != nullptr) log_->Log(kind, "ignoring " + reason, now_utime);
+}
+
+template <typename LcmMessage>
+std::optional<LcmMessage> ControllerBus::Admit(const std::string& channel, const char* kind,
+                                               const void* data, std::size_t size,
+                                               int64_t now_utime) {
+  const Admission<LcmMessage> admission =
+      endpoint_->gate().Admit<LcmMessage>(channel, data, size, now_utime);
+  if (!admission.note.empty() && log_ != nullptr) log_->Note(admission.note);
+  if (!admission) {
+    Refused(std::string(kind) + "_" + ToString(admission.refusal), admission.reason, now_utime);
+    return std::nullopt;
+  }
+  return *admission.message;
+}
+
+void ControllerBus::Invalid(const std::string& channel, const char* kind, const std::string& what,
+                            int64_t now_utime) {
+  endpoint_->gate().CountInvalid(channel, channel + ": " + what);
+  Refused(std::string(kind) + "_invalid", channel + ": " + what, now_utime);
 }
 
 std::vector<BusEvent> ControllerBus::OnMessage(const std::string& channel, const void* data,
                                                std::size_t size, int64_t now_utime) {
   std::vector<BusEvent> events;
-  BusGate& gate = endpoint_->gate();
-  auto note = [&](const std::string& text) {
-    if (!text.empty() && log_ != nullptr) log_->Note(text);
-  };
   if (channel == kRobotStatusChannel) {
-    const Admission<robot_status_t> admission =
-        gate.Admit<robot_status_t>(channel, data, size, now_utime);
-    note(admission.note);
-    if (!admission) {
-      Refused(std::string("robot_status_") + ToString(admission.refusal), admission.reason,
-              now_utime);
-      return events;
-    }
+    const auto message = Admit<robot_status_t>(channel, "robot_status", data, size, now_utime);
+    if (!message) return events;
     try {
-      controller_->OnRobotStatus(FromLcm(*admission.message, controller_->arm().num_joints()));
+      controller_->OnRobotStatus(FromLcm(*message, controller_->arm().num_joints()));
     } catch (const std::exception& e) {
-      gate.CountInvalid(channel, std::string(channel) + ": " + e.what());
       controller_->RejectRobotStatus(std::string("ROBOT_STATUS rejected: ") + e.what());
-      Refused("robot_status_invalid", std::string("ROBOT_STATUS: ") + e.what(), now_utime);
+      Invalid(channel, "robot_status", e.what(), now_utime);
     }
-    return events;
-  }
-  if (channel == kTargetModelChannel) {
-    const Admission<target_model_t> admission =
-        gate.Admit<target_model_t>(channel, data, size, now_utime);
-    note(admission.note);
-    if (!admission) {
-      Refused(std::string("target_model_") + ToString(admission.refusal), admission.reason,
-              now_utime);
-      return events;
-    }
+  } else if (channel == kTargetModelChannel) {
+    const auto message = Admit<target_model_t>(channel, "target_model", data, size, now_utime);
+    if (!message) return events;
     try {
-      controller_->OnModel(FromLcm(*admission.message));
+      controller_->OnModel(FromLcm(*message));
     } catch (const std::exception& e) {
-      gate.CountInvalid(channel, std::string(channel) + ": " + e.what());
-      Refused("target_model_invalid", std::string("TARGET_MODEL: ") + e.what(), now_utime);
+      Invalid(channel, "target_model", e.what(), now_utime);
     }
-    return events;
-  }
-  if (channel == kTargetPoseChannel) {
-    const Admission<target_pose_t> admission =
-        gate.Admit<target_pose_t>(channel, data, size, now_utime);
-    note(admission.note);
-    if (!admission) {
-      Refused(std::string("target_pose_") + ToString(admission.refusal), admission.reason,
-              now_utime);
-      return events;
-    }
+  } else if (channel == kTargetPoseChannel) {
+    const auto message = Admit<target_pose_t>(channel, "target_pose", data, size, now_utime);
+    if (!message) return events;
     PoseEstimate pose;
     try {
-      pose = FromLcm(*admission.message);
+      pose = FromLcm(*message);
     } catch (const std::exception& e) {
       // The estimator itself sent a pose it should not have (NaN, bad status): stop the arm.
-      gate.CountInvalid(channel, std::string(channel) + ": " + e.what());
       controller_->RejectPose(std::string("TARGET_POSE rejected: ") + e.what());
-      Refused("target_pose_invalid", std::string("holding on a rejected TARGET_POSE: ") + e.what(),
+      Invalid(channel, "target_pose", std::string("holding on a rejected pose: ") + e.what(),
               now_utime);
       Publish(controller_->Tick(now_utime), now_utime, &events);
       return events;
     }
     Publish(controller_->OnPose(pose, now_utime), now_utime, &events);
-    return events;
   }
   return events;
 }
 
-std::vector<BusEvent> ControllerBus::Tick(int64_t now_utime, int64_t status_period_utime) {
+std::vector<BusEvent> ControllerBus::OnTick(int64_t now_utime) {
   std::vector<BusEvent> events;
   const ControllerOutput out = controller_->Tick(now_utime);
-  if (out.command || !out.events.empty() || now_utime - last_status_utime_ >= status_period_utime) {
+  if (out.command || !out.events.empty() || now_utime - last_status_utime_ >= status_period_utime_) {
     Publish(out, now_utime, &events);
   }
   Health(now_utime, &events);
@@ -117,7 +124,7 @@ void ControllerBus::Publish(const ControllerOutput& out, int64_t now_utime,
     events->push_back(endpoint_->Encode(kServoStatusChannel, ToLcm(status)));
   } catch (const std::invalid_argument& e) {
     // The controller checks every command finite; this would be a bug. Say it, send nothing.
-    if (log_ != nullptr) log_->Report("encode_failure", std::string("not publishing: ") + e.what(), now_utime);
+    if (log_ != nullptr) log_->Log("encode_failure", std::string("not publishing: ") + e.what(), now_utime);
   }
   last_status_utime_ = now_utime;
   last_message_ = std::string(ToString(out.status.mode)) +

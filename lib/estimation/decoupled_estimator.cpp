@@ -4,8 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "estimation/pose_from_model.h"
-#include "estimation/pose_reseed.h"
+#include "estimation/core/pose_from_model.h"
+#include "estimation/core/pose_reseed.h"
+#include "estimation/core/view_checks.h"
 #include "target/target_frame.h"
 
 namespace pbvs {
@@ -13,71 +14,21 @@ namespace {
 
 // The model EKF with the pairs' noise model: the camera and the pixel noise R_k comes from.
 ModelEkf MakeModelEkf(const PinholeCamera& camera, const TargetLayout& layout,
-                      const DecoupledEstimatorOptions& options) {
+                      const EstimatorOptions& options) {
   const PairNoiseModel noise{camera, options.pose_ekf.pixel_std};
   return ModelEkf(layout, options.model_ekf, &noise);
 }
 
 
+constexpr const char* kWho = "decoupled estimator";
 constexpr double kDegToRad = M_PI / 180.0;
 // chi-square(6 dof) at 0.999: the pose EKF and the model EKF's target pose disagree.
 constexpr double kPoseDisagreementChi2 = 22.458;
 
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: " << name << ": expected a finite number > 0, received " << value;
-    throw std::invalid_argument(msg.str());
-  }
-}
-
 }  // namespace
 
-void DecoupledEstimatorOptions::Validate() const {
-  if (!std::isfinite(target_plane_height)) {
-    throw std::invalid_argument(
-        "decoupled estimator: target_plane_height: expected a finite "
-        "number, received NaN or infinity");
-  }
-  rough.Validate();
-  pose_ekf.Validate();
-  model_ekf.Validate();
-  nis_monitor.Validate();
-  if (model_update_interval < 1) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: model_update_interval: expected >= 1 frame, received "
-        << model_update_interval;
-    throw std::invalid_argument(msg.str());
-  }
-  if (!std::isfinite(overlapping_pairs_noise_scale) || overlapping_pairs_noise_scale < 1.0) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: overlapping_pairs_noise_scale: expected a finite number >= 1, "
-           "received "
-        << overlapping_pairs_noise_scale;
-    throw std::invalid_argument(msg.str());
-  }
-  RequirePositive(min_parallax_deg, "min_parallax_deg");
-  RequirePositive(init_min_parallax_deg, "init_min_parallax_deg");
-  RequirePositive(rough_initial_model_std, "rough_initial_model_std");
-  RequirePositive(midpoint_initial_model_std, "midpoint_initial_model_std");
-  RequirePositive(model_converged_std, "model_converged_std");
-  RequirePositive(lost_timeout, "lost_timeout");
-}
-
-StartOptions StartOptionsOf(const DecoupledEstimatorOptions& options) {
-  StartOptions start;
-  start.method = options.initialization;
-  start.target_plane_height = options.target_plane_height;
-  start.rough = options.rough;
-  start.pixel_std = options.pose_ekf.pixel_std;
-  start.min_parallax = options.init_min_parallax_deg * kDegToRad;
-  start.rough_model_std = options.rough_initial_model_std;
-  start.midpoint_model_std = options.midpoint_initial_model_std;
-  return start;
-}
-
 DecoupledEstimator::DecoupledEstimator(const PinholeCamera& camera, const TargetLayout& layout,
-                                       const Pose& X_EC, const DecoupledEstimatorOptions& options)
+                                       const Pose& X_EC, const EstimatorOptions& options)
     : camera_(camera),
       layout_(layout),
       X_EC_(X_EC),
@@ -101,22 +52,30 @@ std::string DecoupledEstimator::consistency_warning() const {
 }
 
 EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
-  const int p = layout_.num_points();
-  if (view.uv_px.cols() != p || static_cast<int>(view.found.size()) != p) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: expected " << p << " features per frame, received "
-        << view.uv_px.cols() << " positions and " << view.found.size() << " flags";
-    throw std::invalid_argument(msg.str());
+  CheckView(kWho, layout_, view, has_frame_, last_utime_);
+  EstimatorFrameReport report;
+  bool numeric_failure = false;
+  try {
+    report = Step(view);
+  } catch (const std::domain_error&) {
+    numeric_failure = true;  // gimbal lock in the ego-motion transition
   }
-  if (!view.X_BE.matrix().allFinite()) {
-    throw std::invalid_argument("decoupled estimator: expected a finite X_BE, received NaN");
+  // A filter that has left the finite numbers cannot recover by itself: start again.
+  if (numeric_failure || (initialized() && !Finite())) {
+    Reset();
+    report = EstimatorFrameReport();
+    report.reset_non_finite = true;
   }
-  if (has_frame_ && view.utime <= last_utime_) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: expected frames in time order, received utime " << view.utime
-        << " after " << last_utime_;
-    throw std::invalid_argument(msg.str());
-  }
+  return report;
+}
+
+bool DecoupledEstimator::Finite() const {
+  return pose_ekf_.state().allFinite() && pose_ekf_.covariance().allFinite() &&
+         model_points_O_.allFinite() && model_ekf_.points_O().allFinite() &&
+         model_ekf_.covariance().allFinite();
+}
+
+EstimatorFrameReport DecoupledEstimator::Step(const View& view) {
   EstimatorFrameReport report;
   has_frame_ = true;
   if (!initialized()) {
@@ -188,12 +147,7 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
 
 void DecoupledEstimator::StartFrom(const StartEstimate& start, const View& view) {
   ValidateStart(layout_, start);
-  if (has_frame_ && view.utime <= last_utime_) {
-    std::ostringstream msg;
-    msg << "decoupled estimator: expected a start view after utime " << last_utime_
-        << ", received utime " << view.utime;
-    throw std::invalid_argument(msg.str());
-  }
+  CheckStartView(kWho, view, has_frame_, last_utime_);
   Reset();
   has_frame_ = true;
   last_utime_ = view.utime;

@@ -11,68 +11,25 @@
 #include <string>
 
 #include "camera/pinhole_camera.h"
-#include "estimation/estimator_start.h"
-#include "estimation/model_ekf.h"
-#include "estimation/model_measurement.h"
-#include "estimation/model_update_schedule.h"
-#include "estimation/pose_ekf.h"
-#include "estimation/rough_estimator.h"
-#include "estimation/nis_monitor.h"
+#include "estimation/estimator_options.h"
+#include "estimation/core/model_ekf.h"
+#include "estimation/core/model_measurement.h"
+#include "estimation/core/pose_ekf.h"
+#include "estimation/core/nis_monitor.h"
 #include "estimation/target_estimator.h"
 #include "estimation/tracking_status.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
 
-struct DecoupledEstimatorOptions {
-  InitializationMethod initialization = InitializationMethod::kRough;
-  double target_plane_height = 0.0;  // m, z_B of the plane the rough method assumes (a1)
-  RoughEstimatorOptions rough;
-  PoseEkfOptions pose_ekf;
-  ModelEkfOptions model_ekf;
-  int model_update_interval = 60;             // N: the paper's 60 samples at 30 Hz
-  // Which view pairs the model EKF updates on (model_update_schedule.h): the paper's one
-  // every N frames, or one every frame, or every view in exactly one pair.
-  ModelUpdatePairs model_update_pairs = ModelUpdatePairs::kPaper;
-  // kEveryFrame: each view enters two pairs, so R_k is multiplied by this (>= 1) to allow
-  // for the correlation the filter does not model (docs/decoupled_ekf.md).
-  double overlapping_pairs_noise_scale = 2.0;
-  // kPaper: a scheduled update whose pair is skipped (a feature out of view, too little
-  // parallax) is tried again on the next frames' pairs (k'-N, k') until one succeeds or the
-  // next scheduled frame comes. Off: the paper, which then waits N frames; with a periodic
-  // motion of period 2N that can be the same unusable pair forever (docs/RESULTS.md). With
-  // model_ekf.estimate_target_pose a pair missing some features may update the rest, but a
-  // retried one waits up to N/2 frames for a pair with every feature first.
-  bool retry_skipped_updates = true;
-  double min_parallax_deg = 2.0;              // skip model updates on pairs below this
-  double init_min_parallax_deg = 5.0;         // midpoint initialisation waits for this
-  double rough_initial_model_std = 0.02;      // m, prior std of each coordinate after rough
-  double midpoint_initial_model_std = 0.003;  // m, after midpoint
-  double model_converged_std = 0.0005;        // m, largest coordinate std called converged
-  // s without an update before LOST; a LOST estimate re-acquires its pose with the kept
-  // model on the first frame that shows at least 4 features consistent with it.
-  double lost_timeout = 0.5;
-  // After a rough start (initialization = kRough), re-initialise the model and the pose from
-  // the midpoint estimate (section II, eq. 3-9) on the first later view whose rays make at
-  // least init_min_parallax_deg with the rough start's view. Off: the model EKF alone refines
-  // the rough model (the paper's section V.B).
-  bool midpoint_after_rough = false;
-  // Withholds `converged` while the model updates' innovations are larger than the
-  // configured pixel noise explains (nis_monitor.h).
-  NisMonitorOptions nis_monitor;
-  void Validate() const;
-};
-
-// The initialisation part of the options, for EstimatorStart.
-StartOptions StartOptionsOf(const DecoupledEstimatorOptions& options);
-
 class DecoupledEstimator final : public TargetEstimator {
  public:
   DecoupledEstimator(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
-                     const DecoupledEstimatorOptions& options);
+                     const EstimatorOptions& options);
 
   // One camera frame with the encoder-derived X_BE at its exposure time. Frames must come in
-  // time order; an older frame throws std::invalid_argument and changes nothing.
+  // time order; an older frame throws std::invalid_argument and changes nothing (view_checks.h).
+  // A frame that leaves the state NaN or infinite resets the estimator (reset_non_finite).
   EstimatorFrameReport ProcessFrame(const View& view) override;
 
   // Forgets the pose, the model and the view history: the next usable frame initialises
@@ -102,9 +59,13 @@ class DecoupledEstimator final : public TargetEstimator {
   int model_version() const { return model_version_; }
   int64_t last_utime() const { return last_utime_; }
   const TargetLayout& layout() const { return layout_; }
-  const DecoupledEstimatorOptions& options() const { return options_; }
+  const EstimatorOptions& options() const { return options_; }
 
  private:
+  // ProcessFrame on a checked view.
+  EstimatorFrameReport Step(const View& view);
+  // Pose, model and their covariances all finite.
+  bool Finite() const;
   void InitializeFrom(const Eigen::Matrix3Xd& points_O, const Pose& X_EO, double model_std,
                       const View& view, const PoseVector& W_EO_dot = PoseVector::Zero());
   bool TrySwitchToMidpoint(const View& view);
@@ -120,7 +81,7 @@ class DecoupledEstimator final : public TargetEstimator {
   PinholeCamera camera_;
   TargetLayout layout_;
   Pose X_EC_;
-  DecoupledEstimatorOptions options_;
+  EstimatorOptions options_;
   PoseEkf pose_ekf_;
   ModelEkf model_ekf_;
   NisMonitor nis_monitor_;  // of model_ekf_'s updates since its initialisation

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "estimation/estimator_start.h"
-#include "estimation/model_ekf.h"
-#include "estimation/model_measurement.h"
+#include "estimation/init/estimator_start.h"
+#include "estimation/core/model_ekf.h"
+#include "estimation/core/model_measurement.h"
 #include "geometry/pose.h"
 
 namespace pbvs {

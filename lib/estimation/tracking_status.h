@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "estimation/pose_ekf.h"
+#include "estimation/core/pose_ekf.h"
 #include "estimation/target_estimator.h"
 
 namespace pbvs {

@@ -28,7 +28,7 @@ BusEvent EncodeMessage(const EstimatorNodeMessage& message, BusEndpoint* endpoin
 
 }  // namespace
 
-EstimatorBus::EstimatorBus(EstimatorNode* node, BusEndpoint* endpoint, ThrottledLog* log)
+EstimatorBus::EstimatorBus(EstimatorNode* node, BusEndpoint* endpoint, RateLimitedLog* log)
     : node_(node), endpoint_(endpoint), log_(log) {
   endpoint_->gate().Watch(kRobotStatusChannel);
   endpoint_->gate().Watch(kImageFeaturesChannel);
@@ -37,23 +37,23 @@ EstimatorBus::EstimatorBus(EstimatorNode* node, BusEndpoint* endpoint, Throttled
       if (IsStateChange(kind)) {
         log->Note(what);
       } else {
-        log->Report(kind, what, now_utime);
+        log->Log(kind, what, now_utime);
       }
     });
   }
 }
 
-bool EstimatorBus::IsInputChannel(const std::string& channel) {
+bool EstimatorBus::IsInputChannel(const std::string& channel) const {
   return channel == kRobotStatusChannel || channel == kImageFeaturesChannel;
 }
 
-bool EstimatorBus::IsOutputChannel(const std::string& channel) {
+bool EstimatorBus::IsOutputChannel(const std::string& channel) const {
   return channel == kTargetPoseChannel || channel == kTargetModelChannel ||
          channel == kFeaturePredictionChannel;
 }
 
 void EstimatorBus::Warn(const std::string& kind, const std::string& what, int64_t now_utime) {
-  if (log_ != nullptr) log_->Report(kind, what, now_utime);
+  if (log_ != nullptr) log_->Log(kind, what, now_utime);
 }
 
 std::vector<BusEvent> EstimatorBus::OnMessage(const std::string& channel, const void* data,

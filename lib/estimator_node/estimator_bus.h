@@ -13,9 +13,10 @@
 #include <vector>
 
 #include "bus/bus_endpoint.h"
+#include "bus/log_replay.h"
 #include "lcm_bridge/channels.h"
 #include "estimator_node/estimator_node.h"
-#include "runtime/throttled_log.h"
+#include "runtime/rate_limited_log.h"
 
 namespace pbvs {
 
@@ -26,26 +27,27 @@ struct EstimatorBusCounters {
   int64_t encode_failures = 0;  // outgoing messages ToLcm refused (not published)
 };
 
-class EstimatorBus {
+class EstimatorBus final : public ReplayedBus {
  public:
   // `node` and `endpoint` must outlive the bus. With a log, the node's events go to it:
   // state changes (initialised, re-initialised, status) as plain lines, repeated problems
   // rate-limited.
-  EstimatorBus(EstimatorNode* node, BusEndpoint* endpoint, ThrottledLog* log);
+  EstimatorBus(EstimatorNode* node, BusEndpoint* endpoint, RateLimitedLog* log);
 
   // One received message; now_utime is the caller's clock (see estimator_node.h).
   std::vector<BusEvent> OnMessage(const std::string& channel, const void* data, size_t size,
-                                  int64_t now_utime);
-  std::vector<BusEvent> OnTick(int64_t now_utime);
-  std::vector<BusEvent> Flush(int64_t now_utime);
+                                  int64_t now_utime) override;
+  std::vector<BusEvent> OnTick(int64_t now_utime) override;
+  std::vector<BusEvent> Flush(int64_t now_utime) override;
 
   const EstimatorBusCounters& counters() const { return counters_; }
   const EstimatorNode& node() const { return *node_; }
   const BusEndpoint& endpoint() const { return *endpoint_; }
 
-  // The channels the estimator reads / writes.
-  static bool IsInputChannel(const std::string& channel);
-  static bool IsOutputChannel(const std::string& channel);
+  // The channels the estimator reads (ROBOT_STATUS, IMAGE_FEATURES) / writes (TARGET_*,
+  // FEATURE_PREDICTION).
+  bool IsInputChannel(const std::string& channel) const override;
+  bool IsOutputChannel(const std::string& channel) const override;
 
  private:
   std::vector<BusEvent> Encode(std::vector<EstimatorNodeMessage> messages, int64_t now_utime);
@@ -57,7 +59,7 @@ class EstimatorBus {
 
   EstimatorNode* node_;
   BusEndpoint* endpoint_;
-  ThrottledLog* log_;
+  RateLimitedLog* log_;
   EstimatorBusCounters counters_;
 };
 

@@ -98,7 +98,7 @@ bool IsFinite(const FeatureFrame& frame) {
 }
 
 EstimatorNode::EstimatorNode(const CameraConfig& camera, const RobotConfig& robot,
-                             const TargetConfig& target, const DecoupledEstimatorOptions& estimator,
+                             const TargetConfig& target, const EstimatorOptions& estimator,
                              const EstimatorNodeOptions& options)
     : options_(options),
       arm_(robot.arm),
@@ -389,12 +389,8 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
           now_utime);
   }
 
-  // A filter that has left the finite numbers cannot recover by itself.
-  if (estimator_.initialized() &&
-      (!estimator_.pose_ekf().state().allFinite() ||
-       !estimator_.pose_ekf().covariance().allFinite() || !estimator_.points_O().allFinite() ||
-       !estimator_.model_ekf().covariance().allFinite())) {
-    estimator_.Reset();
+  // The estimator resets itself when its state leaves the finite numbers.
+  if (report.reset_non_finite) {
     ++counters_.reinitialisations;
     Event("reinit",
           "the estimate became NaN or infinite at utime " + std::to_string(frame.utime) +

@@ -134,7 +134,7 @@ class EstimatorNode {
 
   // Throws std::invalid_argument on invalid options or a camera/robot/target that do not fit.
   EstimatorNode(const CameraConfig& camera, const RobotConfig& robot, const TargetConfig& target,
-                const DecoupledEstimatorOptions& estimator, const EstimatorNodeOptions& options);
+                const EstimatorOptions& estimator, const EstimatorNodeOptions& options);
 
   // Optional: receives the events (the live process rate-limits them onto stderr).
   void SetEventSink(EventSink sink) { event_sink_ = std::move(sink); }

@@ -22,7 +22,7 @@ struct EstimatorNodeConfig {
   CameraConfig camera;
   RobotConfig robot;
   TargetConfig target;
-  DecoupledEstimatorOptions estimator;
+  EstimatorOptions estimator;
   EstimatorNodeOptions node;
 };
 

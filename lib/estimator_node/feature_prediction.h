@@ -20,7 +20,7 @@
 
 #include <Eigen/Core>
 
-#include "estimation/pose_ekf.h"
+#include "estimation/core/pose_ekf.h"
 #include "lcm_bridge/bus_types.h"
 
 namespace pbvs {

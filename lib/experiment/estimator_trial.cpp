@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "estimation/estimator_factory.h"
+#include "estimation/baselines/estimator_factory.h"
 #include "metrics/error_metrics.h"
 
 namespace pbvs {
@@ -40,7 +40,7 @@ struct RunningEstimator {
   std::chrono::steady_clock::duration busy{};
 };
 
-DecoupledEstimatorOptions WithStart(DecoupledEstimatorOptions options, StartMethod start) {
+EstimatorOptions WithStart(EstimatorOptions options, StartMethod start) {
   if (start == StartMethod::kRough) options.initialization = InitializationMethod::kRough;
   if (start == StartMethod::kMidpoint) options.initialization = InitializationMethod::kMidpoint;
   return options;
@@ -100,7 +100,7 @@ TrialRecord RunEstimatorTrial(const Scenario& scenario, const ViewSimulator& sim
   std::vector<RunningEstimator> runs(scenario.estimators.size());
   for (size_t k = 0; k < runs.size(); ++k) {
     const ScenarioEstimator& config = scenario.estimators[k];
-    const DecoupledEstimatorOptions options = WithStart(config.options, scenario.start.method);
+    const EstimatorOptions options = WithStart(config.options, scenario.start.method);
     runs[k].estimator = MakeEstimator(config.method, simulator.camera(), layout,
                                       scenario.camera.X_EC, options, truth);
     runs[k].record.name = config.name;

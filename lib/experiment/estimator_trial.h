@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "estimation/model_measurement.h"
+#include "estimation/core/model_measurement.h"
 #include "experiment/scenario.h"
 #include "experiment/view_simulator.h"
 

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "metrics/error_metrics.h"
-#include "experiment/json_format.h"
+#include "metrics/json_format.h"
 
 namespace pbvs {
 namespace {

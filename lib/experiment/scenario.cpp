@@ -64,7 +64,7 @@ ScenarioStart LoadStart(const YamlReader& reader) {
 
 // An entry of `estimators`: a method name ("dekf"), or {name, method, estimator: FILE}.
 ScenarioEstimator LoadScenarioEstimator(const YamlReader& entry,
-                                        const DecoupledEstimatorOptions& default_options) {
+                                        const EstimatorOptions& default_options) {
   entry.RejectUnknownKeys({"name", "method", "estimator"});
   ScenarioEstimator estimator;
   const std::string method = entry.GetString("method");

@@ -14,7 +14,7 @@
 #include "config/target_config.h"
 #include "config/yaml_reader.h"
 #include "estimation/decoupled_estimator.h"
-#include "estimation/estimator_factory.h"
+#include "estimation/baselines/estimator_factory.h"
 #include "experiment/scene_distribution_options.h"
 #include "robot/camera_motion.h"
 
@@ -42,7 +42,7 @@ struct ScenarioStart {
 struct ScenarioEstimator {
   std::string name;  // its row in the tables
   EstimatorMethod method = EstimatorMethod::kDecoupled;
-  DecoupledEstimatorOptions options;
+  EstimatorOptions options;
 };
 
 struct ScenarioEvaluation {
@@ -76,7 +76,7 @@ struct Scenario {
   CameraConfig camera;
   RobotConfig robot;
   TargetConfig target;
-  DecoupledEstimatorOptions estimator;
+  EstimatorOptions estimator;
   Pose X_BO = Pose::Identity();    // true target frame in the base
   double pixel_noise_std = 0.5;    // px, simulated measurement noise
   double encoder_resolution = 0.0; // rad

@@ -14,7 +14,7 @@
 #include "analysis/bundle_adjustment.h"
 #include "metrics/error_metrics.h"
 #include "experiment/estimator_trial.h"
-#include "experiment/json_format.h"
+#include "metrics/json_format.h"
 #include "experiment/scene_distribution.h"
 #include "experiment/view_simulator.h"
 #include "geometry/chi_square.h"

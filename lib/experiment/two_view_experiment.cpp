@@ -3,8 +3,8 @@
 #include <chrono>
 #include <random>
 
-#include "estimation/model_measurement.h"
-#include "estimation/rough_estimator.h"
+#include "estimation/core/model_measurement.h"
+#include "estimation/init/rough_estimator.h"
 #include "metrics/error_metrics.h"
 #include "experiment/view_simulator.h"
 #include "target/target_frame.h"

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "estimation/model_measurement.h"
+#include "estimation/core/model_measurement.h"
 #include "experiment/scenario.h"
 #include "robot/serial_arm.h"
 

@@ -8,7 +8,7 @@
 
 namespace pbvs {
 
-TrackerBus::TrackerBus(FeatureTracker* tracker, BusEndpoint* endpoint, ThrottledLog* log,
+TrackerBus::TrackerBus(FeatureTracker* tracker, BusEndpoint* endpoint, RateLimitedLog* log,
                        double prediction_max_age_s, std::function<int64_t()> clock)
     : tracker_(tracker),
       endpoint_(endpoint),
@@ -55,7 +55,7 @@ std::vector<BusEvent> TrackerBus::OnImage(const void* data, std::size_t size, in
     if (admission) gate.CountInvalid(kCameraImageChannel, std::string(kCameraImageChannel) + ": " + e.what());
     ++counters_.rejected_images;
     if (log_ != nullptr) {
-      log_->Report(std::string("image_") +
+      log_->Log(std::string("image_") +
                        ToString(admission ? BusRefusal::kInvalid : admission.refusal),
                    std::string("rejected a CAMERA_IMAGE: ") + e.what(), now_utime);
     }
@@ -74,7 +74,7 @@ std::vector<BusEvent> TrackerBus::OnImage(const void* data, std::size_t size, in
   } catch (const std::exception& e) {
     ++counters_.tracker_errors;
     if (log_ != nullptr) {
-      log_->Report("tracker_error",
+      log_->Log("tracker_error",
                    "tracking failed on image " + std::to_string(image.seq) + ": " + e.what(),
                    now_utime);
     }
@@ -97,7 +97,7 @@ void TrackerBus::NoteSequence(const GrayImage& image, int64_t now_utime) {
     const int64_t missed = image.seq - *last_seq_ - 1;
     counters_.missed_images += missed;
     if (log_ != nullptr) {
-      log_->Report("image_gap",
+      log_->Log("image_gap",
                    "never received " + std::to_string(missed) + " image(s) (seq " +
                        std::to_string(*last_seq_ + 1) + ".." + std::to_string(image.seq - 1) +
                        "): the receive buffer overflowed while the tracker was late, or the "
@@ -123,7 +123,7 @@ void TrackerBus::OnPrediction(const void* data, std::size_t size, int64_t now_ut
     }
     ++counters_.rejected_predictions;
     if (log_ != nullptr) {
-      log_->Report(std::string("prediction_") +
+      log_->Log(std::string("prediction_") +
                        ToString(admission ? BusRefusal::kInvalid : admission.refusal),
                    std::string("rejected a FEATURE_PREDICTION: ") + e.what(), now_utime);
     }

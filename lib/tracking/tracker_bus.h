@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bus/bus_endpoint.h"
-#include "runtime/throttled_log.h"
+#include "runtime/rate_limited_log.h"
 #include "tracking/feature_tracker.h"
 #include "tracking/frame_timing.h"
 
@@ -36,7 +36,7 @@ class TrackerBus {
   // tracker, endpoint and log must outlive the bus (log may be null). clock: the bus clock,
   // read after tracking for the features' publish_utime and the per-frame timing (empty:
   // publish_utime = the image's now_utime, no timing; for tests and replays).
-  TrackerBus(FeatureTracker* tracker, BusEndpoint* endpoint, ThrottledLog* log,
+  TrackerBus(FeatureTracker* tracker, BusEndpoint* endpoint, RateLimitedLog* log,
              double prediction_max_age_s, std::function<int64_t()> clock = {});
 
   // now_utime: the bus clock (publish_utime of the features, the gate's reference).
@@ -57,7 +57,7 @@ class TrackerBus {
 
   FeatureTracker* tracker_;
   BusEndpoint* endpoint_;
-  ThrottledLog* log_;
+  RateLimitedLog* log_;
   double prediction_max_age_s_;
   std::function<int64_t()> clock_;
   std::optional<FeatureFrame> prediction_;

@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "experiment/json_format.h"
+#include "metrics/json_format.h"
 #include "geometry/roll_pitch_yaw.h"
 #include "lcm_bridge/bus_names.h"
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "analysis/cramer_rao.h"
-#include "estimation/estimator_start.h"
+#include "estimation/init/estimator_start.h"
 #include "test_support/config_test_support.h"
 #include "test_support/synthetic_scene.h"
 

@@ -14,7 +14,7 @@ using test::Contains;
 
 constexpr char kSource[] = "estimator.yaml";
 
-DecoupledEstimatorOptions Load(const std::string& text) {
+EstimatorOptions Load(const std::string& text) {
   return LoadEstimatorOptions(YamlReader::FromString(text, kSource));
 }
 
@@ -30,7 +30,7 @@ void ExpectMessage(const std::string& message, const std::string& where,
 }
 
 // Every option the YAML can set, field by field.
-void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstimatorOptions& b) {
+void ExpectSameOptions(const EstimatorOptions& a, const EstimatorOptions& b) {
   EXPECT_EQ(a.initialization, b.initialization);
   EXPECT_EQ(a.target_plane_height, b.target_plane_height);
   EXPECT_EQ(a.model_update_interval, b.model_update_interval);
@@ -69,7 +69,7 @@ void ExpectSameOptions(const DecoupledEstimatorOptions& a, const DecoupledEstima
 }
 
 TEST(EstimatorConfigTest, ShippedConfigLoads) {
-  const DecoupledEstimatorOptions o =
+  const EstimatorOptions o =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator.yaml");
   EXPECT_EQ(o.initialization, InitializationMethod::kRough);
   EXPECT_EQ(o.model_update_interval, 60);
@@ -102,14 +102,14 @@ TEST(EstimatorConfigTest, EveryShippedVariantLoads) {
                            "estimator_ego_motion_tight.yaml"}) {
     EXPECT_NO_THROW(LoadEstimatorOptions(test::SourceConfigDir() + "/" + name)) << name;
   }
-  const DecoupledEstimatorOptions before =
+  const EstimatorOptions before =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_paper_pairs.yaml");
   EXPECT_EQ(before.model_update_pairs, ModelUpdatePairs::kPaper);
   EXPECT_EQ(before.model_ekf.measurement_noise_scale, 2.0);
 }
 
 TEST(EstimatorConfigTest, TheNisMonitorIsReadAndChecked) {
-  const DecoupledEstimatorOptions o = Load("nis_monitor: {window: 12, false_alarm: 0.01}\n");
+  const EstimatorOptions o = Load("nis_monitor: {window: 12, false_alarm: 0.01}\n");
   EXPECT_EQ(o.nis_monitor.window, 12);
   EXPECT_EQ(o.nis_monitor.false_alarm, 0.01);
   try {
@@ -121,11 +121,11 @@ TEST(EstimatorConfigTest, TheNisMonitorIsReadAndChecked) {
 }
 
 TEST(EstimatorConfigTest, EmptyFileGivesTheDefaults) {
-  ExpectSameOptions(Load(""), DecoupledEstimatorOptions());
+  ExpectSameOptions(Load(""), EstimatorOptions());
 }
 
 TEST(EstimatorConfigTest, ValuesAreRead) {
-  const DecoupledEstimatorOptions o = Load(
+  const EstimatorOptions o = Load(
       "initialization: midpoint\n"
       "target_plane_height: 0.015\n"
       "model_update_interval: 30\n"
@@ -143,13 +143,13 @@ TEST(EstimatorConfigTest, ValuesAreRead) {
   EXPECT_FALSE(o.model_ekf.frame_noise);
   EXPECT_EQ(o.model_ekf.measurement_noise_scale, 2.0);
   // Keys left out keep their defaults.
-  EXPECT_EQ(o.lost_timeout, DecoupledEstimatorOptions().lost_timeout);
+  EXPECT_EQ(o.lost_timeout, EstimatorOptions().lost_timeout);
   EXPECT_FALSE(o.midpoint_after_rough);
   EXPECT_TRUE(Load("midpoint_after_rough: true\n").midpoint_after_rough);
 }
 
 TEST(EstimatorConfigTest, ModelUpdatePairsAndTargetPoseAreRead) {
-  const DecoupledEstimatorOptions o = Load(
+  const EstimatorOptions o = Load(
       "model_update_pairs: every_frame\n"
       "overlapping_pairs_noise_scale: 3.5\n"
       "model_ekf: {estimate_target_pose: true, initial_target_position_std: 0.1,\n"
@@ -168,7 +168,7 @@ TEST(EstimatorConfigTest, BadModelUpdatePairsAndTargetPoseValues) {
                 "'paper', 'every_frame' or 'disjoint'", "'sometimes'");
   ExpectMessage(ErrorOf("overlapping_pairs_noise_scale: 0.5\n"), "top level",
                 "valid estimator options",
-                "decoupled estimator: overlapping_pairs_noise_scale: expected a finite number "
+                "estimator: overlapping_pairs_noise_scale: expected a finite number "
                 ">= 1, received 0.5");
   ExpectMessage(ErrorOf("model_ekf: {initial_target_angle_std: -0.1}\n"), "key 'model_ekf'",
                 "valid model EKF options",
@@ -178,17 +178,17 @@ TEST(EstimatorConfigTest, BadModelUpdatePairsAndTargetPoseValues) {
 }
 
 TEST(EstimatorConfigTest, ShippedVariantsLoad) {
-  const DecoupledEstimatorOptions every =
+  const EstimatorOptions every =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_every_frame.yaml");
   EXPECT_EQ(every.model_update_pairs, ModelUpdatePairs::kEveryFrame);
-  const DecoupledEstimatorOptions disjoint =
+  const EstimatorOptions disjoint =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_disjoint.yaml");
   EXPECT_EQ(disjoint.model_update_pairs, ModelUpdatePairs::kDisjoint);
-  const DecoupledEstimatorOptions all =
+  const EstimatorOptions all =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_all_images.yaml");
   EXPECT_EQ(all.model_update_pairs, ModelUpdatePairs::kDisjoint);
   EXPECT_TRUE(all.model_ekf.estimate_target_pose);
-  const DecoupledEstimatorOptions paper =
+  const EstimatorOptions paper =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator_paper.yaml");
   EXPECT_EQ(paper.model_update_pairs, ModelUpdatePairs::kPaper);
   EXPECT_FALSE(paper.model_ekf.estimate_target_pose);
@@ -207,7 +207,7 @@ TEST(EstimatorConfigTest, NegativePixelStd) {
 
 TEST(EstimatorConfigTest, OtherInvalidValues) {
   ExpectMessage(ErrorOf("model_update_interval: 0\n"), "top level", "valid estimator options",
-                "decoupled estimator: model_update_interval: expected >= 1 frame, received 0");
+                "estimator: model_update_interval: expected >= 1 frame, received 0");
   EXPECT_TRUE(Contains(ErrorOf("lost_timeout: -0.5\n"), "lost_timeout"));
   EXPECT_TRUE(Contains(ErrorOf("rough: {roll_step_deg: 0}\n"), "key 'rough': expected "));
   EXPECT_TRUE(
@@ -232,12 +232,12 @@ TEST(EstimatorConfigTest, UnknownKeysAreRejected) {
 }
 
 TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
-  const DecoupledEstimatorOptions shipped =
+  const EstimatorOptions shipped =
       LoadEstimatorOptions(test::SourceConfigDir() + "/estimator.yaml");
   ExpectSameOptions(Load(EstimatorOptionsToYaml(shipped)), shipped);
 
   // Values that need all 17 significant digits, and the non-default enum and bools.
-  DecoupledEstimatorOptions o;
+  EstimatorOptions o;
   o.initialization = InitializationMethod::kMidpoint;
   o.target_plane_height = 0.1 + 0.2;
   o.model_update_interval = 17;

@@ -35,8 +35,8 @@ View FrameAt(const SyntheticScene& scene, int k) {
 
 // For exact pixels the assumed pixel noise only sets how fast the (wrong) rough prior is
 // forgotten: 0.05 px lets a handful of model updates reach 1e-6 m.
-DecoupledEstimatorOptions NoiseFreeOptions() {
-  DecoupledEstimatorOptions options;
+EstimatorOptions NoiseFreeOptions() {
+  EstimatorOptions options;
   options.target_plane_height = 0.0;
   options.pose_ekf.pixel_std = 0.05;
   options.model_update_interval = 30;
@@ -87,7 +87,7 @@ TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesFromTheRoughStart) {
 
 TEST(DecoupledEstimatorTest, MidpointInitialisationIsExactForExactViews) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.initialization = InitializationMethod::kMidpoint;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   int k = 0;
@@ -156,7 +156,7 @@ TEST(DecoupledEstimatorTest, RoughStartWaitsForACompleteUsableView) {
 
 TEST(DecoupledEstimatorTest, LostAfterTheTimeoutWithoutUpdatesAndBackToTracking) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.lost_timeout = 0.5;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   int k = 0;
@@ -181,7 +181,7 @@ TEST(DecoupledEstimatorTest, LostAfterTheTimeoutWithoutUpdatesAndBackToTracking)
 
 TEST(DecoupledEstimatorTest, SmallMotionSkipsModelUpdatesWithAReason) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.model_update_interval = 3;  // 0.1 s of orbit: well under 2 deg of parallax
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   estimator.ProcessFrame(FrameAt(scene, 0));
@@ -210,7 +210,7 @@ void RunWithAMissingFeature(DecoupledEstimator* estimator, const SyntheticScene&
 
 TEST(DecoupledEstimatorTest, ASkippedUpdateIsRetriedOnTheNextFrame) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();  // N = 30
+  EstimatorOptions options = NoiseFreeOptions();  // N = 30
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   std::vector<int> attempted, updated;
   RunWithAMissingFeature(&estimator, scene, 30, 90, &attempted, &updated);
@@ -222,7 +222,7 @@ TEST(DecoupledEstimatorTest, ASkippedUpdateIsRetriedOnTheNextFrame) {
 
 TEST(DecoupledEstimatorTest, WithoutRetryASkippedUpdateWaitsForTheNextScheduledFrame) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.retry_skipped_updates = false;  // the paper
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   std::vector<int> attempted, updated;
@@ -257,7 +257,7 @@ TEST(DecoupledEstimatorTest, ResetForgetsEverythingButTimeOrderAndTheModelVersio
 
 TEST(DecoupledEstimatorTest, MidpointAfterRoughSwitchesOnceTheViewsAreFarEnoughApart) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.midpoint_after_rough = true;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   ASSERT_TRUE(estimator.ProcessFrame(FrameAt(scene, 0)).initialized_now);
@@ -291,7 +291,7 @@ TEST(DecoupledEstimatorTest, TheGateWaitsForTheFirstModelUpdate) {
   // The rough model is too wrong to judge features by: a 40 px outlier passes before the
   // first model update (frame 30) and is gated after it.
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.pose_ekf.gate_chi2 = 13.8;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   for (int k = 0; k <= 60; ++k) {
@@ -325,7 +325,7 @@ std::vector<int> RunNoiseFree(DecoupledEstimator* estimator, const SyntheticScen
 
 TEST(DecoupledEstimatorTest, EveryFramePairsUpdateOnEveryFrameFromN) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.model_update_pairs = ModelUpdatePairs::kEveryFrame;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   const std::vector<int> attempted = RunNoiseFree(&estimator, scene, 4 * 30 + 1);
@@ -337,7 +337,7 @@ TEST(DecoupledEstimatorTest, EveryFramePairsUpdateOnEveryFrameFromN) {
 
 TEST(DecoupledEstimatorTest, DisjointPairsUpdateInTheOddBlocksOfN) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.model_update_pairs = ModelUpdatePairs::kDisjoint;
   DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
   const std::vector<int> attempted = RunNoiseFree(&estimator, scene, 4 * 30);
@@ -352,7 +352,7 @@ TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesWithTheTargetPoseInTheModelE
   const SyntheticScene scene;
   for (const ModelUpdatePairs pairs :
        {ModelUpdatePairs::kPaper, ModelUpdatePairs::kEveryFrame, ModelUpdatePairs::kDisjoint}) {
-    DecoupledEstimatorOptions options = NoiseFreeOptions();
+    EstimatorOptions options = NoiseFreeOptions();
     options.model_update_pairs = pairs;
     options.model_ekf.estimate_target_pose = true;
     DecoupledEstimator estimator(scene.camera(), PaperLayout(), scene.X_EC(), options);
@@ -371,7 +371,7 @@ TEST(DecoupledEstimatorTest, NoiseFreeOrbitConvergesWithTheTargetPoseInTheModelE
 TEST(DecoupledEstimatorTest, ConvergenceIsWithheldWhileTheInnovationsDoNotFitThePixelNoise) {
   const SyntheticScene scene;
   for (const double told : {1.0, 0.25}) {
-    DecoupledEstimatorOptions options = NoiseFreeOptions();
+    EstimatorOptions options = NoiseFreeOptions();
     options.pose_ekf.pixel_std = told;
     options.model_update_pairs = ModelUpdatePairs::kDisjoint;
     options.model_ekf.estimate_target_pose = true;
@@ -404,7 +404,7 @@ TEST(DecoupledEstimatorTest, ConvergenceIsWithheldWhileTheInnovationsDoNotFitThe
 
 TEST(DecoupledEstimatorTest, InvalidOptionsThrow) {
   const SyntheticScene scene;
-  DecoupledEstimatorOptions options = NoiseFreeOptions();
+  EstimatorOptions options = NoiseFreeOptions();
   options.model_update_interval = 0;
   ExpectThrowWithMessage<std::invalid_argument>(
       [&] { DecoupledEstimator(scene.camera(), PaperLayout(), scene.X_EC(), options); },

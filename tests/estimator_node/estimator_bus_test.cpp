@@ -90,7 +90,7 @@ TEST(EstimatorBusTest, DecodesRunsTheNodeAndEncodesWhatItPublishes) {
 TEST(EstimatorBusTest, MalformedMessagesAreCountedAndLoggedRateLimited) {
   EstimatorNode node = MakeNode();
   std::ostringstream out;
-  ThrottledLog log(&out, "test: ");
+  RateLimitedLog log(&out, "test: ");
   BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
   EstimatorBus bus(&node, &endpoint, &log);
   test::TestPublisher publisher;
@@ -148,17 +148,20 @@ TEST(EstimatorBusTest, MalformedMessagesAreCountedAndLoggedRateLimited) {
   EXPECT_EQ(features_in.stream_source, "");
   // After the interval the next one is printed with the count held back.
   bus.OnMessage(kImageFeaturesChannel, garbage.data(), garbage.size(), 6000000);
-  EXPECT_TRUE(Contains(out.str(), "(10 such since the last report)"));
+  EXPECT_TRUE(Contains(out.str(), "(9 more since the last report)"));
 }
 
 TEST(EstimatorBusTest, Channels) {
-  EXPECT_TRUE(EstimatorBus::IsInputChannel("ROBOT_STATUS"));
-  EXPECT_TRUE(EstimatorBus::IsInputChannel("IMAGE_FEATURES"));
-  EXPECT_FALSE(EstimatorBus::IsInputChannel("TARGET_POSE"));
-  EXPECT_TRUE(EstimatorBus::IsOutputChannel("TARGET_POSE"));
-  EXPECT_TRUE(EstimatorBus::IsOutputChannel("TARGET_MODEL"));
-  EXPECT_TRUE(EstimatorBus::IsOutputChannel("FEATURE_PREDICTION"));
-  EXPECT_FALSE(EstimatorBus::IsOutputChannel("SIM_TRUTH"));
+  EstimatorNode node = MakeNode();
+  BusEndpoint endpoint = test::TestEndpoint("pbvs_estimator");
+  const EstimatorBus bus(&node, &endpoint, nullptr);
+  EXPECT_TRUE(bus.IsInputChannel("ROBOT_STATUS"));
+  EXPECT_TRUE(bus.IsInputChannel("IMAGE_FEATURES"));
+  EXPECT_FALSE(bus.IsInputChannel("TARGET_POSE"));
+  EXPECT_TRUE(bus.IsOutputChannel("TARGET_POSE"));
+  EXPECT_TRUE(bus.IsOutputChannel("TARGET_MODEL"));
+  EXPECT_TRUE(bus.IsOutputChannel("FEATURE_PREDICTION"));
+  EXPECT_FALSE(bus.IsOutputChannel("SIM_TRUTH"));
 }
 
 }  // namespace

@@ -50,13 +50,13 @@ const SyntheticStream& NoiseFreeStream() {
   return stream;
 }
 
-DecoupledEstimatorOptions EstimatorOptions() {
-  DecoupledEstimatorOptions options = Stream().scenario.estimator;
+EstimatorOptions GatedEstimatorOptions() {
+  EstimatorOptions options = Stream().scenario.estimator;
   options.pose_ekf.gate_chi2 = 13.8;  // chi2(2 dof, 0.999)
   return options;
 }
 
-EstimatorNode MakeNode(const DecoupledEstimatorOptions& estimator = EstimatorOptions(),
+EstimatorNode MakeNode(const EstimatorOptions& estimator = GatedEstimatorOptions(),
                        const EstimatorNodeOptions& options = {}) {
   const Scenario& s = Stream().scenario;
   return EstimatorNode(s.camera, s.robot, s.target, estimator, options);
@@ -233,8 +233,8 @@ PredictionErrors CompareWithTheNextFrames(const std::vector<FeatureFrame>& predi
   return errors;
 }
 
-DecoupledEstimatorOptions EgoMotionOptions() {
-  DecoupledEstimatorOptions options = EstimatorOptions();
+EstimatorOptions EgoMotionOptions() {
+  EstimatorOptions options = GatedEstimatorOptions();
   options.pose_ekf.ego_motion = true;
   return options;
 }
@@ -271,7 +271,7 @@ TEST(EstimatorNodeTest, EgoMotionPredictionsLandOnTheNextFramesTruePixels) {
 TEST(EstimatorNodeTest, NoiseFreePredictionsLandOnTheNextFramesTruePixels) {
   PredictionErrors errors[2];
   for (const bool ego_motion : {false, true}) {
-    DecoupledEstimatorOptions estimator = EstimatorOptions();
+    EstimatorOptions estimator = GatedEstimatorOptions();
     estimator.pose_ekf.ego_motion = ego_motion;
     EstimatorNode node = MakeNode(estimator);
     const std::vector<FeatureFrame> predictions =
@@ -333,7 +333,7 @@ TEST(EstimatorNodeTest, GatingRejectsAnInjectedOutlier) {
     EXPECT_LT(test::TranslationError(pose.X_EO, truth), 0.002);
   }
   // Without the gate the same outlier pulls the pose.
-  DecoupledEstimatorOptions ungated = EstimatorOptions();
+  EstimatorOptions ungated = GatedEstimatorOptions();
   ungated.pose_ekf.gate_chi2 = 0.0;
   EstimatorNode open = MakeNode(ungated);
   const std::vector<Published> open_published = RunStream(&open, [&](StreamEvent* event) {
@@ -387,7 +387,7 @@ TEST(EstimatorNodeTest, FewerThanThreeFeaturesPredictsOnlyThenLostThenTracksAgai
 TEST(EstimatorNodeTest, KeepsTheModelThroughALongLossAndReacquiresThePoseWithIt) {
   EstimatorNodeOptions options;
   options.reinit_after_lost_s = 1.5;
-  EstimatorNode node = MakeNode(EstimatorOptions(), options);
+  EstimatorNode node = MakeNode(GatedEstimatorOptions(), options);
   const int64_t loss_start = Stream().frames[130].utime;
   const int64_t loss_end = Stream().frames[190].utime;
   const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
@@ -407,7 +407,7 @@ TEST(EstimatorNodeTest, KeepsTheModelThroughALongLossAndReacquiresThePoseWithIt)
   EXPECT_EQ(node.status(), PoseEstimateStatus::kTracking);
   // Every frame of the loss is published; LOST from lost_timeout (0.5 s) on, never
   // INITIALISING, and TRACKING again on the first frame back.
-  const int64_t lost_timeout = static_cast<int64_t>(EstimatorOptions().lost_timeout * 1e6);
+  const int64_t lost_timeout = static_cast<int64_t>(GatedEstimatorOptions().lost_timeout * 1e6);
   int lost = 0, during = 0;
   for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
     if (pose.utime < loss_start || pose.utime > loss_end) continue;
@@ -439,7 +439,7 @@ TEST(EstimatorNodeTest, KeepsTheModelThroughALongLossAndReacquiresThePoseWithIt)
 TEST(EstimatorNodeTest, RestartsWhenTheFeaturesAfterALongLossDoNotFitTheKeptModel) {
   EstimatorNodeOptions options;
   options.reinit_after_lost_s = 1.5;
-  EstimatorNode node = MakeNode(EstimatorOptions(), options);
+  EstimatorNode node = MakeNode(GatedEstimatorOptions(), options);
   const std::vector<Published> published = RunStream(&node, [&](StreamEvent* event) {
     if (event->frame_index >= 130 && event->frame_index < 190) {
       for (ImageFeature& f : event->features.features) f.found = false;
@@ -502,7 +502,7 @@ TEST(EstimatorNodeTest, FramesWaitForCoveringJointsAndAreDroppedWithoutThem) {
   // Older than the joint history: dropped at once.
   EstimatorNodeOptions short_history;
   short_history.joint_history.span_s = 0.05;
-  EstimatorNode short_node = MakeNode(EstimatorOptions(), short_history);
+  EstimatorNode short_node = MakeNode(GatedEstimatorOptions(), short_history);
   for (int k = 0; k < 20; ++k) short_node.OnRobotStatus(status_at(t0 + 10000 * k), t0);
   frame.utime = t0 + 1000;
   short_node.OnFeatures(frame, t0 + 200000);
@@ -589,13 +589,13 @@ TEST(EstimatorNodeTest, InvalidOptionsThrow) {
   EstimatorNodeOptions options;
   options.max_wait_s = -1.0;
   test::ExpectThrowWithMessage<std::invalid_argument>(
-      [&] { MakeNode(EstimatorOptions(), options); }, {"max_wait_s", "received -1"});
+      [&] { MakeNode(GatedEstimatorOptions(), options); }, {"max_wait_s", "received -1"});
   options = {};
   options.prediction.max_half_size_px = 1.0;
-  EXPECT_THROW(MakeNode(EstimatorOptions(), options), std::invalid_argument);
+  EXPECT_THROW(MakeNode(GatedEstimatorOptions(), options), std::invalid_argument);
   options = {};
   options.max_buffered_frames = 0;
-  EXPECT_THROW(MakeNode(EstimatorOptions(), options), std::invalid_argument);
+  EXPECT_THROW(MakeNode(GatedEstimatorOptions(), options), std::invalid_argument);
 }
 
 }  // namespace

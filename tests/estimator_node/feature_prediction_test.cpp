@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "estimation/model_ekf.h"
+#include "estimation/core/model_ekf.h"
 #include "geometry/roll_pitch_yaw.h"
 #include "test_support/paper_target.h"
 #include "test_support/test_checks.h"

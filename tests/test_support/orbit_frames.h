@@ -7,8 +7,8 @@
 #include <cstdint>
 
 #include "estimation/decoupled_estimator.h"
-#include "estimation/estimator_start.h"
-#include "estimation/model_measurement.h"
+#include "estimation/init/estimator_start.h"
+#include "estimation/core/model_measurement.h"
 #include "estimation/target_estimator.h"
 #include "geometry/pose.h"
 #include "geometry/roll_pitch_yaw.h"
@@ -46,8 +46,8 @@ inline StartEstimate PerturbedStart(const SyntheticScene& scene, const TargetLay
 // Options for exact pixels and encoders, assuming `pixel_std`; with ego motion the true
 // rates are zero, and a process noise of 1e-8 keeps the rate states from absorbing the
 // mismatch between the encoders' metric motion and a wrongly scaled model.
-inline DecoupledEstimatorOptions NoiseFreeEstimatorOptions(bool ego_motion, double pixel_std) {
-  DecoupledEstimatorOptions options;
+inline EstimatorOptions NoiseFreeEstimatorOptions(bool ego_motion, double pixel_std) {
+  EstimatorOptions options;
   options.target_plane_height = 0.0;
   options.pose_ekf.pixel_std = pixel_std;
   options.pose_ekf.ego_motion = ego_motion;

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "camera/pinhole_camera.h"
-#include "estimation/model_measurement.h"
+#include "estimation/core/model_measurement.h"
 #include "geometry/pose.h"
 #include "test_support/look_at.h"
 #include "test_support/paper_target.h"

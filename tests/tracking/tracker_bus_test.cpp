@@ -36,7 +36,7 @@ class TrackerBusTest : public ::testing::Test {
   DotTracker tracker_;
   BusEndpoint endpoint_;
   std::ostringstream log_text_;
-  ThrottledLog log_;
+  RateLimitedLog log_;
   TrackerBus bus_;
   test::TestPublisher camera_{"pbvs_camera_sim", 5};
 };
