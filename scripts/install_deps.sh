@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libopencv-dev libvisp-dev libapriltag-dev
   liblcm-dev liblcm-bin liblcm-java default-jdk-headless
   libosmesa6-dev libgtest-dev libbenchmark-dev
-  libssl-dev iproute2 util-linux python3 maven
+  libssl-dev iproute2 util-linux python3 python3-matplotlib maven
   gstreamer1.0-plugins-base faketime
 )
 
