@@ -27,6 +27,9 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_package(Java COMPONENTS Development)
 
 add_compile_options(-Wall -Wextra)
+# Third-party headers for every target (ours are found as "folder/file.h" under lib/, and
+# "sim/..." under the project root).
+include_directories(SYSTEM ${VISP_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 add_subdirectory(lcm_types)
 add_subdirectory(lib)

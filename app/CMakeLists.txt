@@ -1,4 +1,5 @@
-# Processes and tools: each is a thin main over lib/ (app/<name>_main.cpp -> pbvs_<name>).
+# Processes and tools: each is a thin main over lib/ (app/<name>_main.cpp -> pbvs_<name>),
+# linked with the lib folders (and the sim library) its includes name, nothing else.
 file(GLOB PBVS_APP_MAINS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_main.cpp)
 foreach(main ${PBVS_APP_MAINS})
   get_filename_component(stem ${main} NAME_WE)
@@ -7,10 +8,7 @@ foreach(main ${PBVS_APP_MAINS})
     continue()
   endif()
   add_executable(pbvs_${name} ${main})
-  target_link_libraries(pbvs_${name} PRIVATE pbvs)
-  if(TARGET pbvs_sim)
-    target_link_libraries(pbvs_${name} PRIVATE pbvs_sim)
-  endif()
+  pbvs_link_used_folders(pbvs_${name} ${main})
 endforeach()
 # The plots' drawing script (lib/metrics/plot.cpp runs it; matplotlib): bin/pbvs_plot.
 configure_file(${PROJECT_SOURCE_DIR}/tools/pbvs_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pbvs_plot

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <vector>
 
-#include "closed_loop/closed_loop_experiment.h"
+#include "sim/closed_loop/closed_loop_experiment.h"
 #include "config/command_line.h"
 #include "config/estimator_config.h"
 #include "config/yaml_reader.h"

@@ -1,10 +1,11 @@
-# The simulated robot and camera: library code in sim/<part>/, one thin main per process
-# (sim/<name>_main.cpp -> pbvs_<name>).
+# The simulated robot and camera: library code in sim/<part>/ (included as "sim/<part>/..."),
+# one thin main per process (sim/<name>_main.cpp -> pbvs_<name>). Only the sims and the tools
+# that run them in process (pbvs_experiment) link it.
 file(GLOB_RECURSE PBVS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 if(PBVS_SIM_SOURCES)
   add_library(pbvs_sim STATIC ${PBVS_SIM_SOURCES})
-  target_include_directories(pbvs_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(pbvs_sim PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(pbvs_sim PUBLIC pbvs PRIVATE ${VISP_LIBRARIES})
   if(OSMESA_FOUND)
     target_link_libraries(pbvs_sim PRIVATE PkgConfig::OSMESA)
@@ -20,4 +21,5 @@ foreach(main ${PBVS_SIM_MAINS})
   string(REGEX REPLACE "_main$" "" name ${stem})
   add_executable(pbvs_${name} ${main})
   target_link_libraries(pbvs_${name} PRIVATE pbvs_sim)
+  pbvs_link_used_folders(pbvs_${name} ${main})
 endforeach()

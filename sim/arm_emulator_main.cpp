@@ -18,8 +18,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "robot/arm_emulator.h"
-#include "robot/robot_sim_config.h"
+#include "sim/robot/arm_emulator.h"
+#include "sim/robot/robot_sim_config.h"
 #include "robot_driver/arm_transport.h"
 #include "runtime/process.h"
 

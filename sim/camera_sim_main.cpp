@@ -18,10 +18,10 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "camera/camera_sim.h"
-#include "camera/camera_sim_config.h"
-#include "camera/frame_writer.h"
-#include "camera/joint_truth_buffer.h"
+#include "sim/camera/camera_sim.h"
+#include "sim/camera/camera_sim_config.h"
+#include "sim/camera/frame_writer.h"
+#include "sim/camera/joint_truth_buffer.h"
 #include "runtime/lcm_url.h"
 #include "bus/bus_endpoint.h"
 #include "config/command_line.h"

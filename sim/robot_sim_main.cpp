@@ -3,7 +3,7 @@
 // sim/robot/robot_sim.h and the driver kit (lib/robot_driver/), its loop in
 // sim/robot/robot_sim_process.h.
 
-#include "robot/robot_sim_process.h"
+#include "sim/robot/robot_sim_process.h"
 #include "runtime/process.h"
 
 namespace {

@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "camera/camera_sim.h"
-#include "camera/camera_sim_config.h"
+#include "sim/camera/camera_sim.h"
+#include "sim/camera/camera_sim_config.h"
 #include "experiment/scenario.h"
 #include "experiment/view_simulator.h"
 

@@ -1,4 +1,4 @@
-#include "camera/apriltag_texture.h"
+#include "sim/camera/apriltag_texture.h"
 
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>

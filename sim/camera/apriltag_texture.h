@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "camera/render_scene.h"
+#include "sim/camera/render_scene.h"
 
 namespace pbvs {
 

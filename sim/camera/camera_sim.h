@@ -5,9 +5,9 @@
 
 #include <cstdint>
 
-#include "camera/camera_sim_config.h"
-#include "camera/offscreen_renderer.h"
-#include "camera/sensor_model.h"
+#include "sim/camera/camera_sim_config.h"
+#include "sim/camera/offscreen_renderer.h"
+#include "sim/camera/sensor_model.h"
 #include "camera/pinhole_camera.h"
 #include "lcm_bridge/bus_types.h"
 #include "robot/serial_arm.h"

@@ -1,4 +1,4 @@
-#include "camera/camera_sim_config.h"
+#include "sim/camera/camera_sim_config.h"
 
 #include <sstream>
 #include <stdexcept>

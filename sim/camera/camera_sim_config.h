@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "camera/offscreen_renderer.h"
-#include "camera/scene.h"
-#include "camera/sensor_model.h"
+#include "sim/camera/offscreen_renderer.h"
+#include "sim/camera/scene.h"
+#include "sim/camera/sensor_model.h"
 #include "config/camera_config.h"
 #include "config/robot_config.h"
 #include "config/bus_config.h"

@@ -1,4 +1,4 @@
-#include "camera/frame_writer.h"
+#include "sim/camera/frame_writer.h"
 
 #include <cstdio>
 #include <filesystem>

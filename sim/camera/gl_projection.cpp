@@ -1,4 +1,4 @@
-#include "camera/gl_projection.h"
+#include "sim/camera/gl_projection.h"
 
 #include <cmath>
 #include <sstream>

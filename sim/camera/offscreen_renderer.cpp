@@ -1,4 +1,4 @@
-#include "camera/offscreen_renderer.h"
+#include "sim/camera/offscreen_renderer.h"
 
 // Prototypes for the GL 3 framebuffer-object functions, used only inside decltype below.
 #define GL_GLEXT_PROTOTYPES 1
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "camera/gl_projection.h"
+#include "sim/camera/gl_projection.h"
 
 namespace pbvs {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "camera/pinhole_camera.h"
-#include "camera/render_scene.h"
+#include "sim/camera/render_scene.h"
 #include "geometry/pose.h"
 
 namespace pbvs {

@@ -1,4 +1,4 @@
-#include "camera/scene.h"
+#include "sim/camera/scene.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "camera/apriltag_texture.h"
+#include "sim/camera/apriltag_texture.h"
 
 namespace pbvs {
 namespace {

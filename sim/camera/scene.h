@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "camera/render_scene.h"
+#include "sim/camera/render_scene.h"
 #include "config/target_config.h"
 #include "geometry/pose.h"
 

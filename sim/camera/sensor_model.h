@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "camera/render_scene.h"
+#include "sim/camera/render_scene.h"
 #include "lcm_bridge/bus_types.h"
 
 namespace pbvs {

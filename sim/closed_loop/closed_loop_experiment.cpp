@@ -1,4 +1,4 @@
-#include "closed_loop/closed_loop_experiment.h"
+#include "sim/closed_loop/closed_loop_experiment.h"
 
 #include <chrono>
 #include <cmath>

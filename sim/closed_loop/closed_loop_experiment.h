@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "closed_loop/closed_loop_scenario.h"
+#include "sim/closed_loop/closed_loop_scenario.h"
 #include "metrics/error_metrics.h"
 
 namespace pbvs {

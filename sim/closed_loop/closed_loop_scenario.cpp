@@ -1,4 +1,4 @@
-#include "closed_loop/closed_loop_scenario.h"
+#include "sim/closed_loop/closed_loop_scenario.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "camera/camera_sim_config.h"
+#include "sim/camera/camera_sim_config.h"
 #include "config/yaml_format.h"
 #include "geometry/roll_pitch_yaw.h"
 

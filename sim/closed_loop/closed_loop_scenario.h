@@ -25,7 +25,7 @@
 #include <cstdint>
 #include <string>
 
-#include "closed_loop/closed_loop_sim.h"
+#include "sim/closed_loop/closed_loop_sim.h"
 #include "config/yaml_reader.h"
 #include "experiment/random_scene.h"
 

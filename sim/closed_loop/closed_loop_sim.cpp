@@ -1,4 +1,4 @@
-#include "closed_loop/closed_loop_sim.h"
+#include "sim/closed_loop/closed_loop_sim.h"
 
 #include <chrono>
 #include <cmath>

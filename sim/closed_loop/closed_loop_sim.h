@@ -17,12 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "closed_loop/feature_camera.h"
+#include "sim/closed_loop/feature_camera.h"
 #include "config/camera_config.h"
 #include "config/target_config.h"
 #include "control/controller_config.h"
 #include "estimator_node/estimator_node_config.h"
-#include "robot/robot_sim_config.h"
+#include "sim/robot/robot_sim_config.h"
 
 namespace pbvs {
 

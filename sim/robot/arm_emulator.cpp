@@ -1,4 +1,4 @@
-#include "robot/arm_emulator.h"
+#include "sim/robot/arm_emulator.h"
 
 #include <stdexcept>
 

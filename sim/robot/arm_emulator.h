@@ -7,9 +7,9 @@
 
 #include <string>
 
-#include "robot/encoder_model.h"
-#include "robot/joint_servo.h"
-#include "robot/robot_sim.h"
+#include "sim/robot/encoder_model.h"
+#include "sim/robot/joint_servo.h"
+#include "sim/robot/robot_sim.h"
 
 namespace pbvs {
 

@@ -1,4 +1,4 @@
-#include "robot/encoder_model.h"
+#include "sim/robot/encoder_model.h"
 
 #include <cmath>
 #include <sstream>

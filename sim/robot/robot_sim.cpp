@@ -1,4 +1,4 @@
-#include "robot/robot_sim.h"
+#include "sim/robot/robot_sim.h"
 
 #include <cmath>
 #include <sstream>

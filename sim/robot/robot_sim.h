@@ -19,8 +19,8 @@
 
 #include "config/robot_config.h"
 #include "lcm_bridge/bus_types.h"
-#include "robot/encoder_model.h"
-#include "robot/joint_servo.h"
+#include "sim/robot/encoder_model.h"
+#include "sim/robot/joint_servo.h"
 #include "robot/serial_arm.h"
 #include "robot_driver/driver_bus.h"
 #include "robot_driver/driver_contract.h"

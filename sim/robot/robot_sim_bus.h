@@ -9,7 +9,7 @@
 #include <string>
 
 #include "bus/bus_endpoint.h"
-#include "robot/robot_sim.h"
+#include "sim/robot/robot_sim.h"
 #include "robot_driver/driver_bus.h"
 
 namespace pbvs {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "config/yaml_reader.h"
-#include "robot/robot_sim.h"
+#include "sim/robot/robot_sim.h"
 #include "config/bus_config.h"
 
 namespace pbvs {

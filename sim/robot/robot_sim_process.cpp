@@ -1,4 +1,4 @@
-#include "robot/robot_sim_process.h"
+#include "sim/robot/robot_sim_process.h"
 
 #include <cerrno>
 #include <cmath>

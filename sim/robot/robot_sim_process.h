@@ -11,9 +11,9 @@
 #include <string>
 
 #include "bus/bus_endpoint.h"
-#include "robot/robot_sim.h"
-#include "robot/robot_sim_bus.h"
-#include "robot/robot_sim_config.h"
+#include "sim/robot/robot_sim.h"
+#include "sim/robot/robot_sim_bus.h"
+#include "sim/robot/robot_sim_config.h"
 #include "runtime/process.h"
 
 namespace pbvs {

@@ -9,8 +9,8 @@
 
 #include "calibration/calibration_board.h"
 #include "calibration/view_planner.h"
-#include "camera/camera_sim.h"
-#include "camera/camera_sim_config.h"
+#include "sim/camera/camera_sim.h"
+#include "sim/camera/camera_sim_config.h"
 #include "config/camera_config.h"
 #include "config/yaml_reader.h"
 #include "test_support/config_test_support.h"

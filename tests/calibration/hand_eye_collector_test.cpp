@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "camera/camera_sim.h"
-#include "camera/camera_sim_config.h"
+#include "sim/camera/camera_sim.h"
+#include "sim/camera/camera_sim_config.h"
 #include "test_support/config_test_support.h"
 
 namespace pbvs {

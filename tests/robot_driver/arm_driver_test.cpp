@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "robot/a255_test_arm.h"
-#include "robot/arm_emulator.h"
+#include "sim/robot/arm_emulator.h"
 #include "robot_driver/arm_transport.h"
 #include "runtime/process.h"
 #include "test_support/config_test_support.h"

@@ -12,7 +12,7 @@
 
 #include "lcm_bridge/channels.h"
 #include "lcm_bridge/robot_translators.h"
-#include "robot/robot_sim_process.h"
+#include "sim/robot/robot_sim_process.h"
 #include "runtime/process.h"
 
 namespace {

@@ -8,8 +8,8 @@
 
 #include "lcm_bridge/channels.h"
 #include "robot/a255_test_arm.h"
-#include "robot/robot_sim.h"
-#include "robot/robot_sim_bus.h"
+#include "sim/robot/robot_sim.h"
+#include "sim/robot/robot_sim_bus.h"
 #include "test_support/bus_test_support.h"
 #include "test_support/config_test_support.h"
 

@@ -11,10 +11,6 @@ const char kWho[] = "augmented-state estimator";
 AugmentedStateEkf::AugmentedStateEkf(const PinholeCamera& camera, const TargetLayout& layout,
                                      const Pose& X_EC, const EstimatorOptions& options)
     : FilterEstimator(kWho, camera, layout, X_EC, options),
-      camera_(camera),
-      layout_(layout),
-      X_EC_(X_EC),
-      options_(options),
       filter_(camera, layout, X_EC, options.pose_ekf) {}
 
 bool AugmentedStateEkf::model_converged() const {

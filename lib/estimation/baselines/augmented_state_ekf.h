@@ -45,10 +45,6 @@ class AugmentedStateEkf final : public FilterEstimator {
   bool FilterFinite() const override;
   void ResetFilter() override;
 
-  PinholeCamera camera_;
-  TargetLayout layout_;
-  Pose X_EC_;
-  EstimatorOptions options_;
   AugmentedStateFilter filter_;
   bool initialized_ = false;
 };

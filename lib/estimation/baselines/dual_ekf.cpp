@@ -17,10 +17,6 @@ const char kWho[] = "dual EKF";
 DualEkf::DualEkf(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC,
                  const EstimatorOptions& options)
     : FilterEstimator(kWho, camera, layout, X_EC, options),
-      camera_(camera),
-      layout_(layout),
-      X_EC_(X_EC),
-      options_(options),
       pose_ekf_(camera, X_EC, options.pose_ekf),
       beta_(Eigen::VectorXd::Zero(layout.num_free())),
       P_beta_(Eigen::MatrixXd::Zero(layout.num_free(), layout.num_free())) {}

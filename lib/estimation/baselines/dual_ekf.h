@@ -65,10 +65,6 @@ class DualEkf final : public FilterEstimator {
   // a priori model (the one the pose filter used).
   void UpdateModel(const View& view, const PoseState& x_prior, const std::vector<int>& used);
 
-  PinholeCamera camera_;
-  TargetLayout layout_;
-  Pose X_EC_;
-  EstimatorOptions options_;
   PoseEkf pose_ekf_;
   Eigen::VectorXd beta_;
   Eigen::MatrixXd P_beta_;

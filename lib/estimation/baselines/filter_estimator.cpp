@@ -11,15 +11,17 @@ namespace pbvs {
 FilterEstimator::FilterEstimator(std::string who, const PinholeCamera& camera,
                                  const TargetLayout& layout, const Pose& X_EC,
                                  const EstimatorOptions& options)
-    : who_(std::move(who)),
-      frame_layout_(layout),
-      lost_timeout_(options.lost_timeout),
+    : camera_(camera),
+      layout_(layout),
+      X_EC_(X_EC),
+      options_(options),
+      who_(std::move(who)),
       start_(camera, layout, X_EC, StartOptionsOf(options)) {
   options.Validate();
 }
 
 EstimatorFrameReport FilterEstimator::ProcessFrame(const View& view) {
-  CheckView(who_, frame_layout_, view, has_frame_, last_utime_);
+  CheckView(who_, layout_, view, has_frame_, last_utime_);
   EstimatorFrameReport report;
   has_frame_ = true;
   if (!initialized()) {
@@ -48,12 +50,12 @@ EstimatorFrameReport FilterEstimator::ProcessFrame(const View& view) {
     return report;
   }
   ReportPoseUpdate(update, &report);
-  tracking_.Frame(view.utime, update.updated, lost_timeout_);
+  tracking_.Frame(view.utime, update.updated, options_.lost_timeout);
   return report;
 }
 
 void FilterEstimator::StartFrom(const StartEstimate& start, const View& view) {
-  ValidateStart(frame_layout_, start);
+  ValidateStart(layout_, start);
   CheckStartView(who_, view, has_frame_, last_utime_);
   Reset();
   has_frame_ = true;

@@ -43,10 +43,14 @@ class FilterEstimator : public TargetEstimator {
   // Back to the state before InitializeFilter.
   virtual void ResetFilter() = 0;
 
+  // What every filter is built from.
+  const PinholeCamera camera_;
+  const TargetLayout layout_;
+  const Pose X_EC_;
+  const EstimatorOptions options_;
+
  private:
   std::string who_;
-  TargetLayout frame_layout_;  // for the frame checks
-  double lost_timeout_;
   EstimatorStart start_;
   TrackingStatus tracking_;
   bool has_frame_ = false;

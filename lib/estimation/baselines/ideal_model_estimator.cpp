@@ -40,10 +40,6 @@ IdealModelEstimator::IdealModelEstimator(const PinholeCamera& camera, const Targ
                                          const Pose& X_EC, const EstimatorOptions& options,
                                          const Eigen::Matrix3Xd& true_points_O)
     : FilterEstimator(kWho, camera, layout, X_EC, options),
-      camera_(camera),
-      layout_(layout),
-      X_EC_(X_EC),
-      options_(options),
       points_O_(true_points_O),
       pose_ekf_(camera, X_EC, options.pose_ekf) {
   ValidateTrueModel(layout_, points_O_);

@@ -48,10 +48,6 @@ class IdealModelEstimator final : public FilterEstimator {
   bool FilterFinite() const override;
   void ResetFilter() override;
 
-  PinholeCamera camera_;
-  TargetLayout layout_;
-  Pose X_EC_;
-  EstimatorOptions options_;
   Eigen::Matrix3Xd points_O_;
   PoseEkf pose_ekf_;
 };

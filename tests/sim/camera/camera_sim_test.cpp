@@ -1,4 +1,4 @@
-#include "camera/camera_sim.h"
+#include "sim/camera/camera_sim.h"
 
 #include <algorithm>
 #include <cmath>

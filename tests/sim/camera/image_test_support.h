@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "camera/camera_sim_config.h"
-#include "camera/gl_projection.h"
-#include "camera/render_scene.h"
+#include "sim/camera/camera_sim_config.h"
+#include "sim/camera/gl_projection.h"
+#include "sim/camera/render_scene.h"
 #include "lcm_bridge/bus_types.h"
 
 namespace pbvs {

@@ -1,4 +1,4 @@
-#include "camera/joint_truth_buffer.h"
+#include "sim/camera/joint_truth_buffer.h"
 
 #include <limits>
 #include <stdexcept>

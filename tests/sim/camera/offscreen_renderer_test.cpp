@@ -1,4 +1,4 @@
-#include "camera/offscreen_renderer.h"
+#include "sim/camera/offscreen_renderer.h"
 
 #include <cmath>
 #include <cstdio>

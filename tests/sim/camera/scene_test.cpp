@@ -1,11 +1,11 @@
-#include "camera/scene.h"
+#include "sim/camera/scene.h"
 
 #include <cmath>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "camera/apriltag_texture.h"
+#include "sim/camera/apriltag_texture.h"
 #include "geometry/roll_pitch_yaw.h"
 #include "image_test_support.h"
 #include "test_support/test_checks.h"

@@ -1,11 +1,11 @@
-#include "closed_loop/closed_loop_sim.h"
+#include "sim/closed_loop/closed_loop_sim.h"
 
 #include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "closed_loop/closed_loop_scenario.h"
+#include "sim/closed_loop/closed_loop_scenario.h"
 #include "lcm_bridge/bus_names.h"
 #include "test_support/config_test_support.h"
 

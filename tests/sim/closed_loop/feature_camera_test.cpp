@@ -1,4 +1,4 @@
-#include "closed_loop/feature_camera.h"
+#include "sim/closed_loop/feature_camera.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "robot/joint_servo.h"
+#include "sim/robot/joint_servo.h"
 
 #include <gtest/gtest.h>
 

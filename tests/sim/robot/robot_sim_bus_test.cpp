@@ -1,4 +1,4 @@
-#include "robot/robot_sim_bus.h"
+#include "sim/robot/robot_sim_bus.h"
 
 #include <gtest/gtest.h>
 

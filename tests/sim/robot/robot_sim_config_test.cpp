@@ -1,4 +1,4 @@
-#include "robot/robot_sim_config.h"
+#include "sim/robot/robot_sim_config.h"
 
 #include <gtest/gtest.h>
 
