@@ -153,14 +153,8 @@ int Live(const pbvs::CommandLine& cli, const pbvs::ControllerConfig& config,
 }
 
 int Run(const pbvs::CommandLine& cli, const std::string& config_path) {
-  if (!cli.positional().empty()) {
-    throw pbvs::CommandLineError("unexpected argument '" + cli.positional().front() + "'");
-  }
-  for (const char* flag : {"out", "copy-input", "quiet", "bus-key"}) {
-    if (cli.Has(flag) && !cli.Has("replay")) {
-      throw pbvs::CommandLineError(std::string("--") + flag + " needs --replay LOG");
-    }
-  }
+  cli.RequireNoPositional();
+  cli.RequireWith({"out", "copy-input", "quiet", "bus-key"}, "replay", "--replay LOG");
   const pbvs::ControllerConfig config = pbvs::LoadControllerConfig(config_path);
   return cli.Has("replay") ? Replay(cli, config, config_path) : Live(cli, config, config_path);
 }

@@ -102,6 +102,20 @@ std::vector<double> ParseNumberList(const std::string& flag, const std::string& 
   return values;
 }
 
+void CommandLine::RequireWith(const std::vector<std::string>& flags,
+                              const std::string& needed_flag, const std::string& needed) const {
+  if (Has(needed_flag)) return;
+  for (const std::string& flag : flags) {
+    if (Has(flag)) throw CommandLineError("--" + flag + " needs " + needed);
+  }
+}
+
+void CommandLine::RequireNoPositional() const {
+  if (!positional_.empty()) {
+    throw CommandLineError("unexpected argument '" + positional_.front() + "'");
+  }
+}
+
 double CommandLine::GetDouble(const std::string& flag, double default_value) const {
   const auto it = values_.find(flag);
   return it == values_.end() ? default_value : ParseNumber(flag, it->second);

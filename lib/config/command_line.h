@@ -36,6 +36,12 @@ class CommandLine {
   // The same, also refusing a value below min_value: "--flag: expected a number >= min, ...".
   double GetDouble(const std::string& flag, double default_value, double min_value) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  // Throws CommandLineError "--flag needs --needed" for the first of `flags` given without
+  // `needed` (e.g. --out without --replay LOG); `needed` names it as the usage does.
+  void RequireWith(const std::vector<std::string>& flags, const std::string& needed_flag,
+                   const std::string& needed) const;
+  // Throws CommandLineError "unexpected argument 'x'" if there is any positional argument.
+  void RequireNoPositional() const;
 
  private:
   std::map<std::string, std::string> values_;

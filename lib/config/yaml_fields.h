@@ -26,6 +26,12 @@ namespace pbvs {
 template <typename Enum>
 using EnumNames = std::vector<std::pair<Enum, const char*>>;
 
+// Most keys are optional (the struct's default stays); a required one is an error if absent.
+enum class Presence { kOptional, kRequired };
+
+// A value stored in one unit and written in another: angles in rad, keys in deg.
+inline constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+
 // The keys a Serialize declares (for the unknown-key check).
 class YamlKeyArchive {
  public:
@@ -42,6 +48,20 @@ class YamlKeyArchive {
     keys.push_back(key);
   }
   void VisitIntOrAuto(const char* key, int*, int, int, const char*) { keys.push_back(key); }
+  template <typename T>
+  void Visit(const char* key, T*, Presence) {
+    keys.push_back(key);
+  }
+  template <typename T>
+  void VisitScaled(const char* key, T*, double) {
+    keys.push_back(key);
+  }
+  void VisitPose(const char* key, Pose*) { keys.push_back(key); }
+  template <typename F>
+  void VisitSection(const char* key, F&&, Presence = Presence::kOptional,
+                    const std::vector<std::string>& = {}) {
+    keys.push_back(key);
+  }
   std::vector<std::string> keys;
 };
 
@@ -71,6 +91,42 @@ class YamlReadArchive {
     }
     reader_.Fail(key, expected, "'" + text + "'");
   }
+  // A required key: absent, it is an error naming the key.
+  template <typename T>
+  void Visit(const char* key, T* value, Presence presence) {
+    if (presence == Presence::kRequired && !reader_.Has(key)) reader_.GetString(key);  // throws
+    Visit(key, value);
+  }
+  // A fixed-size vector of finite numbers ([x, y, z]).
+  template <int N>
+  void Visit(const char* key, Eigen::Matrix<double, N, 1>* value) {
+    if (reader_.Has(key)) *value = reader_.GetVector(key, N);
+  }
+  // Stored as value * scale's inverse: `scale` units of the key per unit of the struct
+  // (kDegreesPerRadian for an angle in rad written in deg).
+  void VisitScaled(const char* key, double* value, double scale) {
+    *value = reader_.GetDouble(key, *value * scale) / scale;
+  }
+  template <int N>
+  void VisitScaled(const char* key, Eigen::Matrix<double, N, 1>* value, double scale) {
+    if (reader_.Has(key)) *value = reader_.GetVector(key, N) / scale;
+  }
+  // A pose {translation: [m], rpy: [rad] | rpy_deg: [deg]}; always required.
+  void VisitPose(const char* key, Pose* value) { *value = reader_.GetPose(key); }
+  // A nested mapping whose keys are fields of this struct: fn(archive) visits them. Keys in
+  // `other_keys` are the caller's to read.
+  template <typename F>
+  void VisitSection(const char* key, F&& fn, Presence presence = Presence::kOptional,
+                    const std::vector<std::string>& other_keys = {}) {
+    if (presence == Presence::kOptional && !reader_.Has(key)) return;
+    const YamlReader section = reader_.Child(key);  // required and absent: throws
+    YamlKeyArchive keys;
+    fn(&keys);
+    keys.keys.insert(keys.keys.end(), other_keys.begin(), other_keys.end());
+    section.RejectUnknownKeys(keys.keys);
+    YamlReadArchive archive(section);
+    fn(&archive);
+  }
   // An integer in [min_value, max_value], or the word "auto" (stored as -1).
   void VisitIntOrAuto(const char* key, int* value, int min_value, int max_value,
                       const char* expected) {
@@ -99,10 +155,12 @@ class YamlReadArchive {
 };
 
 // Writes the fields in declaration order: one "key: value" line each at the top, a flow
-// mapping "{key: value, ...}" for a nested struct. Numbers print as FormatYamlNumber.
+// mapping "{key: value, ...}" for a nested struct, or an indented block where the flow line
+// would be longer than kMaxLine. Numbers print as FormatYamlNumber.
 class YamlWriteArchive {
  public:
-  explicit YamlWriteArchive(bool flow = false) : flow_(flow) {}
+  static constexpr size_t kMaxLine = 100;
+  explicit YamlWriteArchive(bool flow = false, int indent = 0) : flow_(flow), indent_(indent) {}
   void Visit(const char* key, const double* value) { Add(key, FormatYamlNumber(*value)); }
   void Visit(const char* key, const int* value) { Add(key, std::to_string(*value)); }
   void Visit(const char* key, const bool* value) { Add(key, *value ? "true" : "false"); }
@@ -113,26 +171,57 @@ class YamlWriteArchive {
       if (candidate == *value) Add(key, name);
     }
   }
+  template <typename T>
+  void Visit(const char* key, T* value, Presence) {
+    Visit(key, value);
+  }
+  template <int N>
+  void Visit(const char* key, const Eigen::Matrix<double, N, 1>* value) {
+    Add(key, List(*value));
+  }
+  void VisitScaled(const char* key, const double* value, double scale) {
+    Add(key, FormatYamlNumber(*value * scale));
+  }
+  template <int N>
+  void VisitScaled(const char* key, const Eigen::Matrix<double, N, 1>* value, double scale) {
+    Add(key, List(*value * scale));
+  }
+  void VisitPose(const char* key, const Pose* value);
+  template <typename F>
+  void VisitSection(const char* key, F&& fn, Presence = Presence::kOptional,
+                    const std::vector<std::string>& = {}) {
+    YamlWriteArchive nested(/*flow=*/true);
+    fn(&nested);
+    if (flow_ || indent_ + std::string(key).size() + 2 + nested.Text().size() <= kMaxLine) {
+      Add(key, nested.Text());
+      return;
+    }
+    YamlWriteArchive block(/*flow=*/false, indent_ + 2);
+    fn(&block);
+    text_ += std::string(indent_, ' ') + key + ":\n" + block.Text();
+  }
+  // Text the caller formats itself (a key of other_keys), in declaration order.
+  void Raw(const char* key, const std::string& value) { Add(key, value); }
   void VisitIntOrAuto(const char* key, const int* value, int, int, const char*) {
     Add(key, *value < 0 ? "auto" : std::to_string(*value));
   }
   template <typename T>
   void VisitChild(const char* key, T* child, const char* /*expected*/) {
-    YamlWriteArchive nested(/*flow=*/true);
-    Serialize(&nested, child);
-    Add(key, nested.Text());
+    VisitSection(key, [child](auto* archive) { Serialize(archive, child); });
   }
   std::string Text() const { return flow_ ? "{" + text_ + "}" : text_; }
 
  private:
+  static std::string List(const Eigen::VectorXd& values);
   void Add(const char* key, const std::string& value) {
     if (flow_) {
       text_ += (text_.empty() ? "" : ", ") + std::string(key) + ": " + value;
     } else {
-      text_ += std::string(key) + ": " + value + "\n";
+      text_ += std::string(indent_, ' ') + key + ": " + value + "\n";
     }
   }
   bool flow_;
+  int indent_;
   std::string text_;
 };
 

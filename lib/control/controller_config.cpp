@@ -1,25 +1,14 @@
 #include "control/controller_config.h"
 
 #include <cmath>
-#include <iomanip>
-#include <limits>
-#include <sstream>
 #include <stdexcept>
 
 #include "config/motion_config.h"
+#include "config/yaml_fields.h"
 #include "config/yaml_format.h"
-#include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
 namespace {
-
-constexpr double kRadiansPerDegree = M_PI / 180.0;
-
-std::string List(const Eigen::VectorXd& values) {
-  std::string text = "[";
-  for (int i = 0; i < values.size(); ++i) text += (i ? ", " : "") + FormatYamlNumber(values[i]);
-  return text + "]";
-}
 
 void CheckRate(const YamlReader& reader, const char* key, double rate) {
   if (!(rate >= 10.0 && rate <= 1000.0)) {
@@ -28,18 +17,118 @@ void CheckRate(const YamlReader& reader, const char* key, double rate) {
   }
 }
 
+// The gain is one of two forms, told apart by their keys: {constant: k} or the adaptive
+// {at_zero, at_infinity, slope_at_zero} (pbvs_law.h).
+void ReadGain(const YamlReader& reader, PbvsGain* gain) {
+  if (!reader.Has("gain")) return;
+  const YamlReader g = reader.Child("gain");
+  g.RejectUnknownKeys({"constant", "at_zero", "at_infinity", "slope_at_zero"});
+  if (g.Has("constant")) {
+    if (g.Has("at_zero") || g.Has("at_infinity") || g.Has("slope_at_zero")) {
+      g.Fail("constant", "either 'constant' or the adaptive at_zero, at_infinity, slope_at_zero",
+             "both");
+    }
+    *gain = PbvsGain::Constant(g.GetDouble("constant"));
+  } else {
+    gain->at_zero = g.GetDouble("at_zero", gain->at_zero);
+    gain->at_infinity = g.GetDouble("at_infinity", gain->at_infinity);
+    gain->slope_at_zero = g.GetDouble("slope_at_zero", gain->slope_at_zero);
+  }
+  g.Check("", "a valid gain", [&] { gain->Validate(); });
+}
+
+std::string GainYaml(const PbvsGain& gain) {
+  if (gain.is_constant()) return "{constant: " + FormatYamlNumber(gain.at_zero) + "}";
+  return "{at_zero: " + FormatYamlNumber(gain.at_zero) +
+         ", at_infinity: " + FormatYamlNumber(gain.at_infinity) +
+         ", slope_at_zero: " + FormatYamlNumber(gain.slope_at_zero) + "}";
+}
+
 }  // namespace
+
+// Each options struct's keys, once (config/yaml_fields.h). Angles are rad in the structs and
+// deg in the file.
+template <typename Archive>
+void Serialize(Archive* a, TargetExcitationOptions* o) {
+  a->VisitScaled("parallax_deg", &o->parallax, kDegreesPerRadian);
+  a->Visit("period", &o->period);
+  a->Visit("ramp_time", &o->ramp_time);
+  a->Visit("image_margin_px", &o->image_margin_px);
+  a->Visit("min_separation_px", &o->min_separation_px);
+  a->Visit("min_scale", &o->min_scale);
+  a->Visit("shrink_factor", &o->shrink_factor);
+  a->Visit("centre_speed", &o->centre_speed);
+  a->Visit("replan_period", &o->replan_period);
+  a->Visit("samples", &o->samples);
+}
+
+// The controller's keys; robot, camera, target and bus are files, gain has two forms.
+template <typename Archive>
+void Serialize(Archive* a, ControllerConfig* c) {
+  PbvsControllerOptions* o = &c->controller;
+  a->Visit("command_rate_hz", &c->command_rate_hz);
+  a->Visit("status_rate_hz", &c->status_rate_hz);
+  a->VisitSection("desired", [o](auto* s) { s->VisitPose("X_EO", &o->X_EO_desired); },
+                  Presence::kRequired);
+  a->VisitEnum("task_priority", &o->priority,
+               EnumNames<PbvsPriority>{{PbvsPriority::kTranslationFirst, "translation_first"},
+                                       {PbvsPriority::kNone, "none"}});
+  a->VisitScaled("align_before_approach_deg", &o->align_before_approach, kDegreesPerRadian);
+  a->VisitSection("convergence", [o](auto* s) {
+    s->Visit("translation", &o->converged_translation);
+    s->VisitScaled("rotation_deg", &o->converged_rotation, kDegreesPerRadian);
+    s->Visit("samples", &o->converged_samples);
+  });
+  a->Visit("min_pose_features", &o->min_pose_features);
+  a->VisitSection("timeouts", [o](auto* s) {
+    s->Visit("pose", &o->pose_timeout);
+    s->Visit("robot_status", &o->robot_status_timeout);
+    s->Visit("command_keepalive", &o->command_keepalive);
+  });
+  a->VisitSection("pose_period", [o](auto* s) {
+    s->Visit("nominal", &o->nominal_pose_period);
+    s->Visit("max", &o->max_pose_period);
+  });
+  a->VisitSection("limits", [o](auto* s) {
+    s->Visit("velocity_factor", &o->velocity_limit_factor);
+    s->Visit("position_margin", &o->position_limit_margin);
+    s->Visit("command_base_tolerance", &o->command_base_tolerance);
+  });
+  a->VisitSection(
+      "excite",
+      [o](auto* s) {
+        s->Visit("enabled", &o->excite);
+        s->VisitEnum("plan", &o->excitation_plan,
+                     EnumNames<ExcitationPlanKind>{{ExcitationPlanKind::kTarget, "target"},
+                                                   {ExcitationPlanKind::kBaseEllipse, "base_ellipse"}});
+        s->VisitChild("target", &o->target_excitation, "valid target-excitation options");
+        s->Visit("while_initialising", &o->excite_while_initialising);
+        s->Visit("approach_time", &o->excitation.approach_time);
+        // Read by LoadEllipseMotion (its ranges named at their keys), written from here.
+        s->VisitSection("motion", [o](auto* m) { Serialize(m, &o->excitation.motion); });
+        s->VisitSection("model_converged", [o](auto* m) {
+          m->Visit("use_flag", &o->model_convergence.use_converged_flag);
+          m->Visit("min_updates", &o->model_convergence.min_updates);
+        });
+      },
+      Presence::kRequired);
+  a->VisitSection("reachability", [o](auto* s) {
+    s->Visit("min_target_depth", &o->reachability.min_target_depth);
+    s->Visit("position_tolerance", &o->reachability.position_tolerance);
+    s->VisitScaled("rotation_tolerance_deg", &o->reachability.rotation_tolerance,
+                   kDegreesPerRadian);
+    s->Visit("limit_margin", &o->reachability.limit_margin);
+    s->Visit("recheck_period", &o->reach_recheck_period);
+  });
+}
 
 ControllerConfig LoadControllerConfig(const std::string& path) {
   return LoadControllerConfig(YamlReader::FromFile(path));
 }
 
 ControllerConfig LoadControllerConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"bus", "robot", "camera", "target", "command_rate_hz", "status_rate_hz",
-                            "desired", "gain", "task_priority", "align_before_approach_deg",
-                            "convergence", "min_pose_features", "timeouts",
-                            "pose_period", "limits", "excite", "reachability"});
   ControllerConfig config;
+  ReadYamlFields(reader, &config, {"bus", "robot", "camera", "target", "gain"});
   config.bus = BusConfigOf(reader);
   config.robot_path = reader.GetPath("robot");
   config.camera_path = reader.GetPath("camera");
@@ -54,196 +143,22 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
       o.dot_diameters[target.labels[j]] = target.dot_diameters[j];
     }
   }
-  config.command_rate_hz = reader.GetDouble("command_rate_hz", config.command_rate_hz);
   CheckRate(reader, "command_rate_hz", config.command_rate_hz);
-  config.status_rate_hz = reader.GetDouble("status_rate_hz", config.status_rate_hz);
   CheckRate(reader, "status_rate_hz", config.status_rate_hz);
-
-  const YamlReader desired = reader.Child("desired");
-  desired.RejectUnknownKeys({"X_EO"});
-  o.X_EO_desired = desired.GetPose("X_EO");
-
-  if (reader.Has("gain")) {
-    const YamlReader gain = reader.Child("gain");
-    gain.RejectUnknownKeys({"constant", "at_zero", "at_infinity", "slope_at_zero"});
-    if (gain.Has("constant")) {
-      if (gain.Has("at_zero") || gain.Has("at_infinity") || gain.Has("slope_at_zero")) {
-        gain.Fail("constant",
-                  "either 'constant' or the adaptive at_zero, at_infinity, "
-                  "slope_at_zero",
-                  "both");
-      }
-      o.gain = PbvsGain::Constant(gain.GetDouble("constant"));
-    } else {
-      o.gain.at_zero = gain.GetDouble("at_zero", o.gain.at_zero);
-      o.gain.at_infinity = gain.GetDouble("at_infinity", o.gain.at_infinity);
-      o.gain.slope_at_zero = gain.GetDouble("slope_at_zero", o.gain.slope_at_zero);
-    }
-    gain.Check("", "a valid gain", [&] { o.gain.Validate(); });
-  }
-  const std::string priority = reader.GetString("task_priority", "translation_first");
-  if (priority == "translation_first") {
-    o.priority = PbvsPriority::kTranslationFirst;
-  } else if (priority == "none") {
-    o.priority = PbvsPriority::kNone;
-  } else {
-    reader.Fail("task_priority", "'translation_first' or 'none'", "'" + priority + "'");
-  }
-  o.align_before_approach =
-      kRadiansPerDegree * reader.GetDouble("align_before_approach_deg",
-                                           o.align_before_approach / kRadiansPerDegree);
-  if (reader.Has("convergence")) {
-    const YamlReader c = reader.Child("convergence");
-    c.RejectUnknownKeys({"translation", "rotation_deg", "samples"});
-    o.converged_translation = c.GetDouble("translation", o.converged_translation);
-    o.converged_rotation =
-        kRadiansPerDegree * c.GetDouble("rotation_deg", o.converged_rotation / kRadiansPerDegree);
-    o.converged_samples = c.GetInt("samples", o.converged_samples);
-  }
-  o.min_pose_features = reader.GetInt("min_pose_features", o.min_pose_features);
-  if (reader.Has("timeouts")) {
-    const YamlReader t = reader.Child("timeouts");
-    t.RejectUnknownKeys({"pose", "robot_status", "command_keepalive"});
-    o.pose_timeout = t.GetDouble("pose", o.pose_timeout);
-    o.robot_status_timeout = t.GetDouble("robot_status", o.robot_status_timeout);
-    o.command_keepalive = t.GetDouble("command_keepalive", o.command_keepalive);
-  }
-  if (reader.Has("pose_period")) {
-    const YamlReader p = reader.Child("pose_period");
-    p.RejectUnknownKeys({"nominal", "max"});
-    o.nominal_pose_period = p.GetDouble("nominal", o.nominal_pose_period);
-    o.max_pose_period = p.GetDouble("max", o.max_pose_period);
-  }
-  if (reader.Has("limits")) {
-    const YamlReader l = reader.Child("limits");
-    l.RejectUnknownKeys({"velocity_factor", "position_margin", "command_base_tolerance"});
-    o.velocity_limit_factor = l.GetDouble("velocity_factor", o.velocity_limit_factor);
-    o.position_limit_margin = l.GetDouble("position_margin", o.position_limit_margin);
-    o.command_base_tolerance = l.GetDouble("command_base_tolerance", o.command_base_tolerance);
-  }
+  ReadGain(reader, &o.gain);
+  // The paper's ellipse is a plan of its own: it needs its motion.
   const YamlReader excite = reader.Child("excite");
-  excite.RejectUnknownKeys({"enabled", "plan", "target", "while_initialising", "approach_time",
-                            "motion", "model_converged"});
-  o.excite = excite.GetBool("enabled", o.excite);
-  const std::string plan = excite.GetString("plan", ToString(o.excitation_plan));
-  if (plan == "target") {
-    o.excitation_plan = ExcitationPlanKind::kTarget;
-  } else if (plan == "base_ellipse") {
-    o.excitation_plan = ExcitationPlanKind::kBaseEllipse;
-  } else {
-    excite.Fail("plan", "'target' or 'base_ellipse'", "'" + plan + "'");
-  }
-  if (excite.Has("target")) {
-    const YamlReader t = excite.Child("target");
-    t.RejectUnknownKeys({"parallax_deg", "period", "ramp_time", "image_margin_px",
-                         "min_separation_px", "min_scale", "shrink_factor", "centre_speed",
-                         "replan_period", "samples"});
-    TargetExcitationOptions& te = o.target_excitation;
-    if (t.Has("parallax_deg")) te.parallax = kRadiansPerDegree * t.GetVector("parallax_deg", 2);
-    te.period = t.GetDouble("period", te.period);
-    te.ramp_time = t.GetDouble("ramp_time", te.ramp_time);
-    te.image_margin_px = t.GetDouble("image_margin_px", te.image_margin_px);
-    te.min_separation_px = t.GetDouble("min_separation_px", te.min_separation_px);
-    te.min_scale = t.GetDouble("min_scale", te.min_scale);
-    te.shrink_factor = t.GetDouble("shrink_factor", te.shrink_factor);
-    te.centre_speed = t.GetDouble("centre_speed", te.centre_speed);
-    te.replan_period = t.GetDouble("replan_period", te.replan_period);
-    te.samples = t.GetInt("samples", te.samples);
-    t.Check("", "valid target-excitation options", [&] { te.Validate(); });
-  }
-  o.excite_while_initialising = excite.GetBool("while_initialising", o.excite_while_initialising);
-  o.excitation.approach_time = excite.GetDouble("approach_time", o.excitation.approach_time);
   if (o.excitation_plan == ExcitationPlanKind::kBaseEllipse || excite.Has("motion")) {
     o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
-  }
-  if (excite.Has("model_converged")) {
-    const YamlReader m = excite.Child("model_converged");
-    m.RejectUnknownKeys({"use_flag", "min_updates"});
-    o.model_convergence.use_converged_flag =
-        m.GetBool("use_flag", o.model_convergence.use_converged_flag);
-    o.model_convergence.min_updates = m.GetInt("min_updates", o.model_convergence.min_updates);
-  }
-  if (reader.Has("reachability")) {
-    const YamlReader r = reader.Child("reachability");
-    r.RejectUnknownKeys({"min_target_depth", "position_tolerance", "rotation_tolerance_deg",
-                         "limit_margin", "recheck_period"});
-    ReachabilityOptions& reach = o.reachability;
-    reach.min_target_depth = r.GetDouble("min_target_depth", reach.min_target_depth);
-    reach.position_tolerance = r.GetDouble("position_tolerance", reach.position_tolerance);
-    reach.rotation_tolerance =
-        kRadiansPerDegree *
-        r.GetDouble("rotation_tolerance_deg", reach.rotation_tolerance / kRadiansPerDegree);
-    reach.limit_margin = r.GetDouble("limit_margin", reach.limit_margin);
-    o.reach_recheck_period = r.GetDouble("recheck_period", o.reach_recheck_period);
   }
   reader.Check("", "valid controller options", [&] { o.Validate(); });
   return config;
 }
 
 std::string ControllerConfigToYaml(const ControllerConfig& config) {
-  const PbvsControllerOptions& o = config.controller;
-  const auto degrees = [](double radians) { return FormatYamlNumber(radians / kRadiansPerDegree); };
-  const Vector3 rpy = RpyFromRotation(o.X_EO_desired.linear()) / kRadiansPerDegree;
-  const EllipseMotion& motion = o.excitation.motion;
-  std::ostringstream out;
-  out << "robot: " << config.robot_path << "\n"
-      << "camera: " << config.camera_path << "\n";
-  if (!config.target_path.empty()) out << "target: " << config.target_path << "\n";
-  out
-      << "command_rate_hz: " << FormatYamlNumber(config.command_rate_hz) << "\n"
-      << "status_rate_hz: " << FormatYamlNumber(config.status_rate_hz) << "\n"
-      << "desired:\n"
-      << "  X_EO: {translation: " << List(o.X_EO_desired.translation())
-      << ", rpy_deg: " << List(rpy) << "}\n";
-  if (o.gain.is_constant()) {
-    out << "gain: {constant: " << FormatYamlNumber(o.gain.at_zero) << "}\n";
-  } else {
-    out << "gain: {at_zero: " << FormatYamlNumber(o.gain.at_zero)
-        << ", at_infinity: " << FormatYamlNumber(o.gain.at_infinity)
-        << ", slope_at_zero: " << FormatYamlNumber(o.gain.slope_at_zero) << "}\n";
-  }
-  out << "task_priority: "
-      << (o.priority == PbvsPriority::kTranslationFirst ? "translation_first" : "none") << "\n";
-  out << "align_before_approach_deg: " << degrees(o.align_before_approach) << "\n";
-  out << "convergence: {translation: " << FormatYamlNumber(o.converged_translation)
-      << ", rotation_deg: " << degrees(o.converged_rotation) << ", samples: " << o.converged_samples
-      << "}\n"
-      << "min_pose_features: " << o.min_pose_features << "\n"
-      << "timeouts: {pose: " << FormatYamlNumber(o.pose_timeout)
-      << ", robot_status: " << FormatYamlNumber(o.robot_status_timeout)
-      << ", command_keepalive: " << FormatYamlNumber(o.command_keepalive) << "}\n"
-      << "pose_period: {nominal: " << FormatYamlNumber(o.nominal_pose_period)
-      << ", max: " << FormatYamlNumber(o.max_pose_period) << "}\n"
-      << "limits: {velocity_factor: " << FormatYamlNumber(o.velocity_limit_factor)
-      << ", position_margin: " << FormatYamlNumber(o.position_limit_margin)
-      << ", command_base_tolerance: " << FormatYamlNumber(o.command_base_tolerance) << "}\n"
-      << "excite:\n"
-      << "  enabled: " << (o.excite ? "true" : "false") << "\n"
-      << "  plan: " << ToString(o.excitation_plan) << "\n"
-      << "  target: {parallax_deg: " << List(o.target_excitation.parallax / kRadiansPerDegree)
-      << ", period: " << FormatYamlNumber(o.target_excitation.period)
-      << ", ramp_time: " << FormatYamlNumber(o.target_excitation.ramp_time)
-      << ", image_margin_px: " << FormatYamlNumber(o.target_excitation.image_margin_px)
-      << ", min_separation_px: " << FormatYamlNumber(o.target_excitation.min_separation_px)
-      << ", min_scale: " << FormatYamlNumber(o.target_excitation.min_scale)
-      << ", shrink_factor: " << FormatYamlNumber(o.target_excitation.shrink_factor)
-      << ", centre_speed: " << FormatYamlNumber(o.target_excitation.centre_speed)
-      << ", replan_period: " << FormatYamlNumber(o.target_excitation.replan_period)
-      << ", samples: " << o.target_excitation.samples << "}\n"
-      << "  while_initialising: " << (o.excite_while_initialising ? "true" : "false") << "\n"
-      << "  approach_time: " << FormatYamlNumber(o.excitation.approach_time) << "\n"
-      << "  motion: {center: " << List(motion.center_B) << ", radii: " << List(motion.radii)
-      << ", period: " << FormatYamlNumber(motion.period) << ", yaw_deg: " << degrees(motion.yaw)
-      << "}\n"
-      << "  model_converged: {use_flag: "
-      << (o.model_convergence.use_converged_flag ? "true" : "false")
-      << ", min_updates: " << o.model_convergence.min_updates << "}\n"
-      << "reachability: {min_target_depth: " << FormatYamlNumber(o.reachability.min_target_depth)
-      << ", position_tolerance: " << FormatYamlNumber(o.reachability.position_tolerance)
-      << ", rotation_tolerance_deg: " << degrees(o.reachability.rotation_tolerance)
-      << ", limit_margin: " << FormatYamlNumber(o.reachability.limit_margin)
-      << ", recheck_period: " << FormatYamlNumber(o.reach_recheck_period) << "}\n";
-  return out.str();
+  std::string text = "robot: " + config.robot_path + "\ncamera: " + config.camera_path + "\n";
+  if (!config.target_path.empty()) text += "target: " + config.target_path + "\n";
+  return text + "gain: " + GainYaml(config.controller.gain) + "\n" + WriteYamlFields(config);
 }
 
 }  // namespace pbvs

@@ -110,12 +110,7 @@ ExperimentResults RunDecoupledEkfExperiment(const Scenario& scenario,
   const TargetLayout& layout = simulator.layout();
   const int primary = PrimaryEstimatorIndex(scenario);
 
-  ExperimentResults results;
-  results.scenario = scenario.name;
-  results.description = scenario.description;
-  results.trials = scenario.trials;
-  results.seed = scenario.seed;
-  results.coordinate_names = layout.CoordinateNames();
+  ExperimentResults results = ResultsFor(scenario, layout);
   results.converge_rms = scenario.evaluation.converge_rms;
   results.converge_within = scenario.evaluation.converge_within;
   results.final_rms = scenario.evaluation.final_rms;

@@ -68,4 +68,10 @@ struct ExperimentResults {
   double wall_seconds = 0.0;
 };
 
+struct Scenario;
+class TargetLayout;
+// The results of `scenario` before any trial: its name, description, trials, seed and the
+// names of `layout`'s model coordinates.
+ExperimentResults ResultsFor(const Scenario& scenario, const TargetLayout& layout);
+
 }  // namespace pbvs

@@ -19,12 +19,7 @@ ExperimentResults RunTwoViewExperiment(const Scenario& scenario,
   const JointVector q1 = simulator.SolveView(scenario.views[0], scenario.robot.home_position);
   const JointVector q2 = simulator.SolveView(scenario.views[1], q1);
 
-  ExperimentResults results;
-  results.scenario = scenario.name;
-  results.description = scenario.description;
-  results.trials = scenario.trials;
-  results.seed = scenario.seed;
-  results.coordinate_names = layout.CoordinateNames();
+  ExperimentResults results = ResultsFor(scenario, layout);
   MethodTrials midpoint("midpoint"), rough("rough");
   for (int trial = 0; trial < scenario.trials; ++trial) {
     std::mt19937_64 rng(scenario.seed + static_cast<uint64_t>(trial));

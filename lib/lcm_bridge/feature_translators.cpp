@@ -9,12 +9,8 @@
 namespace pbvs {
 namespace {
 
-using lcm_bridge_internal::CheckArraySize;
-using lcm_bridge_internal::CheckFinite;
-using lcm_bridge_internal::CheckNonNegative;
-using lcm_bridge_internal::CheckUniqueLabels;
-using lcm_bridge_internal::Indexed;
-using lcm_bridge_internal::ThrowExpected;
+// The field checks and pose conversions every translator shares (field_checks.h).
+using namespace lcm_bridge_internal;  // NOLINT(build/namespaces)
 
 void CheckFiniteNonNegative(const std::string& where, double value) {
   CheckFinite(where, value);

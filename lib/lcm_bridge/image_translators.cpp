@@ -9,9 +9,8 @@
 namespace pbvs {
 namespace {
 
-using lcm_bridge_internal::CheckEnumValue;
-using lcm_bridge_internal::CheckNonNegative;
-using lcm_bridge_internal::ThrowExpected;
+// The field checks and pose conversions every translator shares (field_checks.h).
+using namespace lcm_bridge_internal;  // NOLINT(build/namespaces)
 
 // Kept below INT32_MAX so that size fits its int32 field.
 constexpr int64_t kMaxImageBytes = INT32_MAX;

@@ -8,11 +8,8 @@
 namespace pbvs {
 namespace {
 
-using lcm_bridge_internal::CheckArraySize;
-using lcm_bridge_internal::CheckEnumValue;
-using lcm_bridge_internal::CheckFiniteArray;
-using lcm_bridge_internal::CheckNonNegative;
-using lcm_bridge_internal::ThrowExpected;
+// The field checks and pose conversions every translator shares (field_checks.h).
+using namespace lcm_bridge_internal;  // NOLINT(build/namespaces)
 
 static_assert(static_cast<int>(RobotMode::kIdle) == robot_status_t::MODE_IDLE);
 static_assert(static_cast<int>(RobotMode::kHolding) == robot_status_t::MODE_HOLDING);

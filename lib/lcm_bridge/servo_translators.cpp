@@ -5,11 +5,8 @@
 namespace pbvs {
 namespace {
 
-using lcm_bridge_internal::CheckEnumValue;
-using lcm_bridge_internal::CheckFiniteArray;
-using lcm_bridge_internal::CheckNonNegative;
-using lcm_bridge_internal::PoseFromFields;
-using lcm_bridge_internal::PoseToFields;
+// The field checks and pose conversions every translator shares (field_checks.h).
+using namespace lcm_bridge_internal;  // NOLINT(build/namespaces)
 
 static_assert(static_cast<int>(ServoMode::kWait) == servo_status_t::MODE_WAIT);
 static_assert(static_cast<int>(ServoMode::kExcite) == servo_status_t::MODE_EXCITE);

@@ -8,14 +8,8 @@
 namespace pbvs {
 namespace {
 
-using lcm_bridge_internal::CheckArraySize;
-using lcm_bridge_internal::CheckFiniteArray;
-using lcm_bridge_internal::CheckNonNegative;
-using lcm_bridge_internal::CheckRowsOfThree;
-using lcm_bridge_internal::CheckUniqueLabels;
-using lcm_bridge_internal::PoseFromFields;
-using lcm_bridge_internal::PoseToFields;
-using lcm_bridge_internal::ThrowExpected;
+// The field checks and pose conversions every translator shares (field_checks.h).
+using namespace lcm_bridge_internal;  // NOLINT(build/namespaces)
 
 void CheckRobotTruth(const sim_robot_truth_t& message) {
   CheckNonNegative("sim_robot_truth_t.utime", message.utime);

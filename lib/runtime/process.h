@@ -32,7 +32,7 @@ struct ProcessSpec {
   std::string usage;                        // the --help text
   std::vector<std::string> value_flags;     // besides config and lcm-url
   std::vector<std::string> switch_flags;    // besides help
-  std::string default_config;               // relative to the source tree's config/, e.g. "robot_sim.yaml"
+  std::string default_config = "";          // relative to the source tree's config/, e.g. "robot_sim.yaml"
 };
 
 // Parses the command line (adding the standard flags), prints --help, and runs body(cli,

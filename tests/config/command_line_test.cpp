@@ -160,3 +160,30 @@ TEST(CommandLineTest, BoundedGetDoubleRefusesValuesBelowTheMinimum) {
 
 }  // namespace
 }  // namespace pbvs
+
+namespace pbvs {
+namespace {
+
+TEST(CommandLineTest, FlagsThatNeedAnotherSaySo) {
+  const char* with[] = {"prog", "--replay", "run.lcmlog", "--out", "o.lcmlog"};
+  const CommandLine ok(5, with, {"replay", "out"}, {"quiet"});
+  EXPECT_NO_THROW(ok.RequireWith({"out", "quiet"}, "replay", "--replay LOG"));
+  EXPECT_NO_THROW(ok.RequireNoPositional());
+  const char* without[] = {"prog", "--quiet", "extra"};
+  const CommandLine bad(3, without, {"replay", "out"}, {"quiet"});
+  try {
+    bad.RequireWith({"out", "quiet"}, "replay", "--replay LOG");
+    ADD_FAILURE() << "--quiet without --replay was accepted";
+  } catch (const CommandLineError& e) {
+    EXPECT_STREQ(e.what(), "--quiet needs --replay LOG");
+  }
+  try {
+    bad.RequireNoPositional();
+    ADD_FAILURE() << "a positional argument was accepted";
+  } catch (const CommandLineError& e) {
+    EXPECT_STREQ(e.what(), "unexpected argument 'extra'");
+  }
+}
+
+}  // namespace
+}  // namespace pbvs

@@ -270,7 +270,7 @@ TEST(EstimatorConfigTest, YamlEchoReloadsToTheSameOptions) {
   const std::string yaml = EstimatorOptionsToYaml(o);
   ExpectSameOptions(LoadEstimatorOptions(YamlReader::FromString(yaml, "echo")), o);
   // The echo is for people too: short values stay short.
-  EXPECT_TRUE(Contains(EstimatorOptionsToYaml(shipped), "pixel_std: 0.5,"));
+  EXPECT_TRUE(Contains(EstimatorOptionsToYaml(shipped), "pose_ekf:\n  pixel_std: 0.5\n"));
   EXPECT_TRUE(Contains(EstimatorOptionsToYaml(shipped), "model_converged_std: 0.0005\n"));
 }
 

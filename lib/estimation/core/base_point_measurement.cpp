@@ -35,12 +35,8 @@ Pose PerturbTargetPose(const Pose& X_BO, const TargetPoseDelta& delta) {
 Eigen::VectorXd BasePointOutput(const TargetLayout& layout, const Pose& X_BO,
                                 const Eigen::VectorXd& beta_O,
                                 const std::vector<int>& point_indices) {
-  const Eigen::Matrix3Xd points_O = layout.PointsFromModelVector(beta_O);
-  Eigen::VectorXd output(3 * point_indices.size());
-  for (size_t k = 0; k < point_indices.size(); ++k) {
-    output.segment<3>(3 * k) = X_BO * points_O.col(point_indices[k]);
-  }
-  return output;
+  // The model's points carried into B: the output equation of eq. (14) with X_BO for X_EO.
+  return ModelOutput(layout, X_BO, beta_O, point_indices);
 }
 
 Eigen::MatrixXd BasePointOutputJacobian(const TargetLayout& layout, const Pose& X_BO,
