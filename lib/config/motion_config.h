@@ -16,7 +16,7 @@ void Serialize(Archive* a, EllipseMotion* o) {
   a->Visit("center", &o->center_B, Presence::kRequired);
   a->Visit("radii", &o->radii, Presence::kRequired);
   a->Visit("period", &o->period, Presence::kRequired);
-  a->VisitScaled("yaw_deg", &o->yaw, kDegreesPerRadian);
+  a->VisitScaled("yaw_deg", &o->yaw, kRadiansPerDegree);
 }
 
 }  // namespace pbvs

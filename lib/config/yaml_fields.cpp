@@ -11,7 +11,7 @@ std::string YamlWriteArchive::List(const Eigen::VectorXd& values) {
 }
 
 void YamlWriteArchive::VisitPose(const char* key, const Pose* value) {
-  const Eigen::Vector3d rpy_deg = RpyFromRotation(value->linear()) * kDegreesPerRadian;
+  const Eigen::Vector3d rpy_deg = RpyFromRotation(value->linear()) / kRadiansPerDegree;
   Add(key, "{translation: " + List(value->translation()) + ", rpy_deg: " + List(rpy_deg) + "}");
 }
 

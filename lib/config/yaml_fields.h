@@ -29,8 +29,9 @@ using EnumNames = std::vector<std::pair<Enum, const char*>>;
 // Most keys are optional (the struct's default stays); a required one is an error if absent.
 enum class Presence { kOptional, kRequired };
 
-// A value stored in one unit and written in another: angles in rad, keys in deg.
-inline constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+// A value stored in one unit and written in another: angles in rad in the struct, in deg
+// at the key (struct units per key unit, as the loaders have always multiplied).
+inline constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
 
 // The keys a Serialize declares (for the unknown-key check).
 class YamlKeyArchive {
@@ -102,14 +103,14 @@ class YamlReadArchive {
   void Visit(const char* key, Eigen::Matrix<double, N, 1>* value) {
     if (reader_.Has(key)) *value = reader_.GetVector(key, N);
   }
-  // Stored as value * scale's inverse: `scale` units of the key per unit of the struct
-  // (kDegreesPerRadian for an angle in rad written in deg).
-  void VisitScaled(const char* key, double* value, double scale) {
-    *value = reader_.GetDouble(key, *value * scale) / scale;
+  // The struct holds unit * the key's value (kRadiansPerDegree: rad in the struct, deg at
+  // the key).
+  void VisitScaled(const char* key, double* value, double unit) {
+    *value = unit * reader_.GetDouble(key, *value / unit);
   }
   template <int N>
-  void VisitScaled(const char* key, Eigen::Matrix<double, N, 1>* value, double scale) {
-    if (reader_.Has(key)) *value = reader_.GetVector(key, N) / scale;
+  void VisitScaled(const char* key, Eigen::Matrix<double, N, 1>* value, double unit) {
+    if (reader_.Has(key)) *value = unit * reader_.GetVector(key, N);
   }
   // A pose {translation: [m], rpy: [rad] | rpy_deg: [deg]}; always required.
   void VisitPose(const char* key, Pose* value) { *value = reader_.GetPose(key); }
@@ -179,12 +180,12 @@ class YamlWriteArchive {
   void Visit(const char* key, const Eigen::Matrix<double, N, 1>* value) {
     Add(key, List(*value));
   }
-  void VisitScaled(const char* key, const double* value, double scale) {
-    Add(key, FormatYamlNumber(*value * scale));
+  void VisitScaled(const char* key, const double* value, double unit) {
+    Add(key, FormatYamlNumber(*value / unit));
   }
   template <int N>
-  void VisitScaled(const char* key, const Eigen::Matrix<double, N, 1>* value, double scale) {
-    Add(key, List(*value * scale));
+  void VisitScaled(const char* key, const Eigen::Matrix<double, N, 1>* value, double unit) {
+    Add(key, List(*value / unit));
   }
   void VisitPose(const char* key, const Pose* value);
   template <typename F>

@@ -50,7 +50,7 @@ std::string GainYaml(const PbvsGain& gain) {
 // deg in the file.
 template <typename Archive>
 void Serialize(Archive* a, TargetExcitationOptions* o) {
-  a->VisitScaled("parallax_deg", &o->parallax, kDegreesPerRadian);
+  a->VisitScaled("parallax_deg", &o->parallax, kRadiansPerDegree);
   a->Visit("period", &o->period);
   a->Visit("ramp_time", &o->ramp_time);
   a->Visit("image_margin_px", &o->image_margin_px);
@@ -73,10 +73,10 @@ void Serialize(Archive* a, ControllerConfig* c) {
   a->VisitEnum("task_priority", &o->priority,
                EnumNames<PbvsPriority>{{PbvsPriority::kTranslationFirst, "translation_first"},
                                        {PbvsPriority::kNone, "none"}});
-  a->VisitScaled("align_before_approach_deg", &o->align_before_approach, kDegreesPerRadian);
+  a->VisitScaled("align_before_approach_deg", &o->align_before_approach, kRadiansPerDegree);
   a->VisitSection("convergence", [o](auto* s) {
     s->Visit("translation", &o->converged_translation);
-    s->VisitScaled("rotation_deg", &o->converged_rotation, kDegreesPerRadian);
+    s->VisitScaled("rotation_deg", &o->converged_rotation, kRadiansPerDegree);
     s->Visit("samples", &o->converged_samples);
   });
   a->Visit("min_pose_features", &o->min_pose_features);
@@ -116,7 +116,7 @@ void Serialize(Archive* a, ControllerConfig* c) {
     s->Visit("min_target_depth", &o->reachability.min_target_depth);
     s->Visit("position_tolerance", &o->reachability.position_tolerance);
     s->VisitScaled("rotation_tolerance_deg", &o->reachability.rotation_tolerance,
-                   kDegreesPerRadian);
+                   kRadiansPerDegree);
     s->Visit("limit_margin", &o->reachability.limit_margin);
     s->Visit("recheck_period", &o->reach_recheck_period);
   });

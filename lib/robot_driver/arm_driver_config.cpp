@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "config/robot_config.h"
+#include "config/yaml_fields.h"
 
 namespace pbvs {
 
@@ -32,21 +33,30 @@ Eigen::VectorXd ReadMaxStep(const YamlReader& reader, int num_joints) {
   return step;
 }
 
+// The driver's keys, once (config/yaml_fields.h); robot and bus are files, max_step has two
+// forms and max_acceleration is one value for every joint.
+template <typename Archive>
+void Serialize(Archive* a, ArmDriverConfig* c) {
+  a->Visit("arm", &c->arm);
+  a->Visit("status_rate_hz", &c->status_rate_hz);
+  a->Visit("connect_timeout_s", &c->connect_timeout_s);
+  a->Visit("command_expiry_s", &c->options.contract.command_expiry_s);
+  a->Visit("limit_margin", &c->options.contract.limit_margin);
+  a->Visit("reply_timeout_s", &c->options.reply_timeout_s);
+  a->Visit("max_missed_replies", &c->options.max_missed_replies);
+  a->Visit("velocity_filter_s", &c->options.velocity_filter_s);
+}
+
 ArmDriverConfig LoadArmDriverConfig(const std::string& path) {
   const YamlReader reader = YamlReader::FromFile(path);
-  reader.RejectUnknownKeys({"bus", "robot", "arm", "status_rate_hz", "connect_timeout_s",
-                            "command_expiry_s", "limit_margin", "max_step", "max_acceleration",
-                            "reply_timeout_s", "max_missed_replies", "velocity_filter_s"});
   ArmDriverConfig config;
+  ReadYamlFields(reader, &config, {"bus", "robot", "max_step", "max_acceleration"});
   config.file = path;
   config.robot_file = reader.GetPath("robot");
   config.bus = BusConfigOf(reader);
-  config.arm = reader.GetString("arm", "");
-  config.status_rate_hz = reader.GetDouble("status_rate_hz", config.status_rate_hz);
   if (!(config.status_rate_hz >= 1.0 && config.status_rate_hz <= 1000.0)) {
     reader.Fail("status_rate_hz", "a rate in [1, 1000] Hz", std::to_string(config.status_rate_hz));
   }
-  config.connect_timeout_s = reader.GetDouble("connect_timeout_s", config.connect_timeout_s);
   if (!(config.connect_timeout_s >= 0.0)) {
     reader.Fail("connect_timeout_s", "a time >= 0 s", std::to_string(config.connect_timeout_s));
   }
@@ -54,14 +64,9 @@ ArmDriverConfig LoadArmDriverConfig(const std::string& path) {
   const RobotConfig robot = LoadRobotConfig(config.robot_file);
   const int n = static_cast<int>(robot.arm.joints.size());
   o.contract.joints = robot.arm.joints;
-  o.contract.command_expiry_s = reader.GetDouble("command_expiry_s", o.contract.command_expiry_s);
-  o.contract.limit_margin = reader.GetDouble("limit_margin", o.contract.limit_margin);
   o.contract.max_step = ReadMaxStep(reader, n);
   o.contract.max_acceleration =
       Eigen::VectorXd::Constant(n, reader.GetDouble("max_acceleration", 5.0));
-  o.reply_timeout_s = reader.GetDouble("reply_timeout_s", o.reply_timeout_s);
-  o.max_missed_replies = reader.GetInt("max_missed_replies", o.max_missed_replies);
-  o.velocity_filter_s = reader.GetDouble("velocity_filter_s", o.velocity_filter_s);
   reader.Check("", "valid arm driver options", [&] { o.Validate(); });
   return config;
 }

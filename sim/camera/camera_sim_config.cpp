@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "config/target_config.h"
+#include "config/yaml_fields.h"
 #include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
@@ -17,42 +18,29 @@ std::string Vector(const Vector3& v) {
   return out.str();
 }
 
-SceneAppearance LoadAppearance(const YamlReader& reader) {
-  SceneAppearance look;
-  reader.RejectUnknownKeys({"table_gray", "table_texture_contrast", "table_texture_period",
-                            "post_gray", "plate_gray", "dot_gray", "tag_black_gray",
-                            "tag_white_gray", "plate_scale", "tag_plate_margin",
-                            "plate_thickness", "post_scale", "min_clearance", "ambient",
-                            "diffuse", "light_direction_B", "disc_segments"});
-  look.table_gray = reader.GetDouble("table_gray", look.table_gray);
-  look.table_texture_contrast =
-      reader.GetDouble("table_texture_contrast", look.table_texture_contrast);
-  look.table_texture_period = reader.GetDouble("table_texture_period", look.table_texture_period);
-  look.post_gray = reader.GetDouble("post_gray", look.post_gray);
-  look.plate_gray = reader.GetDouble("plate_gray", look.plate_gray);
-  look.dot_gray = reader.GetDouble("dot_gray", look.dot_gray);
-  look.tag_black_gray = reader.GetDouble("tag_black_gray", look.tag_black_gray);
-  look.tag_white_gray = reader.GetDouble("tag_white_gray", look.tag_white_gray);
-  look.plate_scale = reader.GetDouble("plate_scale", look.plate_scale);
-  look.tag_plate_margin = reader.GetDouble("tag_plate_margin", look.tag_plate_margin);
-  look.plate_thickness = reader.GetDouble("plate_thickness", look.plate_thickness);
-  look.post_scale = reader.GetDouble("post_scale", look.post_scale);
-  look.min_clearance = reader.GetDouble("min_clearance", look.min_clearance);
-  look.ambient = reader.GetDouble("ambient", look.ambient);
-  look.diffuse = reader.GetDouble("diffuse", look.diffuse);
-  if (reader.Has("light_direction_B")) {
-    look.light_direction_B = reader.GetVector("light_direction_B", 3);
-  }
-  look.disc_segments = reader.GetInt("disc_segments", look.disc_segments);
-  try {
-    look.Validate();
-  } catch (const std::invalid_argument& e) {
-    reader.Fail("", "valid appearance values", e.what());
-  }
-  return look;
-}
-
 }  // namespace
+
+// The appearance's keys, once (config/yaml_fields.h).
+template <typename Archive>
+void Serialize(Archive* a, SceneAppearance* o) {
+  a->Visit("table_gray", &o->table_gray);
+  a->Visit("table_texture_contrast", &o->table_texture_contrast);
+  a->Visit("table_texture_period", &o->table_texture_period);
+  a->Visit("post_gray", &o->post_gray);
+  a->Visit("plate_gray", &o->plate_gray);
+  a->Visit("dot_gray", &o->dot_gray);
+  a->Visit("tag_black_gray", &o->tag_black_gray);
+  a->Visit("tag_white_gray", &o->tag_white_gray);
+  a->Visit("plate_scale", &o->plate_scale);
+  a->Visit("tag_plate_margin", &o->tag_plate_margin);
+  a->Visit("plate_thickness", &o->plate_thickness);
+  a->Visit("post_scale", &o->post_scale);
+  a->Visit("min_clearance", &o->min_clearance);
+  a->Visit("ambient", &o->ambient);
+  a->Visit("diffuse", &o->diffuse);
+  a->Visit("light_direction_B", &o->light_direction_B);
+  a->Visit("disc_segments", &o->disc_segments);
+}
 
 void ValidateCameraSimTiming(const CameraSimConfig& config) {
   const auto fail = [&](const std::string& key, const std::string& expected, double received) {
@@ -122,7 +110,11 @@ CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
   if (!(scene.board_square > 0.0)) {
     reader.Fail("board_square", "a size > 0 m", std::to_string(scene.board_square));
   }
-  if (reader.Has("appearance")) scene.appearance = LoadAppearance(reader.Child("appearance"));
+  if (reader.Has("appearance")) {
+    const YamlReader appearance = reader.Child("appearance");
+    ReadYamlFields(appearance, &scene.appearance);
+    appearance.Check("", "valid appearance values", [&] { scene.appearance.Validate(); });
+  }
 
   config.renderer.supersampling = reader.GetInt("supersampling", config.renderer.supersampling);
   try {
@@ -186,24 +178,10 @@ std::string CameraSimConfigToYaml(const CameraSimConfig& config) {
       << "exposure_delay: " << config.exposure_delay << "  # s\n"
       << "truth_timeout: " << config.truth_timeout << "  # s\n"
       << "max_truth_gap: " << config.max_truth_gap << "  # s\n"
-      << "appearance:\n"
-      << "  table_gray: " << look.table_gray << "\n"
-      << "  table_texture_contrast: " << look.table_texture_contrast << "\n"
-      << "  table_texture_period: " << look.table_texture_period << "\n"
-      << "  post_gray: " << look.post_gray << "\n"
-      << "  plate_gray: " << look.plate_gray << "\n"
-      << "  dot_gray: " << look.dot_gray << "\n"
-      << "  tag_black_gray: " << look.tag_black_gray << "\n"
-      << "  tag_white_gray: " << look.tag_white_gray << "\n"
-      << "  plate_scale: " << look.plate_scale << "\n"
-      << "  tag_plate_margin: " << look.tag_plate_margin << "\n"
-      << "  plate_thickness: " << look.plate_thickness << "\n"
-      << "  post_scale: " << look.post_scale << "\n"
-      << "  min_clearance: " << look.min_clearance << "\n"
-      << "  ambient: " << look.ambient << "\n"
-      << "  diffuse: " << look.diffuse << "\n"
-      << "  light_direction_B: " << Vector(look.light_direction_B) << "\n"
-      << "  disc_segments: " << look.disc_segments << "\n";
+      << "appearance:\n";
+  // The appearance's echo, indented under its key.
+  std::istringstream lines(WriteYamlFields(look));
+  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
   return out.str();
 }
 
