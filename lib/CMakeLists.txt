@@ -5,21 +5,23 @@
 
 set(PBVS_LIB_FOLDERS "" CACHE INTERNAL "")
 
-function(pbvs_check_includes folder allowed)
-  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.h
-       ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  foreach(source ${sources})
-    file(STRINGS ${source} includes REGEX "^#include \"[a-z_]+/")
+# Stops configuring, naming the file and the line, if one of `sources` includes a header
+# "<prefix><name>/..." (or "<prefix><file>.h", counted as ".") whose <name> is not in
+# `allowed`; `what` says whose rule it is.
+function(pbvs_check_includes what prefix allowed)
+  foreach(source ${ARGN})
+    file(STRINGS ${source} includes REGEX "^#include \"${prefix}[a-z_]+[/.]")
     foreach(line ${includes})
-      string(REGEX REPLACE "^#include \"([a-z_]+)/.*" "\\1" used "${line}")
-      if(used STREQUAL "pbvs" OR used STREQUAL folder)
-        continue()  # the generated LCM types, or the folder itself
+      if(line MATCHES "^#include \"${prefix}([a-z_]+)/")
+        set(used ${CMAKE_MATCH_1})
+      else()
+        set(used ".")
       endif()
       list(FIND allowed ${used} found)
       if(found EQUAL -1)
         file(RELATIVE_PATH where ${PROJECT_SOURCE_DIR} ${source})
-        message(FATAL_ERROR "${where}: includes ${used}/, which lib/${folder} may not use "
-                            "(its DEPS in lib/CMakeLists.txt: ${allowed}; docs/DESIGN.md \"Layout\")")
+        message(FATAL_ERROR "${where}: ${line}: ${what} may include only ${allowed} "
+                            "(lib/CMakeLists.txt; docs/DESIGN.md \"Layout\")")
       endif()
     endforeach()
   endforeach()
@@ -34,28 +36,16 @@ function(pbvs_check_sublayer folder sub allowed)
     file(GLOB_RECURSE sources ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${sub}/*.h
          ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${sub}/*.cpp)
   endif()
-  foreach(source ${sources})
-    file(STRINGS ${source} includes REGEX "^#include \"${folder}/")
-    foreach(line ${includes})
-      if(line MATCHES "^#include \"${folder}/([a-z_]+)/")
-        set(used ${CMAKE_MATCH_1})
-      else()
-        set(used ".")
-      endif()
-      list(FIND allowed ${used} found)
-      if(found EQUAL -1)
-        file(RELATIVE_PATH where ${PROJECT_SOURCE_DIR} ${source})
-        message(FATAL_ERROR "${where}: ${line}: ${folder}/${sub} may include only ${allowed} "
-                            "of ${folder}/ (docs/DESIGN.md \"Layout\")")
-      endif()
-    endforeach()
-  endforeach()
+  pbvs_check_includes("${folder}/${sub}" "${folder}/" "${allowed}" ${sources})
 endfunction()
 
 # pbvs_add_folder(NAME DEPS folder... [LIBS target...] [PUBLIC_LIBS target...])
 function(pbvs_add_folder name)
   cmake_parse_arguments(ARG "" "" "DEPS;LIBS;PUBLIC_LIBS" ${ARGN})
-  pbvs_check_includes(${name} "${ARG_DEPS}")
+  # Its DEPS, itself, and the generated LCM types (pbvs/...).
+  file(GLOB_RECURSE checked CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  pbvs_check_includes("lib/${name}" "" "${ARG_DEPS};${name};pbvs" ${checked})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(pbvs_${name}_lib STATIC ${sources})
   target_include_directories(pbvs_${name}_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
