@@ -70,9 +70,13 @@ EstimatorFrameReport DecoupledEstimator::ProcessFrame(const View& view) {
 }
 
 bool DecoupledEstimator::Finite() const {
+  // Every frame: read the filters' own storage, allocate nothing. The model's points are
+  // beta_O placed in the layout, finite exactly when beta_O is.
+  const int n = layout_.num_free();
+  const Eigen::MatrixXd& P_model = model_ekf_.state_covariance();
   return pose_ekf_.state().allFinite() && pose_ekf_.covariance().allFinite() &&
-         model_points_O_.allFinite() && model_ekf_.points_O().allFinite() &&
-         model_ekf_.covariance().allFinite();
+         model_points_O_.allFinite() && model_ekf_.beta_O().allFinite() &&
+         (P_model.rows() < n ? P_model.allFinite() : P_model.topLeftCorner(n, n).allFinite());
 }
 
 EstimatorFrameReport DecoupledEstimator::Step(const View& view) {
