@@ -10,6 +10,9 @@ namespace pbvs {
 
 // Throws ConfigError naming the key (and EllipseMotion::Validate's complaint).
 EllipseMotion LoadEllipseMotion(const YamlReader& reader);
+// The range checks of LoadEllipseMotion on a motion already read from `reader` (a struct that
+// reads its motion through Serialize).
+void CheckEllipseMotion(const YamlReader& reader, const EllipseMotion& motion);
 
 template <typename Archive>
 void Serialize(Archive* a, EllipseMotion* o) {

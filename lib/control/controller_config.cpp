@@ -104,7 +104,7 @@ void Serialize(Archive* a, ControllerConfig* c) {
         s->VisitChild("target", &o->target_excitation, "valid target-excitation options");
         s->Visit("while_initialising", &o->excite_while_initialising);
         s->Visit("approach_time", &o->excitation.approach_time);
-        // Read by LoadEllipseMotion (its ranges named at their keys), written from here.
+        // Its ranges are checked at their keys by CheckEllipseMotion, below.
         s->VisitSection("motion", [o](auto* m) { Serialize(m, &o->excitation.motion); });
         s->VisitSection("model_converged", [o](auto* m) {
           m->Visit("use_flag", &o->model_convergence.use_converged_flag);
@@ -149,7 +149,7 @@ ControllerConfig LoadControllerConfig(const YamlReader& reader) {
   // The paper's ellipse is a plan of its own: it needs its motion.
   const YamlReader excite = reader.Child("excite");
   if (o.excitation_plan == ExcitationPlanKind::kBaseEllipse || excite.Has("motion")) {
-    o.excitation.motion = LoadEllipseMotion(excite.Child("motion"));
+    CheckEllipseMotion(excite.Child("motion"), o.excitation.motion);  // absent: says so
   }
   reader.Check("", "valid controller options", [&] { o.Validate(); });
   return config;
