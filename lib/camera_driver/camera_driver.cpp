@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_fields.h"
 #include "config/yaml_reader.h"
 
 namespace pbvs {
@@ -22,18 +23,22 @@ void CameraDriverOptions::Validate() const {
   positive(playback_rate_hz, "playback_rate_hz");
 }
 
+// The driver's keys, declared once (config/yaml_fields.h); "bus" and "camera" are the
+// loader's.
+template <typename Archive>
+void Serialize(Archive* a, CameraDriverOptions* o) {
+  a->Visit("exposure_to_stamp_s", &o->clock.exposure_to_stamp_s);
+  a->Visit("max_stamp_error_s", &o->clock.max_stamp_error_s);
+  a->Visit("stall_timeout_s", &o->stall_timeout_s);
+  a->Visit("playback_rate_hz", &o->playback_rate_hz);
+  a->Visit("loop", &o->loop);
+}
+
 CameraDriverConfig LoadCameraDriverConfig(const std::string& path) {
   const YamlReader reader = YamlReader::FromFile(path);
-  reader.RejectUnknownKeys({"bus", "camera", "exposure_to_stamp_s", "max_stamp_error_s",
-                            "stall_timeout_s", "playback_rate_hz", "loop"});
   CameraDriverConfig config;
-  CameraDriverOptions& o = config.options;
-  o.clock.exposure_to_stamp_s = reader.GetDouble("exposure_to_stamp_s", o.clock.exposure_to_stamp_s);
-  o.clock.max_stamp_error_s = reader.GetDouble("max_stamp_error_s", o.clock.max_stamp_error_s);
-  o.stall_timeout_s = reader.GetDouble("stall_timeout_s", o.stall_timeout_s);
-  o.playback_rate_hz = reader.GetDouble("playback_rate_hz", o.playback_rate_hz);
-  o.loop = reader.GetBool("loop", o.loop);
-  reader.Check("", "valid camera driver options", [&] { o.Validate(); });
+  ReadYamlFields(reader, &config.options, {"bus", "camera"});
+  reader.Check("", "valid camera driver options", [&] { config.options.Validate(); });
   config.bus = BusConfigOf(reader);
   config.camera_file = reader.Has("camera")
                            ? reader.GetPath("camera")

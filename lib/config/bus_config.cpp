@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <sstream>
 #include <stdexcept>
 
+#include "config/yaml_fields.h"
 #include "config/yaml_format.h"
 
 namespace pbvs {
@@ -37,34 +37,24 @@ BusConfig LoadBusConfig(const std::string& path) {
 }
 
 BusConfig LoadBusConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"time_window", "require_authentication", "stream_takeover_s",
-                            "limits", "health_period_s"});
   BusConfig config;
+  ReadYamlFields(reader, &config);
+  // Each key's own range, so an error names the key that holds the bad value.
   BusGateOptions& g = config.gate;
   if (reader.Has("time_window")) {
     const YamlReader window = reader.Child("time_window");
-    window.RejectUnknownKeys({"max_future_s", "max_age_s"});
-    g.window.max_future_s = window.GetDouble("max_future_s", g.window.max_future_s);
-    g.window.max_age_s = window.GetDouble("max_age_s", g.window.max_age_s);
     CheckKey(window, "max_future_s", "a valid time window", &StampWindow::max_future_s, g.window);
     CheckKey(window, "max_age_s", "a valid time window", &StampWindow::max_age_s, g.window);
   }
-  g.require_authentication = reader.GetBool("require_authentication", g.require_authentication);
-  g.stream_takeover_s = reader.GetDouble("stream_takeover_s", g.stream_takeover_s);
   CheckKey(reader, "stream_takeover_s", "a valid takeover time",
            &BusGateOptions::stream_takeover_s, g);
   if (reader.Has("limits")) {
     const YamlReader limits = reader.Child("limits");
-    limits.RejectUnknownKeys({"max_joints", "max_features", "max_string_bytes"});
-    g.limits.max_joints = limits.GetInt("max_joints", g.limits.max_joints);
-    g.limits.max_features = limits.GetInt("max_features", g.limits.max_features);
-    g.limits.max_string_bytes = limits.GetInt("max_string_bytes", g.limits.max_string_bytes);
     CheckKey(limits, "max_joints", "a positive limit", &WireLimits::max_joints, g.limits);
     CheckKey(limits, "max_features", "a positive limit", &WireLimits::max_features, g.limits);
     CheckKey(limits, "max_string_bytes", "a positive limit", &WireLimits::max_string_bytes,
              g.limits);
   }
-  config.health_period_s = reader.GetDouble("health_period_s", config.health_period_s);
   CheckKey(reader, "health_period_s", "a valid health period", &BusConfig::health_period_s,
            config);
   reader.Check("", "a valid bus config", [&] { config.Validate(); });
@@ -77,20 +67,8 @@ BusConfig BusConfigOf(const YamlReader& process_config) {
 }
 
 std::string BusConfigToYaml(const BusConfig& config) {
-  const BusGateOptions& g = config.gate;
-  std::ostringstream out;
-  out << "bus:  # " << (config.path.empty() ? std::string("built-in defaults") : config.path)
-      << "\n"
-      << "  time_window: {max_future_s: " << FormatYamlNumber(g.window.max_future_s)
-      << ", max_age_s: " << FormatYamlNumber(g.window.max_age_s) << "}\n"
-      << "  require_authentication: " << (g.require_authentication ? "true" : "false") << "\n"
-      << "  stream_takeover_s: " << FormatYamlNumber(g.stream_takeover_s) << "\n"
-      << "  limits: {max_joints: " << g.limits.max_joints
-      << ", max_features: " << g.limits.max_features
-      << ", max_string_bytes: " << g.limits.max_string_bytes
-      << ", max_image: " << g.limits.max_image_width << "x" << g.limits.max_image_height << "}\n"
-      << "  health_period_s: " << FormatYamlNumber(config.health_period_s) << "\n";
-  return out.str();
+  return "bus:  # " + (config.path.empty() ? std::string("built-in defaults") : config.path) +
+         "\n" + WriteYamlFields(config, /*indent=*/2);
 }
 
 BusGateOptions ForJoints(BusGateOptions options, int num_joints) {

@@ -11,13 +11,32 @@
 #include <string>
 #include <vector>
 
-#include "config/yaml_format.h"
-#include "geometry/roll_pitch_yaw.h"
+#include "config/yaml_fields.h"
 
 namespace pbvs {
+
+// The inline form's keys, all required, once (config/yaml_fields.h).
+template <typename Archive>
+void Serialize(Archive* a, CameraIntrinsics* k) {
+  const auto positive = [](auto value) { return value > 0; };
+  a->VisitChecked("px", &k->px, "a finite number > 0", positive, Presence::kRequired);
+  a->VisitChecked("py", &k->py, "a finite number > 0", positive, Presence::kRequired);
+  a->Visit("u0", &k->u0, Presence::kRequired);
+  a->Visit("v0", &k->v0, Presence::kRequired);
+  a->VisitChecked("width", &k->width, "an integer > 0", positive, Presence::kRequired);
+  a->VisitChecked("height", &k->height, "an integer > 0", positive, Presence::kRequired);
+}
+
+// The camera file's own keys; `intrinsics` has two forms and is read by the loader.
+template <typename Archive>
+void Serialize(Archive* a, CameraConfig* c) {
+  a->VisitPose("X_EC", &c->X_EC);
+  a->VisitChecked("pixel_noise_std", &c->pixel_noise_std, "a finite number > 0 (pixels)",
+                  [](double value) { return value > 0.0; });
+}
+
 namespace {
 
-const std::vector<std::string> kInlineKeys = {"px", "py", "u0", "v0", "width", "height"};
 const std::vector<std::string> kVispKeys = {"visp_xml", "camera_name", "projection"};
 constexpr char kWithoutDistortion[] = "without_distortion";
 
@@ -115,43 +134,16 @@ CameraIntrinsics LoadVispIntrinsics(const YamlReader& section) {
   return intrinsics;
 }
 
-CameraIntrinsics LoadInlineIntrinsics(const YamlReader& section) {
-  CameraIntrinsics intrinsics;
-  intrinsics.px = section.GetDouble("px");
-  intrinsics.py = section.GetDouble("py");
-  intrinsics.u0 = section.GetDouble("u0");
-  intrinsics.v0 = section.GetDouble("v0");
-  intrinsics.width = section.GetInt("width");
-  intrinsics.height = section.GetInt("height");
-  const auto require_positive = [&section](const char* key, double value) {
-    if (!(value > 0.0)) section.Fail(key, "a finite number > 0", section.GetString(key));
-  };
-  require_positive("px", intrinsics.px);
-  require_positive("py", intrinsics.py);
-  const auto require_positive_int = [&section](const char* key, int value) {
-    if (value <= 0) section.Fail(key, "an integer > 0", std::to_string(value));
-  };
-  require_positive_int("width", intrinsics.width);
-  require_positive_int("height", intrinsics.height);
-  return intrinsics;
-}
-
-// Either form, without checking for unknown keys (the caller knows which keys may sit
-// beside the intrinsics).
-CameraIntrinsics LoadIntrinsicsFrom(const YamlReader& section) {
-  return section.Has("visp_xml") ? LoadVispIntrinsics(section) : LoadInlineIntrinsics(section);
-}
-
-std::string FormatVector(const Vector3& v) {
-  return "[" + FormatYamlNumber(v[0]) + ", " + FormatYamlNumber(v[1]) + ", " +
-         FormatYamlNumber(v[2]) + "]";
-}
-
 }  // namespace
 
 CameraIntrinsics LoadCameraIntrinsics(const YamlReader& camera_section) {
-  camera_section.RejectUnknownKeys(camera_section.Has("visp_xml") ? kVispKeys : kInlineKeys);
-  return LoadIntrinsicsFrom(camera_section);
+  if (!camera_section.Has("visp_xml")) {
+    CameraIntrinsics intrinsics;
+    ReadYamlFields(camera_section, &intrinsics);
+    return intrinsics;
+  }
+  camera_section.RejectUnknownKeys(kVispKeys);
+  return LoadVispIntrinsics(camera_section);
 }
 
 CameraConfig LoadCameraConfig(const std::string& path) {
@@ -161,9 +153,9 @@ CameraConfig LoadCameraConfig(const std::string& path) {
 CameraConfig LoadCameraConfig(const YamlReader& reader) {
   const bool has_section = reader.Has("intrinsics");
   const bool has_xml = reader.Has("visp_xml");
-  std::vector<std::string> known = {"intrinsics", "X_EC", "pixel_noise_std"};
-  if (has_xml) known.insert(known.end(), kVispKeys.begin(), kVispKeys.end());
-  reader.RejectUnknownKeys(known);
+  std::vector<std::string> intrinsics_keys = {"intrinsics"};
+  if (has_xml) intrinsics_keys.insert(intrinsics_keys.end(), kVispKeys.begin(), kVispKeys.end());
+  CameraConfig config;
   if (has_section && has_xml) {
     reader.Fail("intrinsics", "either an 'intrinsics' section or a top-level 'visp_xml'", "both");
   }
@@ -171,34 +163,15 @@ CameraConfig LoadCameraConfig(const YamlReader& reader) {
     reader.Fail("intrinsics", "an 'intrinsics' section or a top-level 'visp_xml'",
                 "nothing (key missing)");
   }
-
-  CameraConfig config;
+  ReadYamlFields(reader, &config, intrinsics_keys);
   config.intrinsics =
-      has_section ? LoadCameraIntrinsics(reader.Child("intrinsics")) : LoadIntrinsicsFrom(reader);
-  config.X_EC = reader.GetPose("X_EC");
-  config.pixel_noise_std = reader.GetDouble("pixel_noise_std", config.pixel_noise_std);
-  if (!(config.pixel_noise_std > 0.0)) {
-    reader.Fail("pixel_noise_std", "a finite number > 0 (pixels)",
-                reader.GetString("pixel_noise_std"));
-  }
+      has_section ? LoadCameraIntrinsics(reader.Child("intrinsics")) : LoadVispIntrinsics(reader);
   return config;
 }
 
 std::string CameraConfigToYaml(const CameraConfig& config) {
-  const CameraIntrinsics& k = config.intrinsics;
-  std::ostringstream out;
-  out << "intrinsics:\n"
-      << "  px: " << FormatYamlNumber(k.px) << "\n"
-      << "  py: " << FormatYamlNumber(k.py) << "\n"
-      << "  u0: " << FormatYamlNumber(k.u0) << "\n"
-      << "  v0: " << FormatYamlNumber(k.v0) << "\n"
-      << "  width: " << k.width << "\n"
-      << "  height: " << k.height << "\n"
-      << "X_EC:\n"
-      << "  translation: " << FormatVector(config.X_EC.translation()) << "  # m\n"
-      << "  rpy: " << FormatVector(RpyFromRotation(config.X_EC.linear())) << "  # rad\n"
-      << "pixel_noise_std: " << FormatYamlNumber(config.pixel_noise_std) << "  # px\n";
-  return out.str();
+  return "intrinsics:\n" + WriteYamlFields(config.intrinsics, /*indent=*/2) +
+         WriteYamlFields(config);
 }
 
 }  // namespace pbvs

@@ -33,7 +33,7 @@ CameraIntrinsics LoadCameraIntrinsics(const YamlReader& camera_section);
 CameraConfig LoadCameraConfig(const std::string& path);
 CameraConfig LoadCameraConfig(const YamlReader& reader);
 
-// The config as YAML that LoadCameraConfig reads back (intrinsics inline, rpy in rad), for
+// The config as YAML that LoadCameraConfig reads back (intrinsics inline, rpy in deg), for
 // echoing the values in use at start-up.
 std::string CameraConfigToYaml(const CameraConfig& config);
 

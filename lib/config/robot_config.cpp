@@ -2,6 +2,9 @@
 
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "config/yaml_fields.h"
 
 namespace pbvs {
 
@@ -9,39 +12,50 @@ RobotConfig LoadRobotConfig(const std::string& path) {
   return LoadRobotConfig(YamlReader::FromFile(path));
 }
 
+// A joint's keys, once (config/yaml_fields.h); theta_offset may be left out.
+template <typename Archive>
+void Serialize(Archive* a, DhJoint* j) {
+  a->Visit("name", &j->name, Presence::kRequired);
+  a->Visit("a", &j->a, Presence::kRequired);
+  a->Visit("alpha", &j->alpha, Presence::kRequired);
+  a->Visit("d", &j->d, Presence::kRequired);
+  a->Visit("theta_offset", &j->theta_offset);
+  a->Visit("min_position", &j->min_position, Presence::kRequired);
+  a->Visit("max_position", &j->max_position, Presence::kRequired);
+  a->Visit("max_velocity", &j->max_velocity, Presence::kRequired);
+}
+
+// The robot file's keys. home_position has one angle per joint, so the loader reads it.
+template <typename Archive>
+void Serialize(Archive* a, RobotConfig* c) {
+  a->VisitSequence("joints", &c->arm.joints, Presence::kRequired);
+  a->VisitPose("X_B0", &c->arm.X_B0, Presence::kOptional);
+  a->VisitPose("X_NE", &c->arm.X_NE, Presence::kOptional);
+  a->VisitChecked("encoder_resolution", &c->encoder_resolution, "a step >= 0 rad",
+                  [](double value) { return value >= 0.0; });
+}
+
 RobotConfig LoadRobotConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"joints", "X_B0", "X_NE", "home_position", "encoder_resolution"});
   RobotConfig config;
-  for (const YamlReader& joint : reader.Sequence("joints")) {
-    joint.RejectUnknownKeys({"name", "a", "alpha", "d", "theta_offset", "min_position",
-                             "max_position", "max_velocity"});
-    DhJoint dh;
-    dh.name = joint.GetString("name");
-    for (const DhJoint& earlier : config.arm.joints) {
-      if (earlier.name == dh.name) {
-        joint.Fail("name", "a name no other joint has", "'" + dh.name + "' a second time");
+  ReadYamlFields(reader, &config, {"home_position"});
+  const std::vector<YamlReader> joints = reader.Sequence("joints");
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const DhJoint& dh = config.arm.joints[i];
+    for (size_t k = 0; k < i; ++k) {
+      if (config.arm.joints[k].name == dh.name) {
+        joints[i].Fail("name", "a name no other joint has", "'" + dh.name + "' a second time");
       }
     }
-    dh.a = joint.GetDouble("a");
-    dh.alpha = joint.GetDouble("alpha");
-    dh.d = joint.GetDouble("d");
-    dh.theta_offset = joint.GetDouble("theta_offset", 0.0);
-    dh.min_position = joint.GetDouble("min_position");
-    dh.max_position = joint.GetDouble("max_position");
-    dh.max_velocity = joint.GetDouble("max_velocity");
     if (dh.min_position >= dh.max_position) {
       std::ostringstream received;
       received << "min " << dh.min_position << " >= max " << dh.max_position;
-      joint.Fail("min_position", "min_position < max_position", received.str());
+      joints[i].Fail("min_position", "min_position < max_position", received.str());
     }
     if (dh.max_velocity <= 0.0) {
-      joint.Fail("max_velocity", "a speed > 0 rad/s", std::to_string(dh.max_velocity));
+      joints[i].Fail("max_velocity", "a speed > 0 rad/s", std::to_string(dh.max_velocity));
     }
-    config.arm.joints.push_back(dh);
   }
   if (config.arm.joints.empty()) reader.Fail("joints", "at least one joint", "an empty list");
-  if (reader.Has("X_B0")) config.arm.X_B0 = reader.GetPose("X_B0");
-  if (reader.Has("X_NE")) config.arm.X_NE = reader.GetPose("X_NE");
   const int n = static_cast<int>(config.arm.joints.size());
   config.home_position = reader.GetVector("home_position", n);
   for (int i = 0; i < n; ++i) {
@@ -54,10 +68,6 @@ RobotConfig LoadRobotConfig(const YamlReader& reader) {
       received << config.home_position[i];
       reader.Fail("home_position", expected.str(), received.str());
     }
-  }
-  config.encoder_resolution = reader.GetDouble("encoder_resolution", 0.0);
-  if (config.encoder_resolution < 0.0) {
-    reader.Fail("encoder_resolution", "a step >= 0 rad", std::to_string(config.encoder_resolution));
   }
   // The arm's own checks (unique joint names, finite poses) as a ConfigError naming the file.
   reader.Check("joints", "a valid arm", [&] { config.arm.Validate(); });

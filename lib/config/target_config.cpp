@@ -5,6 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include <vector>
+
+#include "config/yaml_fields.h"
 
 #include "target/target_frame.h"
 
@@ -13,7 +16,38 @@ namespace {
 
 constexpr double kFrameTolerance = 1e-9;  // m
 
+// The file's form: a list of features and the three frame features by label.
+struct FeatureEntry {
+  int label = 0;
+  Vector3 position = Vector3::Zero();  // m, in the target frame O
+  double dot_diameter = 0.006;         // m
+};
+
+struct TargetFile {
+  std::vector<FeatureEntry> features;
+  int origin = 0, axis = 0, plane = 0;  // labels
+};
+
 }  // namespace
+
+// The target file's keys, once (config/yaml_fields.h).
+template <typename Archive>
+void Serialize(Archive* a, FeatureEntry* f) {
+  a->Visit("label", &f->label, Presence::kRequired);
+  a->Visit("position", &f->position, Presence::kRequired);
+  a->VisitChecked("dot_diameter", &f->dot_diameter, "a size > 0 m",
+                  [](double value) { return value > 0.0; });
+}
+
+template <typename Archive>
+void Serialize(Archive* a, TargetFile* t) {
+  a->VisitSequence("features", &t->features, Presence::kRequired);
+  a->VisitSection("frame", [t](auto* s) {
+    s->Visit("origin", &t->origin, Presence::kRequired);
+    s->Visit("axis", &t->axis, Presence::kRequired);
+    s->Visit("plane", &t->plane, Presence::kRequired);
+  }, Presence::kRequired);
+}
 
 TargetLayout TargetConfig::layout() const {
   return TargetLayout(labels, origin_label, axis_label, plane_label);
@@ -24,16 +58,16 @@ TargetConfig LoadTargetConfig(const std::string& path) {
 }
 
 TargetConfig LoadTargetConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"features", "frame"});
-  TargetConfig config;
+  TargetFile file;
+  ReadYamlFields(reader, &file);
   const std::vector<YamlReader> features = reader.Sequence("features");
   if (features.size() < 3) {
     reader.Fail("features", "at least 3 features", std::to_string(features.size()));
   }
+  TargetConfig config;
   config.points_O.resize(3, static_cast<int>(features.size()));
   for (size_t j = 0; j < features.size(); ++j) {
-    features[j].RejectUnknownKeys({"label", "position", "dot_diameter"});
-    const int label = features[j].GetInt("label");
+    const int label = file.features[j].label;
     for (size_t i = 0; i < j; ++i) {
       if (config.labels[i] == label) {
         features[j].Fail("label", "a label no other feature has",
@@ -42,18 +76,13 @@ TargetConfig LoadTargetConfig(const YamlReader& reader) {
       }
     }
     config.labels.push_back(label);
-    config.points_O.col(static_cast<int>(j)) = features[j].GetVector("position", 3);
-    const double diameter = features[j].GetDouble("dot_diameter", 0.006);
-    if (diameter <= 0.0) {
-      features[j].Fail("dot_diameter", "a size > 0 m", std::to_string(diameter));
-    }
-    config.dot_diameters.push_back(diameter);
+    config.points_O.col(static_cast<int>(j)) = file.features[j].position;
+    config.dot_diameters.push_back(file.features[j].dot_diameter);
   }
   const YamlReader frame = reader.Child("frame");
-  frame.RejectUnknownKeys({"origin", "axis", "plane"});
-  config.origin_label = frame.GetInt("origin");
-  config.axis_label = frame.GetInt("axis");
-  config.plane_label = frame.GetInt("plane");
+  config.origin_label = file.origin;
+  config.axis_label = file.axis;
+  config.plane_label = file.plane;
   std::string label_list;
   for (const int label : config.labels) {
     label_list += (label_list.empty() ? "" : ", ") + std::to_string(label);

@@ -10,7 +10,7 @@ std::string YamlWriteArchive::List(const Eigen::VectorXd& values) {
   return text + "]";
 }
 
-void YamlWriteArchive::VisitPose(const char* key, const Pose* value) {
+void YamlWriteArchive::VisitPose(const char* key, const Pose* value, Presence) {
   const Eigen::Vector3d rpy_deg = RpyFromRotation(value->linear()) / kRadiansPerDegree;
   Add(key, "{translation: " + List(value->translation()) + ", rpy_deg: " + List(rpy_deg) + "}");
 }

@@ -2,25 +2,25 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <system_error>
 
 #include "config/estimator_config.h"
 #include "config/motion_config.h"
+#include "config/yaml_fields.h"
+#include "config/yaml_format.h"
 
 namespace pbvs {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
+const auto kPositive = [](double value) { return value > 0.0; };
+const auto kNonNegative = [](double value) { return value >= 0.0; };
 
-CameraView LoadView(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"camera_position", "yaw_deg"});
-  CameraView view;
-  view.camera_position_B = reader.GetVector("camera_position", 3);
-  view.yaw = kDegToRad * reader.GetDouble("yaw_deg", 0.0);
-  return view;
-}
+const EnumNames<StartMethod> kStartMethods = {
+    {StartMethod::kEstimatorConfig, "estimator"},
+    {StartMethod::kRough, "rough"},
+    {StartMethod::kMidpoint, "midpoint"},
+    {StartMethod::kPerturbedTruth, "perturbed_truth"}};
 
 // The path at `key` (relative to the scenario file), which must name an existing file.
 std::string ReferencedFile(const YamlReader& reader, const std::string& key) {
@@ -30,36 +30,6 @@ std::string ReferencedFile(const YamlReader& reader, const std::string& key) {
     reader.Fail(key, "the path of an existing config file", "'" + path + "', not a file");
   }
   return path;
-}
-
-void RequirePositive(const YamlReader& reader, const std::string& key, double value) {
-  if (!(value > 0.0)) reader.Fail(key, "a number > 0", std::to_string(value));
-}
-
-ScenarioStart LoadStart(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"method", "model_std", "position_std", "angle_std_deg"});
-  ScenarioStart start;
-  const std::string method = reader.GetString("method", "estimator");
-  const StartMethod methods[] = {StartMethod::kEstimatorConfig, StartMethod::kRough,
-                                 StartMethod::kMidpoint, StartMethod::kPerturbedTruth};
-  bool known = false;
-  for (StartMethod candidate : methods) {
-    if (method == ToString(candidate)) start.method = candidate, known = true;
-  }
-  if (!known) {
-    reader.Fail("method", "estimator, rough, midpoint or perturbed_truth", "'" + method + "'");
-  }
-  start.model_std = reader.GetDouble("model_std", start.model_std);
-  start.position_std = reader.GetDouble("position_std", start.position_std);
-  start.angle_std = kDegToRad * reader.GetDouble("angle_std_deg", start.angle_std / kDegToRad);
-  RequirePositive(reader, "model_std", start.model_std);
-  if (start.position_std < 0.0) {
-    reader.Fail("position_std", "a std >= 0 m", std::to_string(start.position_std));
-  }
-  if (start.angle_std < 0.0) {
-    reader.Fail("angle_std_deg", "a std >= 0 deg", std::to_string(start.angle_std / kDegToRad));
-  }
-  return start;
 }
 
 // An entry of `estimators`: a method name ("dekf"), or {name, method, estimator: FILE}.
@@ -103,78 +73,104 @@ void LoadEstimators(const YamlReader& reader, Scenario* s) {
   }
 }
 
-void LoadBundleAdjustment(const YamlReader& reader, Scenario* s) {
-  if (!reader.Has("bundle_adjustment")) return;
-  const YamlReader ba = reader.Child("bundle_adjustment");
-  ba.RejectUnknownKeys({"consumed_views", "all_images"});
-  s->bundle_adjustment_consumed = ba.GetBool("consumed_views", false);
-  s->bundle_adjustment_all = ba.GetBool("all_images", false);
-}
-
-SceneMotionFamily ParseFamily(const YamlReader& reader, const std::string& name) {
-  for (SceneMotionFamily f : {SceneMotionFamily::kEllipse, SceneMotionFamily::kCone,
-                              SceneMotionFamily::kJointSines}) {
-    if (name == ToString(f)) return f;
-  }
-  reader.Fail("families", "'ellipse', 'cone' or 'joint_sines'", "'" + name + "'");
-  return SceneMotionFamily::kEllipse;
-}
-
-SceneDistributionOptions LoadSceneDistribution(const YamlReader& r) {
-  SceneDistributionOptions o;
-  r.RejectUnknownKeys({"features", "extent", "max_height", "min_relief", "fov_deg",
-                       "max_principal_offset", "max_camera_offset", "max_camera_tilt_deg",
-                       "fill", "max_view_tilt_deg", "max_placement_offset", "parallax_deg",
-                       "period", "status_rate_hz", "encoder_bits", "image_margin_px",
-                       "families"});
-  // [min, max] pairs.
-  auto range = [&](const char* key, double* lo, double* hi) {
-    if (!r.Has(key)) return;
-    const Eigen::VectorXd v = r.GetVector(key, 2);
-    *lo = v[0];
-    *hi = v[1];
-  };
-  if (r.Has("features")) {
-    const std::vector<int> v = r.GetIntList("features");
-    if (v.size() != 2) r.Fail("features", "[min, max]", std::to_string(v.size()) + " numbers");
-    o.min_features = v[0];
-    o.max_features = v[1];
-  }
-  if (r.Has("encoder_bits")) {
-    const std::vector<int> v = r.GetIntList("encoder_bits");
-    if (v.size() != 2) r.Fail("encoder_bits", "[min, max]", std::to_string(v.size()) + " numbers");
-    o.min_encoder_bits = v[0];
-    o.max_encoder_bits = v[1];
-  }
-  range("extent", &o.min_extent, &o.max_extent);
-  range("fov_deg", &o.min_fov_deg, &o.max_fov_deg);
-  range("fill", &o.min_fill, &o.max_fill);
-  range("parallax_deg", &o.min_parallax_deg, &o.max_parallax_deg);
-  range("period", &o.min_period, &o.max_period);
-  range("status_rate_hz", &o.min_status_rate, &o.max_status_rate);
-  o.max_height = r.GetDouble("max_height", o.max_height);
-  o.min_relief = r.GetDouble("min_relief", o.min_relief);
-  o.max_principal_offset = r.GetDouble("max_principal_offset", o.max_principal_offset);
-  o.max_camera_offset = r.GetDouble("max_camera_offset", o.max_camera_offset);
-  o.max_camera_tilt_deg = r.GetDouble("max_camera_tilt_deg", o.max_camera_tilt_deg);
-  o.max_view_tilt_deg = r.GetDouble("max_view_tilt_deg", o.max_view_tilt_deg);
-  o.max_placement_offset = r.GetDouble("max_placement_offset", o.max_placement_offset);
-  o.image_margin_px = r.GetDouble("image_margin_px", o.image_margin_px);
-  if (r.Has("families")) {
-    // "ellipse, cone, joint_sines": a comma-separated list.
-    o.families.clear();
-    std::stringstream names(r.GetString("families"));
-    for (std::string name; std::getline(names, name, ',');) {
-      name.erase(0, name.find_first_not_of(' '));
-      name.erase(name.find_last_not_of(' ') + 1);
-      o.families.push_back(ParseFamily(r, name));
-    }
-  }
-  r.Check("", "a valid scene distribution", [&] { o.Validate(); });
-  return o;
-}
-
 }  // namespace
+
+// Each struct's keys, once (config/yaml_fields.h). Angles are rad in the structs, deg in
+// the file.
+template <typename Archive>
+void Serialize(Archive* a, CameraView* v) {
+  a->Visit("camera_position", &v->camera_position_B, Presence::kRequired);
+  a->VisitScaled("yaw_deg", &v->yaw, kRadiansPerDegree);
+}
+
+template <typename Archive>
+void Serialize(Archive* a, ScenarioStart* o) {
+  a->VisitEnum("method", &o->method, kStartMethods);
+  a->VisitChecked("model_std", &o->model_std, "a number > 0", kPositive);
+  a->VisitChecked("position_std", &o->position_std, "a std >= 0 m", kNonNegative);
+  a->VisitScaled("angle_std_deg", &o->angle_std, kRadiansPerDegree);  // >= 0: the loader
+}
+
+template <typename Archive>
+void Serialize(Archive* a, ScenarioEvaluation* e) {
+  a->VisitChecked("converge_rms", &e->converge_rms, "a number > 0", kPositive);
+  a->Visit("converge_within", &e->converge_within);
+  a->VisitChecked("final_rms", &e->final_rms, "a number > 0", kPositive);
+  a->Visit("pose_error_after", &e->pose_error_after);  // < duration: the loader
+  a->VisitChecked("divergence_rms", &e->divergence_rms, "a number > 0", kPositive);
+  a->VisitChecked("history_interval", &e->history_interval, "a number > 0", kPositive);
+}
+
+template <typename Archive>
+void Serialize(Archive* a, FeatureLoss* l) {
+  a->Visit("at", &l->at);  // inside the run: the loader
+  a->VisitChecked("duration", &l->duration, "a number > 0", kPositive);
+  a->VisitChecked("judge_after", &l->judge_after, "a number > 0", kPositive);
+}
+
+template <typename Archive>
+void Serialize(Archive* a, SceneDistributionOptions* o) {
+  a->VisitRange("features", &o->min_features, &o->max_features);
+  a->VisitRange("extent", &o->min_extent, &o->max_extent);
+  a->Visit("max_height", &o->max_height);
+  a->Visit("min_relief", &o->min_relief);
+  a->VisitRange("fov_deg", &o->min_fov_deg, &o->max_fov_deg);
+  a->Visit("max_principal_offset", &o->max_principal_offset);
+  a->Visit("max_camera_offset", &o->max_camera_offset);
+  a->Visit("max_camera_tilt_deg", &o->max_camera_tilt_deg);
+  a->VisitRange("fill", &o->min_fill, &o->max_fill);
+  a->Visit("max_view_tilt_deg", &o->max_view_tilt_deg);
+  a->Visit("max_placement_offset", &o->max_placement_offset);
+  a->VisitRange("parallax_deg", &o->min_parallax_deg, &o->max_parallax_deg);
+  a->VisitRange("period", &o->min_period, &o->max_period);
+  a->VisitRange("status_rate_hz", &o->min_status_rate, &o->max_status_rate);
+  a->VisitRange("encoder_bits", &o->min_encoder_bits, &o->max_encoder_bits);
+  a->Visit("image_margin_px", &o->image_margin_px);
+  a->VisitEnumList("families", &o->families,
+                   EnumNames<SceneMotionFamily>{{SceneMotionFamily::kEllipse, "ellipse"},
+                                                {SceneMotionFamily::kCone, "cone"},
+                                                {SceneMotionFamily::kJointSines, "joint_sines"}});
+}
+
+// The scenario's own keys. camera, robot, target and estimator are files and `estimators`
+// refers to files, so the loader reads those; the section of the other kind is optional.
+template <typename Archive>
+void Serialize(Archive* a, Scenario* s) {
+  a->Visit("name", &s->name, Presence::kRequired);
+  a->Visit("description", &s->description);
+  a->VisitEnum("kind", &s->kind,
+               EnumNames<ScenarioKind>{{ScenarioKind::kTwoView, "two_view"},
+                                       {ScenarioKind::kDecoupledEkf, "dekf"}},
+               Presence::kRequired);
+  a->VisitSection("world", [s](auto* w) { w->VisitPose("X_BO", &s->X_BO); },
+                  Presence::kRequired);
+  a->VisitSection("noise", [s](auto* n) {
+    n->VisitChecked("pixel_std", &s->pixel_noise_std, "a std >= 0 px", kNonNegative);
+    n->VisitChecked("encoder_resolution", &s->encoder_resolution, "a step >= 0 rad",
+                    kNonNegative);
+  });
+  a->VisitChecked("trials", &s->trials, "at least 1", [](int n) { return n >= 1; });
+  a->Visit("seed", &s->seed);
+  const auto when = [s](ScenarioKind kind) {
+    return s->kind == kind ? Presence::kRequired : Presence::kOptional;
+  };
+  a->VisitSection("two_view", [s](auto* t) {
+    t->VisitSequence("views", &s->views, Presence::kRequired);  // exactly 2: the loader
+  }, when(ScenarioKind::kTwoView));
+  a->VisitSection("dekf", [s](auto* d) {
+    d->VisitChecked("duration", &s->duration, "a number > 0", kPositive);
+    d->VisitChecked("camera_rate", &s->camera_rate, "a number > 0", kPositive);
+    d->VisitSection("motion", [s](auto* m) { Serialize(m, &s->motion); }, Presence::kRequired);
+    d->VisitSection("evaluation", [s](auto* e) { Serialize(e, &s->evaluation); });
+    d->VisitSection("start", [s](auto* st) { Serialize(st, &s->start); });
+    d->VisitSection("loss", [s](auto* l) { Serialize(l, &s->loss); });
+    d->VisitSection("bundle_adjustment", [s](auto* b) {
+      b->Visit("consumed_views", &s->bundle_adjustment_consumed);
+      b->Visit("all_images", &s->bundle_adjustment_all);
+    });
+    d->VisitChild("scene_distribution", &s->scene_distribution, "a valid scene distribution");
+  }, when(ScenarioKind::kDecoupledEkf), {"estimators"});
+}
 
 const char* ToString(StartMethod method) {
   switch (method) {
@@ -197,114 +193,53 @@ Scenario LoadScenario(const std::string& path) {
 }
 
 Scenario LoadScenario(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"name", "description", "kind", "camera", "robot", "target",
-                            "estimator", "world", "noise", "trials", "seed", "two_view",
-                            "dekf"});
   Scenario s;
   s.file = reader.file();
-  s.name = reader.GetString("name");
-  s.description = reader.GetString("description", "");
-  const std::string kind = reader.GetString("kind");
-  if (kind == "two_view") {
-    s.kind = ScenarioKind::kTwoView;
-  } else if (kind == "dekf") {
-    s.kind = ScenarioKind::kDecoupledEkf;
-  } else {
-    reader.Fail("kind", "'two_view' or 'dekf'", "'" + kind + "'");
-  }
   s.camera = LoadCameraConfig(ReferencedFile(reader, "camera"));
   s.robot = LoadRobotConfig(ReferencedFile(reader, "robot"));
   s.target = LoadTargetConfig(ReferencedFile(reader, "target"));
   s.estimator = LoadEstimatorOptions(ReferencedFile(reader, "estimator"));
-
-  const YamlReader world = reader.Child("world");
-  world.RejectUnknownKeys({"X_BO"});
-  s.X_BO = world.GetPose("X_BO");
-
+  // The noise defaults to the camera's and the robot's own.
   s.pixel_noise_std = s.camera.pixel_noise_std;
   s.encoder_resolution = s.robot.encoder_resolution;
-  if (reader.Has("noise")) {
-    const YamlReader noise = reader.Child("noise");
-    noise.RejectUnknownKeys({"pixel_std", "encoder_resolution"});
-    s.pixel_noise_std = noise.GetDouble("pixel_std", s.pixel_noise_std);
-    s.encoder_resolution = noise.GetDouble("encoder_resolution", s.encoder_resolution);
-    if (s.pixel_noise_std < 0.0) {
-      noise.Fail("pixel_std", "a std >= 0 px", std::to_string(s.pixel_noise_std));
-    }
-    if (s.encoder_resolution < 0.0) {
-      noise.Fail("encoder_resolution", "a step >= 0 rad", std::to_string(s.encoder_resolution));
-    }
-  }
-  s.trials = reader.GetInt("trials", 1);
-  if (s.trials < 1) reader.Fail("trials", "at least 1", std::to_string(s.trials));
-  const int seed = reader.GetInt("seed", 1);
-  if (seed < 0) reader.Fail("seed", "an integer >= 0", std::to_string(seed));
-  s.seed = static_cast<uint64_t>(seed);
+  ReadYamlFields(reader, &s, {"camera", "robot", "target", "estimator"});
 
+  // What spans keys.
   if (s.kind == ScenarioKind::kTwoView) {
     const YamlReader two_view = reader.Child("two_view");
-    two_view.RejectUnknownKeys({"views"});
-    const std::vector<YamlReader> views = two_view.Sequence("views");
-    if (views.size() != 2) {
-      two_view.Fail("views", "exactly 2 views (k = 1, k = 2)", std::to_string(views.size()));
+    if (s.views.size() != 2) {
+      two_view.Fail("views", "exactly 2 views (k = 1, k = 2)", std::to_string(s.views.size()));
     }
-    for (const YamlReader& view : views) s.views.push_back(LoadView(view));
-  } else {
-    const YamlReader dekf = reader.Child("dekf");
-    dekf.RejectUnknownKeys({"duration", "camera_rate", "motion", "evaluation", "start",
-                            "estimators", "bundle_adjustment", "scene_distribution", "loss"});
-    s.duration = dekf.GetDouble("duration", s.duration);
-    s.camera_rate = dekf.GetDouble("camera_rate", s.camera_rate);
-    RequirePositive(dekf, "duration", s.duration);
-    RequirePositive(dekf, "camera_rate", s.camera_rate);
-    s.motion = LoadEllipseMotion(dekf.Child("motion"));
-    if (dekf.Has("evaluation")) {
-      const YamlReader evaluation = dekf.Child("evaluation");
-      evaluation.RejectUnknownKeys({"converge_rms", "converge_within", "final_rms",
-                                    "pose_error_after", "divergence_rms", "history_interval"});
-      ScenarioEvaluation& e = s.evaluation;
-      e.converge_rms = evaluation.GetDouble("converge_rms", e.converge_rms);
-      e.converge_within = evaluation.GetDouble("converge_within", e.converge_within);
-      e.final_rms = evaluation.GetDouble("final_rms", e.final_rms);
-      e.pose_error_after = evaluation.GetDouble("pose_error_after", e.pose_error_after);
-      e.divergence_rms = evaluation.GetDouble("divergence_rms", e.divergence_rms);
-      e.history_interval = evaluation.GetDouble("history_interval", e.history_interval);
-      RequirePositive(evaluation, "divergence_rms", e.divergence_rms);
-      RequirePositive(evaluation, "history_interval", e.history_interval);
-      RequirePositive(evaluation, "converge_rms", e.converge_rms);
-      RequirePositive(evaluation, "final_rms", e.final_rms);
-      if (e.pose_error_after >= s.duration) {
-        evaluation.Fail("pose_error_after", "a time before the end of the run (duration)",
-                        std::to_string(e.pose_error_after));
-      }
-    } else if (s.evaluation.pose_error_after >= s.duration) {
-      // Without this the pose errors would be averaged over no frames at all.
-      dekf.Fail("duration",
-                "a run longer than evaluation.pose_error_after (default " +
-                    std::to_string(s.evaluation.pose_error_after) + " s)",
-                std::to_string(s.duration));
-    }
-    if (dekf.Has("start")) s.start = LoadStart(dekf.Child("start"));
-    if (dekf.Has("loss")) {
-      const YamlReader loss = dekf.Child("loss");
-      loss.RejectUnknownKeys({"at", "duration", "judge_after"});
-      s.loss.at = loss.GetDouble("at", s.loss.at);
-      s.loss.duration = loss.GetDouble("duration", s.loss.duration);
-      s.loss.judge_after = loss.GetDouble("judge_after", s.loss.judge_after);
-      RequirePositive(loss, "duration", s.loss.duration);
-      RequirePositive(loss, "judge_after", s.loss.judge_after);
-      if (!(s.loss.at > 0.0) || s.loss.at + s.loss.duration + s.loss.judge_after >= s.duration) {
-        loss.Fail("at", "a loss that starts after 0 s and, with duration and judge_after, ends "
-                        "before the end of the run (" + std::to_string(s.duration) + " s)",
-                  std::to_string(s.loss.at));
-      }
-    }
-    LoadBundleAdjustment(dekf, &s);
-    if (dekf.Has("scene_distribution")) {
-      s.scene_distribution = LoadSceneDistribution(dekf.Child("scene_distribution"));
-    }
-    LoadEstimators(dekf, &s);
+    return s;
   }
+  const YamlReader dekf = reader.Child("dekf");
+  CheckEllipseMotion(dekf.Child("motion"), s.motion);
+  if (dekf.Has("evaluation")) {
+    if (s.evaluation.pose_error_after >= s.duration) {
+      dekf.Child("evaluation")
+          .Fail("pose_error_after", "a time before the end of the run (duration)",
+                FormatYamlNumber(s.evaluation.pose_error_after));
+    }
+  } else if (s.evaluation.pose_error_after >= s.duration) {
+    // Without this the pose errors would be averaged over no frames at all.
+    dekf.Fail("duration",
+              "a run longer than evaluation.pose_error_after (default " +
+                  FormatYamlNumber(s.evaluation.pose_error_after) + " s)",
+              FormatYamlNumber(s.duration));
+  }
+  if (dekf.Has("start") && s.start.angle_std < 0.0) {
+    dekf.Child("start").Fail("angle_std_deg", "a std >= 0 deg",
+                             FormatYamlNumber(s.start.angle_std / kRadiansPerDegree));
+  }
+  if (dekf.Has("loss") &&
+      (!(s.loss.at > 0.0) || s.loss.at + s.loss.duration + s.loss.judge_after >= s.duration)) {
+    dekf.Child("loss").Fail("at",
+                            "a loss that starts after 0 s and, with duration and judge_after, "
+                            "ends before the end of the run (" + FormatYamlNumber(s.duration) +
+                                " s)",
+                            FormatYamlNumber(s.loss.at));
+  }
+  LoadEstimators(dekf, &s);
   return s;
 }
 

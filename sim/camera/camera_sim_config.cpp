@@ -5,20 +5,8 @@
 
 #include "config/target_config.h"
 #include "config/yaml_fields.h"
-#include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
-namespace {
-
-std::string Vector(const Vector3& v) {
-  std::ostringstream out;
-  out.precision(10);
-  // + 0.0 turns -0 into 0 in the echo.
-  out << "[" << v.x() + 0.0 << ", " << v.y() + 0.0 << ", " << v.z() + 0.0 << "]";
-  return out.str();
-}
-
-}  // namespace
 
 // The appearance's keys, once (config/yaml_fields.h).
 template <typename Archive>
@@ -68,77 +56,63 @@ CameraSimConfig LoadCameraSimConfig(const std::string& path) {
   return LoadCameraSimConfig(YamlReader::FromFile(path));
 }
 
+// The sim's own keys, once (config/yaml_fields.h); bus, camera, robot and target are files
+// the loader reads. Ranges that span keys (the sensor's, the renderer's, the timing) are
+// the options' own checks, run by the loader.
+template <typename Archive>
+void Serialize(Archive* a, CameraSimConfig* c) {
+  TargetSceneOptions* scene = &c->scene;
+  const auto positive = [](double value) { return value > 0.0; };
+  a->VisitPose("X_BO", &scene->X_BO);
+  a->Visit("table_height", &scene->table_height);
+  a->VisitEnum("mode", &scene->mode,
+               EnumNames<MarkerMode>{{MarkerMode::kDots, "dots"},
+                                     {MarkerMode::kAprilTag, "apriltag"},
+                                     {MarkerMode::kChessboard, "chessboard"}});
+  a->VisitChecked("tag_size", &scene->tag_size, "a size > 0 m", positive);
+  a->VisitRange("board_inner_corners", &scene->board_cols, &scene->board_rows,
+                "[cols, rows], each >= 2");
+  a->VisitChecked("board_square", &scene->board_square, "a size > 0 m", positive);
+  a->Visit("frame_rate", &c->frame_rate);
+  a->Visit("supersampling", &c->renderer.supersampling);
+  a->Visit("noise_std", &c->sensor.noise_std);
+  a->Visit("blur_sigma", &c->sensor.blur_sigma);
+  a->Visit("seed", &c->sensor.seed);
+  a->Visit("exposure_delay", &c->exposure_delay);
+  a->Visit("truth_timeout", &c->truth_timeout);
+  a->Visit("max_truth_gap", &c->max_truth_gap);
+  a->VisitChild("appearance", &scene->appearance, "valid appearance values");
+}
+
 CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"bus", "camera", "robot", "target", "X_BO", "table_height", "mode",
-                            "tag_size", "board_inner_corners", "board_square", "frame_rate",
-                            "supersampling", "noise_std",
-                            "blur_sigma", "seed", "exposure_delay", "truth_timeout",
-                            "max_truth_gap", "appearance"});
   CameraSimConfig config;
   config.file = reader.file();
-  config.bus = BusConfigOf(reader);
-  config.camera_file = reader.GetPath("camera");
-  config.robot_file = reader.GetPath("robot");
-  config.target_file = reader.GetPath("target");
-  config.camera = LoadCameraConfig(config.camera_file);
-  config.robot = LoadRobotConfig(config.robot_file);
-
+  ReadYamlFields(reader, &config, {"bus", "camera", "robot", "target"});
   TargetSceneOptions& scene = config.scene;
-  scene.target = LoadTargetConfig(config.target_file);
-  scene.X_BO = reader.GetPose("X_BO");
-  scene.table_height = reader.GetDouble("table_height", 0.0);
-  const std::string mode = reader.GetString("mode", "dots");
-  try {
-    scene.mode = ParseMarkerMode(mode);
-  } catch (const std::invalid_argument&) {
-    reader.Fail("mode", "'dots', 'apriltag' or 'chessboard'", "'" + mode + "'");
+  if (scene.board_cols < 2 || scene.board_rows < 2) {
+    reader.Fail("board_inner_corners", "[cols, rows], each >= 2",
+                "[" + std::to_string(scene.board_cols) + ", " +
+                    std::to_string(scene.board_rows) + "]");
   }
-  scene.tag_size = reader.GetDouble("tag_size", scene.tag_size);
-  if (!(scene.tag_size > 0.0)) {
-    reader.Fail("tag_size", "a size > 0 m", std::to_string(scene.tag_size));
-  }
-  if (reader.Has("board_inner_corners")) {
-    const std::vector<int> corners = reader.GetIntList("board_inner_corners");
-    if (corners.size() != 2 || corners[0] < 2 || corners[1] < 2) {
-      reader.Fail("board_inner_corners", "[cols, rows], each >= 2",
-                  std::to_string(corners.size()) + " values");
-    }
-    scene.board_cols = corners[0];
-    scene.board_rows = corners[1];
-  }
-  scene.board_square = reader.GetDouble("board_square", scene.board_square);
-  if (!(scene.board_square > 0.0)) {
-    reader.Fail("board_square", "a size > 0 m", std::to_string(scene.board_square));
-  }
-  if (reader.Has("appearance")) {
-    const YamlReader appearance = reader.Child("appearance");
-    ReadYamlFields(appearance, &scene.appearance);
-    appearance.Check("", "valid appearance values", [&] { scene.appearance.Validate(); });
-  }
-
-  config.renderer.supersampling = reader.GetInt("supersampling", config.renderer.supersampling);
   try {
     config.renderer.Validate();
   } catch (const std::invalid_argument&) {
     reader.Fail("supersampling", "an integer in [1, 8]",
                 std::to_string(config.renderer.supersampling));
   }
-  config.sensor.noise_std = reader.GetDouble("noise_std", config.sensor.noise_std);
-  config.sensor.blur_sigma = reader.GetDouble("blur_sigma", config.sensor.blur_sigma);
-  const int seed = reader.GetInt("seed", 1);
-  if (seed < 0) reader.Fail("seed", "an integer >= 0", std::to_string(seed));
-  config.sensor.seed = static_cast<uint64_t>(seed);
   try {
     config.sensor.Validate();
   } catch (const std::invalid_argument& e) {
     reader.Fail("", "valid noise_std and blur_sigma", e.what());
   }
-
-  config.frame_rate = reader.GetDouble("frame_rate", config.frame_rate);
-  config.exposure_delay = reader.GetDouble("exposure_delay", config.exposure_delay);
-  config.truth_timeout = reader.GetDouble("truth_timeout", config.truth_timeout);
-  config.max_truth_gap = reader.GetDouble("max_truth_gap", config.max_truth_gap);
   ValidateCameraSimTiming(config);
+  config.bus = BusConfigOf(reader);
+  config.camera_file = reader.GetPath("camera");
+  config.robot_file = reader.GetPath("robot");
+  config.target_file = reader.GetPath("target");
+  config.camera = LoadCameraConfig(config.camera_file);
+  config.robot = LoadRobotConfig(config.robot_file);
+  scene.target = LoadTargetConfig(config.target_file);
 
   // The scene's own checks (overlapping plates, plates in the table, tag IDs), now, so a bad
   // target fails at load with the file named rather than at the first frame.
@@ -152,7 +126,6 @@ CameraSimConfig LoadCameraSimConfig(const YamlReader& reader) {
 }
 
 std::string CameraSimConfigToYaml(const CameraSimConfig& config) {
-  const SceneAppearance& look = config.scene.appearance;
   const CameraIntrinsics& k = config.camera.intrinsics;
   std::ostringstream out;
   out.precision(10);
@@ -162,26 +135,7 @@ std::string CameraSimConfigToYaml(const CameraSimConfig& config) {
       << " joints\n"
       << "target: " << config.target_file << "  # " << config.scene.target.labels.size()
       << " features\n"
-      << "X_BO: {translation: " << Vector(config.scene.X_BO.translation())
-      << ", rpy: " << Vector(RpyFromRotation(config.scene.X_BO.linear())) << "}  # m, rad\n"
-      << "table_height: " << config.scene.table_height << "  # m\n"
-      << "mode: " << MarkerModeName(config.scene.mode) << "\n"
-      << "tag_size: " << config.scene.tag_size << "  # m\n"
-      << "board_inner_corners: [" << config.scene.board_cols << ", " << config.scene.board_rows
-      << "]\n"
-      << "board_square: " << config.scene.board_square << "  # m\n"
-      << "frame_rate: " << config.frame_rate << "  # Hz\n"
-      << "supersampling: " << config.renderer.supersampling << "\n"
-      << "noise_std: " << config.sensor.noise_std << "  # grey levels\n"
-      << "blur_sigma: " << config.sensor.blur_sigma << "  # px\n"
-      << "seed: " << config.sensor.seed << "\n"
-      << "exposure_delay: " << config.exposure_delay << "  # s\n"
-      << "truth_timeout: " << config.truth_timeout << "  # s\n"
-      << "max_truth_gap: " << config.max_truth_gap << "  # s\n"
-      << "appearance:\n";
-  // The appearance's echo, indented under its key.
-  std::istringstream lines(WriteYamlFields(look));
-  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
+      << WriteYamlFields(config);
   return out.str();
 }
 

@@ -7,44 +7,69 @@
 #include <stdexcept>
 
 #include "sim/camera/camera_sim_config.h"
+#include "config/yaml_fields.h"
 #include "config/yaml_format.h"
 #include "geometry/roll_pitch_yaw.h"
 
 namespace pbvs {
 namespace {
 
-constexpr double kRadiansPerDegree = M_PI / 180.0;
 constexpr int kMaxPlacementDraws = 1000;
 // The lowest feature of a random target stands this far above the table (m).
 constexpr double kPostClearance = 0.005;
 
-// [lo, hi] from a two-number list.
-Eigen::Vector2d GetRange(const YamlReader& reader, const std::string& key,
-                         const Eigen::Vector2d& default_value) {
-  if (!reader.Has(key)) return default_value;
-  const Eigen::VectorXd range = reader.GetVector(key, 2);
-  if (!(range[0] <= range[1])) {
-    reader.Fail(key, "[lo, hi] with lo <= hi",
-                "[" + FormatYamlNumber(range[0]) + ", " + FormatYamlNumber(range[1]) + "]");
-  }
-  return range;
-}
-
 }  // namespace
+
+// The scenario's own keys, declared once (config/yaml_fields.h); the config files and "kind"
+// are the loader's. Every default is the loaded configs' (set before the read).
+template <typename Archive>
+void Serialize(Archive* a, ClosedLoopScenario* s) {
+  ClosedLoopSetup& setup = s->setup;
+  a->Visit("name", &s->name, Presence::kRequired);
+  a->Visit("description", &s->description);
+  a->Visit("duration", &setup.duration);
+  a->VisitSection("in_process", [s, &setup](auto* in) {
+    in->VisitChecked("trials", &s->trials, "an integer >= 1", [](int n) { return n >= 1; });
+    in->Visit("seed", &s->seed);
+    in->Visit("duration", &setup.duration);
+    in->VisitPose("X_BO", &setup.X_BO, Presence::kOptional);
+    in->Visit("pixel_noise_std", &setup.feature_camera.pixel_noise_std);
+    in->Visit("feature_latency", &setup.feature_latency);
+    in->Visit("border_px", &setup.feature_camera.border_px);
+    in->Visit("min_gap_px", &setup.feature_camera.min_gap_px);
+    in->VisitSection("placement", [s](auto* placement) {
+      placement->Visit("random", &s->random_placement);
+      placement->VisitRange("yaw_deg", &s->min_yaw_deg, &s->max_yaw_deg);
+      placement->VisitChecked("border_px", &s->placement_border_px, "a number >= 0 px",
+                              [](double px) { return px >= 0.0; });
+    });
+    in->VisitSection("target", [s](auto* target) {
+      RandomTargetOptions& o = s->target;
+      target->Visit("random", &s->random_target);
+      target->VisitRange("features", &o.min_features, &o.max_features,
+                         "[min, max] feature counts");
+      target->VisitRange("extent", &o.min_extent, &o.max_extent);
+      target->Visit("max_height", &o.max_height);
+      target->Visit("min_depth", &o.min_depth);
+      target->VisitChecked("desired_fill", &s->desired_fill, "a share in (0, 1]",
+                           [](double share) { return share > 0.0 && share <= 1.0; });
+    });
+  });
+}
 
 ClosedLoopScenario LoadClosedLoopScenario(const std::string& path) {
   return LoadClosedLoopScenario(YamlReader::FromFile(path));
 }
 
 ClosedLoopScenario LoadClosedLoopScenario(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"name", "description", "kind", "duration", "robot_sim",
-                            "camera_sim", "tracker", "estimator", "controller", "in_process"});
+  const std::vector<std::string> file_keys = {"kind",      "robot_sim", "camera_sim",
+                                              "tracker",   "estimator", "controller"};
+  // Unknown keys first, before the files they might misname are opened.
+  reader.RejectUnknownKeys(YamlFieldKeys<ClosedLoopScenario>(file_keys));
   const std::string kind = reader.GetString("kind");
   if (kind != "closed_loop") reader.Fail("kind", "'closed_loop'", "'" + kind + "'");
   ClosedLoopScenario scenario;
   scenario.file = reader.file();
-  scenario.name = reader.GetString("name");
-  scenario.description = reader.GetString("description", "");
   ClosedLoopSetup& setup = scenario.setup;
   setup.robot_sim = LoadRobotSimConfig(reader.GetPath("robot_sim"));
   const CameraSimConfig camera_sim = LoadCameraSimConfig(reader.GetPath("camera_sim"));
@@ -54,66 +79,26 @@ ClosedLoopScenario LoadClosedLoopScenario(const YamlReader& reader) {
   setup.target = camera_sim.scene.target;
   setup.X_BO = camera_sim.scene.X_BO;
   setup.frame_rate = camera_sim.frame_rate;
-  setup.duration = reader.GetDouble("duration", 60.0);
+  setup.duration = 60.0;
   setup.feature_camera.pixel_noise_std = camera_sim.camera.pixel_noise_std;
-
-  if (reader.Has("in_process")) {
-    const YamlReader in = reader.Child("in_process");
-    in.RejectUnknownKeys({"trials", "seed", "duration", "X_BO", "pixel_noise_std",
-                          "feature_latency", "border_px", "min_gap_px", "placement", "target"});
-    if (in.Has("X_BO")) setup.X_BO = in.GetPose("X_BO");
-    scenario.trials = in.GetInt("trials", scenario.trials);
-    if (scenario.trials < 1) in.Fail("trials", "an integer >= 1", std::to_string(scenario.trials));
-    const int seed = in.GetInt("seed", static_cast<int>(scenario.seed));
-    if (seed < 0) in.Fail("seed", "an integer >= 0", std::to_string(seed));
-    scenario.seed = static_cast<uint64_t>(seed);
-    setup.duration = in.GetDouble("duration", setup.duration);
-    FeatureCameraOptions& camera = setup.feature_camera;
-    camera.pixel_noise_std = in.GetDouble("pixel_noise_std", camera.pixel_noise_std);
-    camera.border_px = in.GetDouble("border_px", camera.border_px);
-    camera.min_gap_px = in.GetDouble("min_gap_px", camera.min_gap_px);
-    setup.feature_latency = in.GetDouble("feature_latency", setup.feature_latency);
-    if (in.Has("placement")) {
-      const YamlReader placement = in.Child("placement");
-      placement.RejectUnknownKeys({"random", "yaw_deg", "border_px"});
-      scenario.random_placement = placement.GetBool("random", true);
-      scenario.placement_border_px = placement.GetDouble(
-          "border_px", setup.controller.controller.target_excitation.image_margin_px);
-      if (!(scenario.placement_border_px >= 0.0)) {
-        placement.Fail("border_px", "a number >= 0 px",
-                       FormatYamlNumber(scenario.placement_border_px));
-      }
-      const Eigen::Vector2d yaw = GetRange(placement, "yaw_deg", Eigen::Vector2d(-180, 180));
-      scenario.min_yaw = kRadiansPerDegree * yaw[0];
-      scenario.max_yaw = kRadiansPerDegree * yaw[1];
-    }
-    if (in.Has("target")) {
-      const YamlReader target = in.Child("target");
-      target.RejectUnknownKeys(
-          {"random", "features", "extent", "max_height", "min_depth", "desired_fill"});
-      scenario.random_target = target.GetBool("random", true);
-      RandomTargetOptions& o = scenario.target;
-      if (target.Has("features")) {
-        const std::vector<int> features = target.GetIntList("features");
-        if (features.size() != 2) {
-          target.Fail("features", "[min, max] feature counts",
-                      std::to_string(features.size()) + " numbers");
-        }
-        o.min_features = features[0];
-        o.max_features = features[1];
-      }
-      const Eigen::Vector2d extent =
-          GetRange(target, "extent", Eigen::Vector2d(o.min_extent, o.max_extent));
-      o.min_extent = extent[0];
-      o.max_extent = extent[1];
-      o.max_height = target.GetDouble("max_height", o.max_height);
-      o.min_depth = target.GetDouble("min_depth", o.min_depth);
-      target.Check("", "valid random-target options", [&] { o.Validate(); });
-      scenario.desired_fill = target.GetDouble("desired_fill", scenario.desired_fill);
-      if (!(scenario.desired_fill > 0.0 && scenario.desired_fill <= 1.0)) {
-        target.Fail("desired_fill", "a share in (0, 1]", FormatYamlNumber(scenario.desired_fill));
-      }
-    }
+  // The placement border defaults to the controller's planned image margin, the room the dot
+  // tracker needs; a placement or target section asks for random draws unless it says
+  // random: false.
+  scenario.placement_border_px = setup.controller.controller.target_excitation.image_margin_px;
+  const YamlReader in = reader.Has("in_process") ? reader.Child("in_process") : reader;
+  const bool has_in_process = reader.Has("in_process");
+  scenario.random_placement = has_in_process && in.Has("placement");
+  scenario.random_target = has_in_process && in.Has("target");
+  ReadYamlFields(reader, &scenario, file_keys);
+  if (has_in_process && in.Has("placement") && !(scenario.min_yaw_deg <= scenario.max_yaw_deg)) {
+    in.Child("placement")
+        .Fail("yaw_deg", "[lo, hi] with lo <= hi",
+              "[" + FormatYamlNumber(scenario.min_yaw_deg) + ", " +
+                  FormatYamlNumber(scenario.max_yaw_deg) + "]");
+  }
+  if (has_in_process && in.Has("target")) {
+    in.Child("target").Check("", "valid random-target options",
+                             [&] { scenario.target.Validate(); });
   }
   reader.Check("", "a valid closed-loop setup", [&] { setup.Validate(); });
   return scenario;
@@ -150,9 +135,11 @@ ClosedLoopSetup TrialSetup(const ClosedLoopScenario& scenario, int trial) {
     const double z = setup.X_BO.translation().z();
     const Eigen::Vector4d box = ViewFootprint(setup.camera.intrinsics, X_BC_home, z);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const double min_yaw = kRadiansPerDegree * scenario.min_yaw_deg;
+    const double max_yaw = kRadiansPerDegree * scenario.max_yaw_deg;
     bool placed = false;
     for (int draw = 0; draw < kMaxPlacementDraws && !placed; ++draw) {
-      const double yaw = scenario.min_yaw + (scenario.max_yaw - scenario.min_yaw) * unit(rng);
+      const double yaw = min_yaw + (max_yaw - min_yaw) * unit(rng);
       const Vector3 p_BO(box[0] + (box[1] - box[0]) * unit(rng),
                          box[2] + (box[3] - box[2]) * unit(rng), z);
       const Pose X_BO = MakePose(RotationFromRpy(Vector3(yaw, 0.0, 0.0)), p_BO);

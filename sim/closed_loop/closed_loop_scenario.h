@@ -39,8 +39,8 @@ struct ClosedLoopScenario {
   int trials = 1;
   uint64_t seed = 1;
   bool random_placement = false;
-  double min_yaw = -M_PI;  // rad
-  double max_yaw = M_PI;   // rad
+  double min_yaw_deg = -180.0;  // deg
+  double max_yaw_deg = 180.0;   // deg
   double placement_border_px = 20.0;  // px, every dot this far inside the home view
   bool random_target = false;
   RandomTargetOptions target;

@@ -1,5 +1,6 @@
 #include "sim/robot/robot_sim_config.h"
 
+#include "config/yaml_fields.h"
 #include "robot_driver/arm_driver_config.h"
 
 #include <sstream>
@@ -19,26 +20,15 @@ std::string Format(double value) {
   return out.str();
 }
 
-double GetBusRate(const YamlReader& reader, const std::string& key, double default_value,
+// A bus rate the servo can feed: [1, 1000] Hz and not above servo_rate_hz.
+void CheckBusRate(const YamlReader& reader, const std::string& key, double rate,
                   double servo_rate_hz) {
-  const double rate = reader.GetDouble(key, default_value);
   if (rate < kMinBusRate || rate > kMaxBusRate) {
     reader.Fail(key, "a rate in [1, 1000] Hz", Format(rate));
   }
   if (rate > servo_rate_hz) {
     reader.Fail(key, "a rate <= servo_rate_hz (" + Format(servo_rate_hz) + " Hz)", Format(rate));
   }
-  return rate;
-}
-
-void RequirePositive(const YamlReader& reader, const std::string& key, double value,
-                     const std::string& expected) {
-  if (value <= 0.0) reader.Fail(key, expected, Format(value));
-}
-
-void RequireNonNegative(const YamlReader& reader, const std::string& key, double value,
-                        const std::string& expected) {
-  if (value < 0.0) reader.Fail(key, expected, Format(value));
 }
 
 std::string FormatVector(const Eigen::VectorXd& values) {
@@ -55,40 +45,40 @@ RobotSimConfig LoadRobotSimConfig(const std::string& path) {
   return LoadRobotSimConfig(YamlReader::FromFile(path));
 }
 
+// The sim's own keys, once (config/yaml_fields.h); bus and robot are files, start and
+// max_step have two forms, so the loader reads those four.
+template <typename Archive>
+void Serialize(Archive* a, RobotSimConfig* c) {
+  RobotSimOptions* o = &c->options;
+  // Real time at more than 10 kHz would only burn a core: the servo is exact at any rate.
+  a->VisitChecked("servo_rate_hz", &o->servo_rate_hz, "a rate in [1000, 10000] Hz",
+                  [](double rate) { return rate >= 1000.0 && rate <= 10000.0; });
+  a->Visit("status_rate_hz", &c->status_rate_hz);  // CheckBusRate
+  a->Visit("truth_rate_hz", &c->truth_rate_hz);    // CheckBusRate; default status_rate_hz
+  a->VisitChecked("max_acceleration", &o->max_acceleration, "an acceleration > 0 rad/s^2",
+                  [](double value) { return value > 0.0; });
+  a->VisitChecked("command_expiry_s", &o->command_expiry_s, "a time > 0 s",
+                  [](double value) { return value > 0.0; });
+  a->VisitChecked("limit_margin", &o->limit_margin, "a margin >= 0 rad",
+                  [](double value) { return value >= 0.0; });
+  a->VisitChecked("encoder_noise_std", &o->encoder_noise_std, "a std >= 0 rad",
+                  [](double value) { return value >= 0.0; });
+  a->Visit("seed", &o->seed);
+  a->VisitChecked("velocity_filter_s", &o->velocity_filter_s, "a time constant >= 0 s",
+                  [](double value) { return value >= 0.0; });
+}
+
 RobotSimConfig LoadRobotSimConfig(const YamlReader& reader) {
-  reader.RejectUnknownKeys({"bus", "robot", "servo_rate_hz", "status_rate_hz", "truth_rate_hz",
-                            "max_acceleration", "command_expiry_s", "limit_margin",
-                            "encoder_noise_std", "seed", "velocity_filter_s", "start",
-                            "max_step"});
   RobotSimConfig config;
   config.file = reader.file();
+  ReadYamlFields(reader, &config, {"bus", "robot", "start", "max_step"});
+  if (!reader.Has("truth_rate_hz")) config.truth_rate_hz = config.status_rate_hz;
+  RobotSimOptions& o = config.options;
+  CheckBusRate(reader, "status_rate_hz", config.status_rate_hz, o.servo_rate_hz);
+  CheckBusRate(reader, "truth_rate_hz", config.truth_rate_hz, o.servo_rate_hz);
   config.bus = BusConfigOf(reader);
   config.robot_file = reader.GetPath("robot");
-  RobotSimOptions& o = config.options;
   o.robot = LoadRobotConfig(config.robot_file);
-
-  o.servo_rate_hz = reader.GetDouble("servo_rate_hz", o.servo_rate_hz);
-  // Real time at more than 10 kHz would only burn a core: the servo is exact at any rate.
-  if (o.servo_rate_hz < 1000.0 || o.servo_rate_hz > 10000.0) {
-    reader.Fail("servo_rate_hz", "a rate in [1000, 10000] Hz", Format(o.servo_rate_hz));
-  }
-  config.status_rate_hz =
-      GetBusRate(reader, "status_rate_hz", config.status_rate_hz, o.servo_rate_hz);
-  config.truth_rate_hz =
-      GetBusRate(reader, "truth_rate_hz", config.status_rate_hz, o.servo_rate_hz);
-  o.max_acceleration = reader.GetDouble("max_acceleration", o.max_acceleration);
-  RequirePositive(reader, "max_acceleration", o.max_acceleration, "an acceleration > 0 rad/s^2");
-  o.command_expiry_s = reader.GetDouble("command_expiry_s", o.command_expiry_s);
-  RequirePositive(reader, "command_expiry_s", o.command_expiry_s, "a time > 0 s");
-  o.limit_margin = reader.GetDouble("limit_margin", o.limit_margin);
-  RequireNonNegative(reader, "limit_margin", o.limit_margin, "a margin >= 0 rad");
-  o.encoder_noise_std = reader.GetDouble("encoder_noise_std", o.encoder_noise_std);
-  RequireNonNegative(reader, "encoder_noise_std", o.encoder_noise_std, "a std >= 0 rad");
-  const int seed = reader.GetInt("seed", 0);
-  if (seed < 0) reader.Fail("seed", "an integer >= 0", std::to_string(seed));
-  o.seed = static_cast<uint64_t>(seed);
-  o.velocity_filter_s = reader.GetDouble("velocity_filter_s", o.velocity_filter_s);
-  RequireNonNegative(reader, "velocity_filter_s", o.velocity_filter_s, "a time constant >= 0 s");
 
   // start: home, or a list of joint angles (rad). A scalar reads as a string; a list does
   // not, which is how the two forms are told apart.

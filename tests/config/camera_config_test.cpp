@@ -174,7 +174,7 @@ TEST(CameraConfigTest, CameraConfigErrors) {
   const std::string typo =
       ErrorOf([&] { LoadCameraConfig(Read(intrinsics + pose + "X_CE: 1\n")); });
   EXPECT_TRUE(Contains(typo, "key 'X_CE'"));
-  EXPECT_TRUE(Contains(typo, "{intrinsics, X_EC, pixel_noise_std}"));
+  EXPECT_TRUE(Contains(typo, "{X_EC, pixel_noise_std, intrinsics}"));
   EXPECT_TRUE(Contains(ErrorOf([] { LoadCameraConfig(std::string("/nonexistent/camera.yaml")); }),
                        "cannot open config file '/nonexistent/camera.yaml'"));
 }

@@ -284,7 +284,7 @@ TEST(ScenarioTest, EstimatorAndStartErrors) {
   ExpectMessage(dir, ErrorOf(dir, DekfText() + "  estimators: []\n"), "dekf.estimators",
                 "at least one estimator", "none");
   ExpectMessage(dir, ErrorOf(dir, DekfText() + "  start: {method: oracle}\n"),
-                "dekf.start.method", "estimator, rough, midpoint or perturbed_truth",
+                "dekf.start.method", "'estimator', 'rough', 'midpoint' or 'perturbed_truth'",
                 "'oracle'");
   ExpectMessage(dir, ErrorOf(dir, DekfText() + "  start: {method: rough, model_std: 0}\n"),
                 "dekf.start.model_std", "a number > 0", "0");
