@@ -17,8 +17,11 @@ namespace {
 constexpr const char* kUsage = R"(usage: pbvs_evaluate LOG [--out DIR] [--json FILE] [--quiet]
 
 Compares a recorded run (lcm-logger) with SIM_TRUTH. Writes into DIR (default: the log's
-directory) model_error.csv/png, pose_error.csv/png, servo_error.csv/png, latency.csv and
-latency_histogram.png, and prints the summary. --json FILE writes the figures as JSON.
+directory) model_error.csv/png, pose_error.csv/png, servo_error.csv/png, latency.csv,
+latency_histogram.png, report.md (the summary with the plots) and report.html (the same as
+one self-contained page), and prints the summary: the figures, the controller's states with
+their times and reasons, the HOLDs, the model updates and skips, the channels. --json FILE
+writes the figures as JSON.
 )";
 
 int Run(const pbvs::CommandLine& cli) {
@@ -29,6 +32,10 @@ int Run(const pbvs::CommandLine& cli) {
   const pbvs::RunEvaluation run = pbvs::EvaluateRun(pbvs::ReadBusLog(log_path.string()));
   const std::vector<std::string> plots = pbvs::WriteRunSeries(run, out_dir);
   pbvs::WriteRunSummary(run, log_path.string(), plots, std::cout);
+  const std::vector<std::string> reports =
+      pbvs::WriteRunReportFiles(run, log_path.string(), plots, out_dir);
+  std::cout << "\nreport: " << reports[0] << " and " << reports[1]
+            << " (one page, the plots embedded)\n";
   if (cli.Has("json")) {
     const std::string path = cli.Get("json", "");
     std::ofstream json(path);

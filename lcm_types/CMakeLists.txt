@@ -1,15 +1,19 @@
-# Generates the C++ headers and a Java jar (for lcm-spy) from every .lcm file here.
+# Generates the C++ headers, a Java jar (for lcm-spy) and Python classes (for reading logs,
+# tools/pbvs_log.py) from every .lcm file here.
 file(GLOB PBVS_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
 set(cpp_out ${CMAKE_CURRENT_BINARY_DIR}/cpp)
 set(java_out ${CMAKE_CURRENT_BINARY_DIR}/java)
+set(python_out ${CMAKE_CURRENT_BINARY_DIR}/python)
 set(cpp_headers)
 set(java_sources)
+set(python_modules ${python_out}/pbvs/__init__.py)
 foreach(lcm_file ${PBVS_LCM_FILES})
   get_filename_component(type_name ${lcm_file} NAME_WE)
   list(APPEND cpp_headers ${cpp_out}/pbvs/${type_name}.hpp)
   list(APPEND java_sources ${java_out}/pbvs/${type_name}.java)
+  list(APPEND python_modules ${python_out}/pbvs/${type_name}.py)
 endforeach()
 
 # --cpp-std=c++11 makes the message constants `static constexpr` (implicitly inline in C++17);
@@ -27,6 +31,16 @@ add_dependencies(pbvs_lcm_types pbvs_lcm_cpp_gen)
 target_include_directories(pbvs_lcm_types INTERFACE ${cpp_out})
 target_link_libraries(pbvs_lcm_types INTERFACE PkgConfig::LCM)
 
+# The Python classes (package pbvs under build/lcm_types/python): each type's decode(), which
+# tools/pbvs_log.py uses to read a run's log into arrays.
+add_custom_command(
+  OUTPUT ${python_modules}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${python_out}
+  COMMAND ${LCM_GEN} --python --ppath ${python_out} ${PBVS_LCM_FILES}
+  DEPENDS ${PBVS_LCM_FILES}
+  COMMENT "lcm-gen: Python types")
+add_custom_target(pbvs_lcm_python ALL DEPENDS ${python_modules})
+
 # The Java jar lets lcm-spy decode every project type.
 set(LCM_JAR /usr/share/java/lcm.jar)
 if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND EXISTS ${LCM_JAR})
@@ -42,6 +56,12 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND EXISTS ${LCM_JAR})
     DEPENDS ${PBVS_LCM_FILES}
     COMMENT "lcm-gen + javac: ${types_jar}")
   add_custom_target(pbvs_lcm_java ALL DEPENDS ${types_jar})
+  # lcm-spy's charts (jchart2d, not in Debian) from Maven Central, at build time while there
+  # is a network: sim/spy.sh may run inside a namespace that has none. Present, it is not
+  # fetched again; unreachable, the build goes on and spy.sh says what is missing.
+  add_custom_target(pbvs_jchart2d ALL
+    COMMAND sh -c "'${PROJECT_SOURCE_DIR}/scripts/fetch_jchart2d.sh' '${CMAKE_BINARY_DIR}/share/java' >/dev/null || echo 'WARNING: jchart2d not fetched: sim/spy.sh will not start until scripts/fetch_jchart2d.sh ${CMAKE_BINARY_DIR}/share/java succeeds'"
+    COMMENT "jchart2d for lcm-spy (Maven Central, once)")
 else()
   message(WARNING "javac/jar or ${LCM_JAR} not found: the lcm-spy types jar is not built")
 endif()

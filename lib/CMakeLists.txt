@@ -88,7 +88,8 @@ pbvs_add_folder(robot_driver DEPS robot bus config lcm_bridge runtime)
 pbvs_add_folder(camera_driver DEPS camera bus config lcm_bridge LIBS ${PBVS_VISP} ${PBVS_OPENCV})
 pbvs_add_folder(calibration DEPS geometry camera robot lcm_bridge LIBS ${PBVS_VISP} ${PBVS_OPENCV})
 pbvs_add_folder(viewer DEPS camera lcm_bridge LIBS ${PBVS_OPENCV})
-pbvs_add_folder(evaluation DEPS geometry target bus lcm_bridge metrics)
+pbvs_add_folder(evaluation DEPS geometry target bus lcm_bridge metrics LIBS OpenSSL::Crypto)
+pbvs_add_folder(monitor DEPS geometry bus lcm_bridge metrics)
 pbvs_add_folder(experiment DEPS geometry camera robot target estimation config metrics analysis)
 
 # Every folder at once, for the tests and the benchmarks.

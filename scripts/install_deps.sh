@@ -10,6 +10,7 @@ packages=(
   libosmesa6-dev libgtest-dev libbenchmark-dev
   libssl-dev iproute2 util-linux python3 python3-matplotlib maven
   gstreamer1.0-plugins-base faketime
+  chromium xvfb xauth
 )
 
 missing=()

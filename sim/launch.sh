@@ -13,7 +13,8 @@ usage: sim/launch.sh [options]
 
   --duration S          stop after S seconds (default: run until Ctrl-C; --headless uses
                         the scenario's duration)
-  --headless            no viewer or spy, stop after the scenario's duration
+  --headless            stop after the scenario's duration; no viewer or spy unless asked
+                        for with --viewer or --spy
   --scenario NAME       closed-loop scenario in CONFIG/scenarios/ (default: closed_loop)
   --config DIR          config directory (default: the repository's config/)
   --run-dir DIR         where logs and the recording go (default: runs/<date-time>/)
@@ -31,6 +32,7 @@ usage: sim/launch.sh [options]
                         tracker, estimator, controller, logger) where permitted, else nice,
                         else normal priority, saying which; or fifo, nice, none
   --no-watchdog         do not stop the run when a process stops producing its output
+  --no-status           no live status line (pbvs_status) and no status.json
   --camera-sim-args A   extra arguments for pbvs_camera_sim (e.g. "--occlude 12:3")
   --only LIST           start only these parts on this host, comma separated, of robot,
                         camera, tracker, estimator, controller, logger (e.g. "camera,tracker"
@@ -49,7 +51,7 @@ duration=""; headless=0; scenario="closed_loop"; config_dir="$root/config"; run_
 lcm_url="${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608}"
 robot_driver=""; camera_driver=""; viewer=0; spy=0; fault_grace=1; grace=3; evaluate=1
 build_dir="$root/build"
-priority="auto"; watchdog=1; camera_sim_args=""; only=""; bus_key=""
+priority="auto"; watchdog=1; live_status=1; camera_sim_args=""; only=""; bus_key=""
 
 die() { echo "launch: $*" >&2; exit 2; }
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1: expected a value, received nothing"; }
@@ -73,6 +75,7 @@ while [ $# -gt 0 ]; do
     --build-dir) need_value "$@"; build_dir="$2"; shift 2 ;;
     --priority) need_value "$@"; case "$2" in auto|fifo|nice|none) priority="$2" ;; *) die "--priority: expected auto, fifo, nice or none, received '$2'" ;; esac; shift 2 ;;
     --no-watchdog) watchdog=0; shift ;;
+    --no-status) live_status=0; shift ;;
     --camera-sim-args) need_value "$@"; camera_sim_args="$2"; shift 2 ;;
     --only) need_value "$@"; only="$2"; shift 2 ;;
     --bus-key) need_value "$@"; bus_key="$2"; shift 2 ;;
@@ -96,7 +99,7 @@ fi
 
 bin="$build_dir/bin"
 [ -d "$config_dir" ] || die "--config: expected a directory, received '$config_dir' (not found)"
-for tool in pbvs_launch_plan pbvs_bus_key pbvs_watchdog pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
+for tool in pbvs_launch_plan pbvs_bus_key pbvs_timestamp pbvs_status pbvs_watchdog pbvs_tracker pbvs_estimator pbvs_controller pbvs_evaluate; do
   [ -x "$bin/$tool" ] || die "expected $bin/$tool: build first (scripts/build.sh) or pass --build-dir"
 done
 command -v lcm-logger >/dev/null || die "expected lcm-logger on PATH (Debian package liblcm-bin)"
@@ -177,12 +180,16 @@ if [ -n "$requested_buf" ] && [ "$rmem_max" -lt "$requested_buf" ]; then
 fi
 
 names=(); pids=()
+# Every line of a process's log carries its time: ours time their own lines (std::cerr, see
+# lib/runtime/timed_log.h); pbvs_timestamp times the rest (a program that is not ours,
+# lcm-logger or a hardware driver, and what a library prints past std::cerr) and passes
+# timed lines as they are. The pid kept is the process's own.
 start() {  # name, fifo priority (0: none), command...
   local name="$1" rt="$2"; shift 2
   if [ "$rt" -gt 0 ]; then
-    with_priority "$rt" "$@" > "$run_dir/$name.log" 2>&1 &
+    with_priority "$rt" "$@" > >(exec "$bin/pbvs_timestamp" > "$run_dir/$name.log") 2>&1 &
   else
-    "$@" > "$run_dir/$name.log" 2>&1 &
+    "$@" > >(exec "$bin/pbvs_timestamp" > "$run_dir/$name.log") 2>&1 &
   fi
   names+=("$name"); pids+=($!)
   echo "launch: started $name (pid $!): $*"
@@ -228,6 +235,8 @@ stop_all() {
 interrupted=0
 trap 'interrupted=1' INT TERM
 
+# Every process times its log lines from here (runtime/timed_log.h).
+PBVS_RUN_START_UTIME=$(date +%s%6N); export PBVS_RUN_START_UTIME
 want logger && start logger 10 lcm-logger -q -f --lcm-url="$LCM_DEFAULT_URL" "$run_dir/run.lcmlog"
 robot_name=$([ -n "$robot_driver" ] && echo robot || echo robot_sim)
 camera_name=$([ -n "$camera_driver" ] && echo camera || echo camera_sim)
@@ -264,6 +273,17 @@ if [ "$watchdog" = 1 ]; then
   fi
 fi
 [ "${#names[@]}" -gt 0 ] || die "--only '$only': nothing to start"
+# The live status (pbvs_status): on a terminal one line rewritten in place, else one line a
+# second; status.json in the run directory holds the same for scripts. An observer, not a
+# part of the loop: its end is not a fault.
+status_pid=""
+if [ "$live_status" = 1 ]; then
+  status_args=(--status-file "$run_dir/status.json")
+  [ -n "$duration" ] && status_args+=(--duration "$duration")
+  "$bin/pbvs_status" "${status_args[@]}" 2> "$run_dir/status.log" &
+  status_pid=$!
+  echo "launch: started status (pid $status_pid): the run's state every second, also in $run_dir/status.json"
+fi
 
 start_time=$(date +%s.%N)
 dead=""; dead_code=0; dead_reason="died"
@@ -285,7 +305,7 @@ done
 status=0
 if [ "$dead" = watchdog ] && [ "$dead_code" = 3 ]; then
   # Alive but silent: name the process the watchdog found, not the watchdog.
-  fault=$(sed -n 's/^pbvs_watchdog: FAULT: //p' "$run_dir/watchdog.log" | tail -n 1)
+  fault=$(sed -n 's/^.*pbvs_watchdog: FAULT: //p' "$run_dir/watchdog.log" | tail -n 1)
   echo "launch: FAULT: $fault" >&2
   dead="${fault%% *}"; dead_reason="stopped producing"
   sleep "$fault_grace"
@@ -298,12 +318,14 @@ elif [ -n "$dead" ]; then
 elif [ "$interrupted" = 1 ]; then
   echo "launch: stopping on request"
 fi
+if [ -n "$status_pid" ]; then kill -INT "$status_pid" 2>/dev/null; wait "$status_pid" 2>/dev/null; fi
 record_memory
 stop_all
 echo "launch: all processes stopped; recording $run_dir/run.lcmlog"
 if [ "$evaluate" = 1 ] && [ -z "$camera_driver" ] && [ -z "$only" ] && [ -s "$run_dir/run.lcmlog" ]; then
   "$bin/pbvs_evaluate" "$run_dir/run.lcmlog" --out "$run_dir" --json "$run_dir/evaluation.json" \
     | tee "$run_dir/evaluation.md"
+  [ -s "$run_dir/report.html" ] && echo "launch: report $run_dir/report.html (open in a browser; the same as Markdown in $run_dir/report.md)"
 fi
 [ -n "$dead" ] && echo "launch: FAILED: $dead $dead_reason" >&2
 exit "$status"

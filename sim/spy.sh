@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Opens lcm-spy with every pbvs type decoded. Debian's /usr/bin/lcm-spy wrapper fails on
 # Java 17 (-Xincgc) and ignores CLASSPATH, so this starts lcm.spy.Spy directly with the
-# generated types jar and jchart2d (for the charts).
+# generated types jar and jchart2d (for the charts), both put in build/share/java by the build.
 #   sim/spy.sh [--build-dir DIR] [--lcm-url URL]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,7 +16,15 @@ while [ $# -gt 0 ]; do
 done
 types="$build_dir/share/java/pbvs_lcm_types.jar"
 [ -s "$types" ] || { echo "spy: expected $types: build first (scripts/build.sh)" >&2; exit 1; }
-chart="$("$root/scripts/fetch_jchart2d.sh" "$build_dir/share/java")"
+# jchart2d is fetched at build time (lcm_types/CMakeLists.txt), never here: the launcher
+# may run this inside a network namespace with no network at all.
+chart="$build_dir/share/java/jchart2d-3.3.2.jar"
+if [ ! -s "$chart" ]; then
+  echo "spy: expected $chart (lcm-spy's charts, Maven Central net.sf.jchart2d:jchart2d:3.3.2), received nothing:" \
+       "the build fetches it when Maven Central is reachable (scripts/build.sh); or run" \
+       "scripts/fetch_jchart2d.sh $build_dir/share/java with network access" >&2
+  exit 1
+fi
 args=()
 [ -n "$lcm_url" ] && args+=(--lcm-url="$lcm_url")
 exec java -cp "/usr/share/java/lcm.jar:$types:$chart" lcm.spy.Spy "${args[@]}"

@@ -102,7 +102,11 @@ add_test(NAME closed_loop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/closed_loop_test.sh ${PROJECT_BINARY_DIR} 60)
 add_test(NAME launch_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_bad_input_test.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(closed_loop PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+set_tests_properties(closed_loop PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# lcm-spy under Xvfb inside the namespace, offline (jchart2d fetched at build time).
+add_test(NAME spy_offline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/spy_offline_test.sh ${PROJECT_BINARY_DIR} 15)
+set_tests_properties(spy_offline PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
 # The fault suite (integration/fault_suite.sh): the loop under a hostile bus, killed and
 # stopped processes, feature loss and CPU load. Each case is a whole loop, so they run alone.

@@ -140,4 +140,22 @@ std::string DescribeRefusals(const ProcessHealth& health) {
   return out.str();
 }
 
+namespace {
+constexpr const char* kMissedImagesPhrase = " images published and never received";
+}  // namespace
+
+std::string MissedImagesNote(int64_t missed) {
+  return std::to_string(missed) + kMissedImagesPhrase;
+}
+
+int64_t MissedImagesFromNote(const std::string& note) {
+  const size_t phrase = note.find(kMissedImagesPhrase);
+  if (phrase == std::string::npos) return 0;
+  size_t begin = phrase;
+  while (begin > 0 && note[begin - 1] >= '0' && note[begin - 1] <= '9') --begin;
+  // At most 18 digits: the count fits int64_t whatever the note says.
+  if (begin == phrase || phrase - begin > 18) return 0;
+  return std::stoll(note.substr(begin, phrase - begin));
+}
+
 }  // namespace pbvs

@@ -47,6 +47,13 @@ class HealthReporter {
   int64_t next_utime_;
 };
 
+// The tracker's health note on the images it never received (gaps in the camera's
+// sequence numbers), written and read here so the status line can count them:
+// "<n> images published and never received".
+std::string MissedImagesNote(int64_t missed);
+// n from a note holding MissedImagesNote(n) anywhere; 0 if it holds none.
+int64_t MissedImagesFromNote(const std::string& note);
+
 // One line for the process's log: "ROBOT_STATUS 1234 accepted, 3 refused (2 malformed, 1
 // out_of_window): <last reason>" per channel with refusals.
 std::string DescribeRefusals(const ProcessHealth& health);

@@ -163,6 +163,8 @@ RunEvaluation EvaluateRun(const BusLog& log, const EvaluationOptions& options) {
                                            : 0.0;
   EvaluateModel(log, options, &r);
   EvaluatePoseAndServo(log, options, &r);
+  r.timeline = BuildStateTimeline(log.servo_status, log.target_model, r.start_utime);
+  r.target_models_seen = !log.target_model.empty();
   // The command a pose produced is the first one carrying its utime while the controller
   // servoed on it; later ones with the same source (keep-alives while poses pause) and the
   // excitation's (a trajectory played at its own rate) are not reactions to an image.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "evaluation/bus_log.h"
+#include "evaluation/state_timeline.h"
 #include "geometry/pose.h"
 
 namespace pbvs {
@@ -66,6 +67,9 @@ struct RunEvaluation {
   // processes' own counts tell the two apart (the tracker's "images never received").
   // CAMERA_IMAGE's dropped counts the images missing from the recording itself.
   int64_t images_not_tracked = 0;
+  // The controller's states, HOLDs and the model EKF's activity (evaluation/state_timeline.h).
+  StateTimeline timeline;
+  bool target_models_seen = false;  // the log has TARGET_MODEL messages
 };
 
 // Drops per channel: CAMERA_IMAGE, gaps in the image sequence numbers; IMAGE_FEATURES and

@@ -153,64 +153,144 @@ std::vector<std::string> WriteRunSeries(const RunEvaluation& r,
   return plots;
 }
 
-void WriteRunSummary(const RunEvaluation& r, const std::string& log_name,
-                     const std::vector<std::string>& plots, std::ostream& out) {
+namespace {
+
+std::string Fixed(double value, int decimals = 3) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(decimals) << value;
+  return text.str();
+}
+
+// The controller's states, the HOLDs and the model EKF's activity (evaluation/state_timeline.h).
+void AddTimeline(const StateTimeline& timeline, ReportDocument* doc) {
+  if (timeline.spans.empty()) return;
+  doc->Heading(3, "Controller states (" + std::to_string(timeline.spans.size()) + " spans)");
+  std::vector<std::vector<std::string>> rows;
+  for (const StateSpan& span : timeline.spans) {
+    rows.push_back({span.mode, Fixed(span.start_s), Fixed(span.end_s), Fixed(span.duration_s()),
+                    span.reason, span.message});
+  }
+  doc->Table({"state", "from (s)", "to (s)", "duration (s)", "reason", "message"},
+             std::move(rows));
+  doc->Text("time from start to CONVERGED: " +
+            (timeline.time_to_converged_s >= 0.0 ? Fixed(timeline.time_to_converged_s) + " s"
+                                                 : std::string("never")));
+  doc->Text("HOLDs: " + std::to_string(timeline.holds.size()) + ", " +
+            Fixed(timeline.hold_total_s) + " s in all");
+  if (!timeline.holds.empty()) {
+    std::vector<std::vector<std::string>> holds;
+    for (const StateSpan& hold : timeline.holds) {
+      holds.push_back({Fixed(hold.start_s), Fixed(hold.duration_s()), hold.reason, hold.message});
+    }
+    doc->Table({"HOLD from (s)", "duration (s)", "reason", "message"}, std::move(holds));
+  }
+}
+
+void AddModelActivity(const ModelActivity& m, ReportDocument* doc) {
+  doc->Text("model EKF: " + std::to_string(m.updates) + " updates, " +
+            std::to_string(m.versions) + " model versions, " + std::to_string(m.skips()) +
+            " skips (" + std::to_string(m.skips_feature_missing) + " feature missing, " +
+            std::to_string(m.skips_low_parallax) + " low parallax, " +
+            std::to_string(m.skips_degenerate) + " degenerate)" +
+            (m.last_skip_reason.empty() ? "" : "; last skip: " + m.last_skip_reason));
+}
+
+}  // namespace
+
+ReportDocument RunReport(const RunEvaluation& r, const std::string& log_name,
+                         const std::vector<std::string>& plots) {
   const RunFigures f = SummarizeRun(r);
-  out << std::fixed << std::setprecision(3) << "## Run evaluation: " << log_name << "\n\n";
+  ReportDocument doc;
+  doc.Heading(2, "Run evaluation: " + log_name);
   if (!r.model_errors.empty()) {
     const Eigen::VectorXd& e = r.model_errors.back();
-    out << "### Final model error (mm), " << r.model_t.size() << " model messages\n\n|";
-    for (const auto& name : r.coordinate_names) out << " " << name << " |";
-    out << " RMS | max |\n|";
-    for (size_t i = 0; i < r.coordinate_names.size() + 2; ++i) out << "---|";
-    out << "\n|";
-    for (int i = 0; i < e.size(); ++i) out << " " << kMm * e[i] << " |";
-    out << " " << f.model_rmse_mm << " | " << f.model_max_error_mm << " |\n\n";
-    out << "time to model RMS < 1 mm (and staying): "
-        << (r.time_to_converge >= 0 ? std::to_string(r.time_to_converge) + " s" : "never")
-        << "\n";
+    doc.Heading(3, "Final model error (mm), " + std::to_string(r.model_t.size()) +
+                       " model messages");
+    std::vector<std::string> header = r.coordinate_names;
+    header.push_back("RMS");
+    header.push_back("max");
+    std::vector<std::string> row;
+    for (int i = 0; i < e.size(); ++i) row.push_back(Fixed(kMm * e[i]));
+    row.push_back(Fixed(f.model_rmse_mm));
+    row.push_back(Fixed(f.model_max_error_mm));
+    doc.Table(header, {row});
+    doc.Text("time to model RMS < 1 mm (and staying): " +
+             (r.time_to_converge >= 0 ? std::to_string(r.time_to_converge) + " s"
+                                      : std::string("never")));
   } else {
-    out << "no TARGET_MODEL with SIM_TRUTH in the log\n";
+    doc.Text("no TARGET_MODEL with SIM_TRUTH in the log");
   }
   if (!r.pose_errors.empty()) {
-    out << "final pose error:";
+    std::string line = "final pose error:";
     for (int i = 0; i < 6; ++i) {
-      out << " " << kPoseNames[i] << " " << (i < 3 ? kMm : kDeg) * r.pose_errors.back()[i]
-          << (i < 3 ? " mm" : " deg");
+      line += std::string(" ") + kPoseNames[i] + " " +
+              Fixed((i < 3 ? kMm : kDeg) * r.pose_errors.back()[i]) + (i < 3 ? " mm" : " deg");
     }
-    out << "\n";
+    doc.Text(line);
   }
   if (!r.servo_t.empty()) {
-    out << "servo: controller " << (r.controller_converged ? "CONVERGED" : "not converged")
-        << ", true final error " << f.servo_final_error_mm << " mm, " << f.servo_final_error_deg
-        << " deg -> " << (r.servo_converged ? "converged" : "NOT converged") << "\n";
+    doc.Text(std::string("servo: controller ") +
+             (r.controller_converged ? "CONVERGED" : "not converged") + ", true final error " +
+             Fixed(f.servo_final_error_mm) + " mm, " + Fixed(f.servo_final_error_deg) +
+             " deg -> " + (r.servo_converged ? "converged" : "NOT converged"));
   }
   if (r.time_to_controller_converged >= 0.0) {
-    out << "controller: CONVERGED at " << r.time_to_controller_converged << " s\n";
+    doc.Text("controller: CONVERGED at " + Fixed(r.time_to_controller_converged) + " s");
   }
   if (!r.final_servo_mode.empty() && r.final_servo_mode != "CONVERGED") {
-    out << "controller: ended in " << r.final_servo_mode << " (reason " << r.final_servo_reason
-        << "): " << r.final_servo_message << "\n";
+    doc.Text("controller: ended in " + r.final_servo_mode + " (reason " + r.final_servo_reason +
+             "): " + r.final_servo_message);
   }
-  out << "latency image on the bus -> command: p50 " << f.latency_p50_ms << " ms, p99 "
-      << f.latency_p99_ms << " ms, max " << f.latency_max_ms << " ms (" << r.latency_ms.size()
-      << " servo commands)\n";
-  out << "latency image exposure -> command: p50 " << f.exposure_latency_p50_ms << " ms, p99 "
-      << f.exposure_latency_p99_ms << " ms (includes the camera's exposure-to-publish time)\n\n";
+  doc.Text("latency image on the bus -> command: p50 " + Fixed(f.latency_p50_ms) + " ms, p99 " +
+           Fixed(f.latency_p99_ms) + " ms, max " + Fixed(f.latency_max_ms) + " ms (" +
+           std::to_string(r.latency_ms.size()) + " servo commands)");
+  doc.Text("latency image exposure -> command: p50 " + Fixed(f.exposure_latency_p50_ms) +
+           " ms, p99 " + Fixed(f.exposure_latency_p99_ms) +
+           " ms (includes the camera's exposure-to-publish time)");
+  if (!r.target_models_seen) {
+    doc.Text("model EKF: no TARGET_MODEL in the log");
+  } else {
+    AddModelActivity(r.timeline.model, &doc);
+  }
+  AddTimeline(r.timeline, &doc);
+  doc.Heading(3, "Channels");
   if (!r.channels.empty()) {
     const auto images = r.channels.find(kCameraImageChannel);
-    out << "images: " << (images == r.channels.end() ? 0 : images->second.dropped)
-        << " missing from the recording, " << r.images_not_tracked
-        << " without a recorded IMAGE_FEATURES frame (never tracked, or the recorder missed "
-           "the frame)\n";
+    doc.Text("images: " + std::to_string(images == r.channels.end() ? 0 : images->second.dropped) +
+             " missing from the recording, " + std::to_string(r.images_not_tracked) +
+             " without a recorded IMAGE_FEATURES frame (never tracked, or the recorder missed "
+             "the frame)");
   }
-  out << "| channel | messages | invalid | rate (Hz) | dropped |\n|---|---|---|---|---|\n";
+  std::vector<std::vector<std::string>> channels;
   for (const auto& [channel, c] : r.channels) {
-    out << "| " << channel << " | " << c.count << " | " << c.invalid << " | "
-        << std::setprecision(1) << c.rate_hz << " | " << c.dropped << " |\n";
+    channels.push_back({channel, std::to_string(c.count), std::to_string(c.invalid),
+                        Fixed(c.rate_hz, 1), std::to_string(c.dropped)});
   }
-  out << "\nplots:\n";
-  for (const std::string& plot : plots) out << "  " << plot << "\n";
+  doc.Table({"channel", "messages", "invalid", "rate (Hz)", "dropped"}, std::move(channels));
+  doc.Plots(plots);
+  return doc;
+}
+
+void WriteRunSummary(const RunEvaluation& r, const std::string& log_name,
+                     const std::vector<std::string>& plots, std::ostream& out) {
+  RenderMarkdown(RunReport(r, log_name, plots), /*images=*/false, "", out);
+}
+
+std::vector<std::string> WriteRunReportFiles(const RunEvaluation& r, const std::string& log_name,
+                                             const std::vector<std::string>& plots,
+                                             const std::filesystem::path& out_dir) {
+  const ReportDocument doc = RunReport(r, log_name, plots);
+  const std::filesystem::path md = out_dir / "report.md";
+  const std::filesystem::path html = out_dir / "report.html";
+  {
+    std::ofstream out = OpenOrThrow(md);
+    RenderMarkdown(doc, /*images=*/true, out_dir.string(), out);
+  }
+  {
+    std::ofstream out = OpenOrThrow(html);
+    RenderHtml(doc, "pbvs-dekf run: " + log_name, out);
+  }
+  return {md.string(), html.string()};
 }
 
 void WriteRunJson(const RunEvaluation& r, std::ostream& json) {
@@ -236,7 +316,22 @@ void WriteRunJson(const RunEvaluation& r, std::ostream& json) {
        << ",\n  \"latency_max_ms\": " << Json(f.latency_max_ms)
        << ",\n  \"exposure_latency_p50_ms\": " << Json(f.exposure_latency_p50_ms)
        << ",\n  \"exposure_latency_p99_ms\": " << Json(f.exposure_latency_p99_ms)
-       << ",\n  \"images_not_tracked\": " << r.images_not_tracked << ",\n  \"rate_hz\": {";
+       << ",\n  \"images_not_tracked\": " << r.images_not_tracked
+       << ",\n  \"model_updates\": " << r.timeline.model.updates
+       << ",\n  \"model_skips\": {\"feature_missing\": " << r.timeline.model.skips_feature_missing
+       << ", \"low_parallax\": " << r.timeline.model.skips_low_parallax
+       << ", \"degenerate\": " << r.timeline.model.skips_degenerate
+       << ", \"last_reason\": " << JsonString(r.timeline.model.last_skip_reason) << "}"
+       << ",\n  \"holds\": " << r.timeline.holds.size()
+       << ",\n  \"hold_total_s\": " << Json(r.timeline.hold_total_s) << ",\n  \"states\": [";
+  for (size_t i = 0; i < r.timeline.spans.size(); ++i) {
+    const StateSpan& span = r.timeline.spans[i];
+    json << (i ? ", " : "") << "{\"mode\": " << JsonString(span.mode)
+         << ", \"start_s\": " << Json(span.start_s) << ", \"duration_s\": "
+         << Json(span.duration_s()) << ", \"reason\": " << JsonString(span.reason)
+         << ", \"message\": " << JsonString(span.message) << "}";
+  }
+  json << "],\n  \"rate_hz\": {";
   bool first = true;
   for (const auto& [channel, c] : r.channels) {
     json << (first ? "" : ", ") << JsonString(channel) << ": " << Json(c.rate_hz);

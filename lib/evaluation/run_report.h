@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluation/report_document.h"
 #include "evaluation/run_evaluation.h"
 
 namespace pbvs {
@@ -36,10 +37,22 @@ double NearestRankPercentile(std::vector<double> values, double q);
 std::vector<std::string> WriteRunSeries(const RunEvaluation& run,
                                         const std::filesystem::path& out_dir);
 
-// The summary pbvs_evaluate prints: final model error in the paper's table layout, pose and
-// servo errors, convergence, latency, images and channels, then the plots.
+// The report of a run: final model error in the paper's table layout, pose and servo
+// errors, convergence, latency, the model EKF's updates and skips, the controller's states
+// with their times and reasons, the HOLDs, the channels, then the plots.
+ReportDocument RunReport(const RunEvaluation& run, const std::string& log_name,
+                         const std::vector<std::string>& plots);
+
+// The summary pbvs_evaluate prints: RunReport as Markdown, the plots as a list of paths.
 void WriteRunSummary(const RunEvaluation& run, const std::string& log_name,
                      const std::vector<std::string>& plots, std::ostream& out);
+
+// report.md (RunReport with the plots as images beside it) and report.html (one
+// self-contained page: the plots embedded) in out_dir; returns their paths. Throws
+// std::runtime_error if one cannot be written.
+std::vector<std::string> WriteRunReportFiles(const RunEvaluation& run, const std::string& log_name,
+                                             const std::vector<std::string>& plots,
+                                             const std::filesystem::path& out_dir);
 
 // The figures as one JSON object (null for a figure the run does not have).
 void WriteRunJson(const RunEvaluation& run, std::ostream& out);

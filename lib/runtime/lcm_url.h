@@ -17,10 +17,21 @@ namespace pbvs {
 inline constexpr const char* kLcmDefaultUrl = "udpm://239.255.76.67:7667?ttl=0";
 // 8 MiB: room for ~25 queued images.
 inline constexpr int64_t kImageReceiveBufferBytes = 8388608;
+// The project's URL: LCM's default group, ttl=0, and the receive buffer above. A process
+// uses it when neither --lcm-url nor LCM_DEFAULT_URL names one, so a process started by
+// hand in its own shell does not drop images with the kernel's default buffer.
+inline constexpr const char* kProjectLcmUrl =
+    "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
 
 // `url` (or LCM's default if empty) with recv_buf_size=bytes appended, unless it already sets
 // recv_buf_size or is not a udpm:// URL (other providers do not take the option).
 std::string WithReceiveBufferSize(const std::string& url,
                                   int64_t bytes = kImageReceiveBufferBytes);
+
+// The warning, naming the sysctl, when the kernel's net.core.rmem_max (bytes) is below the
+// receive buffer `url` asks for (the kernel then grants only rmem_max, silently); "" when
+// it is not, when the URL asks for none, is not udpm:// or does not parse (opening it then
+// fails with LCM's own error), or when rmem_max is unknown (<= 0).
+std::string ReceiveBufferWarning(const std::string& url, int64_t rmem_max);
 
 }  // namespace pbvs

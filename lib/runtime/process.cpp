@@ -7,12 +7,22 @@
 #include <fstream>
 #include <iostream>
 
+#include "runtime/lcm_url.h"
+#include "runtime/timed_log.h"
+
 namespace pbvs {
 namespace {
 
 std::atomic<bool> g_shutdown{false};
 
 void OnSignal(int) { g_shutdown.store(true); }
+
+// net.core.rmem_max in bytes, 0 if it cannot be read.
+int64_t KernelReceiveBufferMax() {
+  std::ifstream file("/proc/sys/net/core/rmem_max");
+  int64_t bytes = 0;
+  return (file >> bytes) ? bytes : 0;
+}
 
 int64_t ClockUtime(clockid_t clock) {
   timespec ts{};
@@ -39,7 +49,7 @@ int Guarded(const std::string& name, const std::string& usage, const std::functi
 std::string ResolveLcmUrl(const CommandLine& cli) {
   if (cli.Has("lcm-url")) return cli.Get("lcm-url", "");
   const char* env = std::getenv("LCM_DEFAULT_URL");
-  return env != nullptr ? std::string(env) : std::string();
+  return env != nullptr ? std::string(env) : std::string(kProjectLcmUrl);
 }
 
 void InstallShutdownHandlers() {
@@ -73,6 +83,7 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
   value_flags.push_back("lcm-url");
   std::vector<std::string> switch_flags = spec.switch_flags;
   switch_flags.push_back("help");
+  InstallTimedLog();  // every line the process logs carries its time
   return Guarded(spec.name, spec.usage, [&] {
     const CommandLine cli(argc, argv, value_flags, switch_flags);
     if (cli.Has("help")) {
@@ -81,6 +92,8 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
     }
     const std::string config_path =
         cli.Get("config", spec.default_config.empty() ? "" : DefaultConfigPath(spec.default_config));
+    const std::string warning = ReceiveBufferWarning(ResolveLcmUrl(cli), KernelReceiveBufferMax());
+    if (!warning.empty()) std::cerr << spec.name << ": warning: " << warning << "\n";
     InstallShutdownHandlers();
     return body(cli, config_path);
   });

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "bus/process_health.h"
 #include "lcm_bridge/channels.h"
 #include "lcm_bridge/feature_translators.h"
 #include "lcm_bridge/image_translators.h"
@@ -34,7 +35,7 @@ std::vector<BusEvent> TrackerBus::OnTick(int64_t now_utime) {
   std::string note = std::to_string(last_found_) + "/" + std::to_string(tracker_->labels().size()) +
                      " features found in the last image";
   if (counters_.missed_images > 0) {
-    note += "; " + std::to_string(counters_.missed_images) + " images published and never received";
+    note += "; " + MissedImagesNote(counters_.missed_images);
   }
   if (!endpoint_->has_key()) note = endpoint_->gate().no_key_reason() + "; " + note;
   if (std::optional<BusEvent> health = endpoint_->HealthIfDue(note, now_utime)) {

@@ -39,6 +39,16 @@ RunEvaluation SmallRun() {
   r.final_servo_message = "within \"tolerance\"";
   r.latency_ms = {3.0, 1.0, 2.0};
   r.channels["CAMERA_IMAGE"] = {60, 0, 30.0, 1};
+  r.target_models_seen = true;
+  r.timeline.spans = {{"EXCITE", "MODEL", "model std 2 mm", 0.2, 1.0, 20},
+                      {"HOLD", "POSE", "stale TARGET_POSE", 1.0, 1.25, 3},
+                      {"CONVERGED", "NONE", "", 1.8, 2.0, 5}};
+  r.timeline.holds = {r.timeline.spans[1]};
+  r.timeline.hold_total_s = 0.25;
+  r.timeline.time_to_converged_s = 1.8;
+  r.timeline.model.updates = 12;
+  r.timeline.model.skips_low_parallax = 2;
+  r.timeline.model.last_skip_reason = "views too close";
   return r;
 }
 
@@ -101,6 +111,46 @@ TEST(RunReportTest, SummaryHasTheTableAndTheConvergence) {
         "  out/model_error.png"}) {
     EXPECT_NE(text.find(expected), std::string::npos) << expected << "\n" << text;
   }
+}
+
+std::string ReadFile(const std::filesystem::path& path);
+
+TEST(RunReportTest, SummaryTellsTheStoryOfTheStatesHoldsAndModel) {
+  std::ostringstream out;
+  WriteRunSummary(SmallRun(), "run.lcmlog", {}, out);
+  const std::string text = out.str();
+  for (const char* expected :
+       {"### Controller states (3 spans)", "| EXCITE | 0.200 | 1.000 | 0.800 | MODEL | model std 2 mm |",
+        "time from start to CONVERGED: 1.800 s", "HOLDs: 1, 0.250 s in all",
+        "| 1.000 | 0.250 | POSE | stale TARGET_POSE |",
+        "model EKF: 12 updates, 0 model versions, 2 skips (0 feature missing, 2 low parallax, 0 "
+        "degenerate); last skip: views too close"}) {
+    EXPECT_NE(text.find(expected), std::string::npos) << expected << "\n" << text;
+  }
+  const test::JsonValue j = ParseJson(SmallRun());
+  EXPECT_DOUBLE_EQ(j["model_updates"].number, 12);
+  EXPECT_DOUBLE_EQ(j["model_skips"]["low_parallax"].number, 2);
+  EXPECT_DOUBLE_EQ(j["holds"].number, 1);
+  ASSERT_EQ(j["states"].items.size(), 3u);
+  EXPECT_EQ(j["states"].items[1].members.at("mode").text, "HOLD");
+  EXPECT_DOUBLE_EQ(j["states"].items[1].members.at("duration_s").number, 0.25);
+}
+
+TEST(RunReportTest, ReportFilesHoldTheSummaryAndThePlots) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("pbvs_run_report_files_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string png = (dir / "servo_error.png").string();
+  std::ofstream(png, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << "data";
+  const std::vector<std::string> files = WriteRunReportFiles(SmallRun(), "run.lcmlog", {png}, dir);
+  ASSERT_EQ(files.size(), 2u);
+  const std::string md = ReadFile(files[0]);
+  const std::string html = ReadFile(files[1]);
+  EXPECT_NE(md.find("![servo_error](servo_error.png)"), std::string::npos) << md;
+  EXPECT_NE(md.find("time from start to CONVERGED: 1.800 s"), std::string::npos);
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(html.find("<td>EXCITE</td>"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 std::string ReadFile(const std::filesystem::path& path) {

@@ -1,7 +1,10 @@
 #include "runtime/process.h"
 
+#include "runtime/lcm_url.h"
+
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -82,6 +85,26 @@ TEST(RunToolTest, TheBodysErrorsBecomeExitsOneAndTwo) {
   EXPECT_EQ(refused.exit, 2);
   EXPECT_NE(refused.err.find("--max: expected a number, received 'x'"), std::string::npos)
       << refused.err;
+}
+
+// With neither --lcm-url nor LCM_DEFAULT_URL a process gets the project's URL (the image
+// receive buffer), not LCM's bare default.
+TEST(ResolveLcmUrlTest, FlagThenEnvironmentThenTheProjectsUrl) {
+  const char* saved = std::getenv("LCM_DEFAULT_URL");
+  const std::string saved_value = saved != nullptr ? saved : "";
+  unsetenv("LCM_DEFAULT_URL");
+  const std::vector<std::string> flags{"lcm-url"};
+  const char* bare[] = {"p"};
+  EXPECT_EQ(ResolveLcmUrl(CommandLine(1, bare, flags, {})), kProjectLcmUrl);
+  setenv("LCM_DEFAULT_URL", "udpm://239.255.76.67:7667?ttl=1", 1);
+  EXPECT_EQ(ResolveLcmUrl(CommandLine(1, bare, flags, {})), "udpm://239.255.76.67:7667?ttl=1");
+  const char* with_flag[] = {"p", "--lcm-url", "memq://"};
+  EXPECT_EQ(ResolveLcmUrl(CommandLine(3, with_flag, flags, {})), "memq://");
+  if (saved != nullptr) {
+    setenv("LCM_DEFAULT_URL", saved_value.c_str(), 1);
+  } else {
+    unsetenv("LCM_DEFAULT_URL");
+  }
 }
 
 }  // namespace
