@@ -8,6 +8,7 @@
 #   scripts/measure_by_hand.sh [--duration S] [--load N] [--lcm-url URL] [--build-dir DIR]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+all_args=("$@")
 duration=60; load=0; url=""; build="$root/build"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -19,7 +20,7 @@ while [ $# -gt 0 ]; do
     *) echo "measure_by_hand: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
-if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "$@"; fi
+if [ "${PBVS_IN_NETNS:-}" != 1 ]; then exec "$root/scripts/netns_run.sh" "$0" "${all_args[@]}"; fi
 unset LCM_DEFAULT_URL PBVS_RUN_START_UTIME
 bin="$build/bin"; config="$root/config"
 out="$(mktemp -d /tmp/pbvs_by_hand.XXXXXX)"
@@ -28,8 +29,8 @@ export PBVS_BUS_KEY_FILE="$out/bus.key"
 url_args=()
 [ -n "$url" ] && url_args=(--lcm-url "$url")
 echo "measure_by_hand: ${duration} s, ${load} busy loops, URL: ${url:-none given}, net.core.rmem_max $(cat /proc/sys/net/core/rmem_max); logs in $out"
-pids=()
-for i in $(seq 1 "$load"); do (while :; do :; done) & pids+=($!); done
+pids=(); hogs=()
+for i in $(seq 1 "$load"); do (while :; do :; done) & hogs+=($!); done
 # Each in its own shell, as a user would type them.
 bash -c 'exec "$0" --config "$1" "${@:2}"' "$bin/pbvs_robot_sim" "$config/robot_sim.yaml" "${url_args[@]}" > "$out/robot_sim.log" 2>&1 & pids+=($!)
 bash -c 'exec "$0" --config "$1" "${@:2}"' "$bin/pbvs_camera_sim" "$config/camera_sim.yaml" "${url_args[@]}" > "$out/camera_sim.log" 2>&1 & pids+=($!)
@@ -39,7 +40,9 @@ bash -c 'exec "$0" --config "$1" "${@:2}"' "$bin/pbvs_controller" "$config/contr
 sleep "$duration"
 kill -INT "$tracker"; wait "$tracker" || true
 for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
-wait 2>/dev/null || true
+# A background subshell of a script ignores SIGINT: the busy loops get SIGTERM.
+for pid in "${hogs[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+for pid in "${pids[@]}" "${hogs[@]}"; do wait "$pid" 2>/dev/null || true; done
 grep -h "warning" "$out"/*.log | sed 's/^/  /' | sort -u || true
 totals=$(grep "totals: frames" "$out/tracker.log" | tail -n 1)
 frames=$(sed -n 's/.*totals: frames \([0-9]*\),.*/\1/p' <<< "$totals")

@@ -26,8 +26,9 @@ std::string ReceiveBufferWarning(const std::string& url, int64_t rmem_max) {
   if (parts.recv_buf_size <= rmem_max) return "";
   return "the LCM URL asks for a receive buffer of " + std::to_string(parts.recv_buf_size) +
          " bytes but the kernel grants at most net.core.rmem_max = " + std::to_string(rmem_max) +
-         ": camera images will be dropped when this process is briefly late; raise it with "
-         "'sudo sysctl -w net.core.rmem_max=" + std::to_string(parts.recv_buf_size) + "'";
+         ", so fewer camera images (307 kB each at 640x480) wait for this process when it is "
+         "late, and the next ones are dropped; raise it with 'sudo sysctl -w "
+         "net.core.rmem_max=" + std::to_string(parts.recv_buf_size) + "'";
 }
 
 }  // namespace pbvs

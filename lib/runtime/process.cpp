@@ -14,6 +14,8 @@ namespace pbvs {
 namespace {
 
 std::atomic<bool> g_shutdown{false};
+// The running process's name (RunProcess's spec), for the lines said outside its body.
+std::string g_process_name = "pbvs";
 
 void OnSignal(int) { g_shutdown.store(true); }
 
@@ -47,9 +49,20 @@ int Guarded(const std::string& name, const std::string& usage, const std::functi
 }  // namespace
 
 std::string ResolveLcmUrl(const CommandLine& cli) {
-  if (cli.Has("lcm-url")) return cli.Get("lcm-url", "");
-  const char* env = std::getenv("LCM_DEFAULT_URL");
-  return env != nullptr ? std::string(env) : std::string(kProjectLcmUrl);
+  std::string url;
+  if (cli.Has("lcm-url")) {
+    url = cli.Get("lcm-url", "");
+  } else {
+    const char* env = std::getenv("LCM_DEFAULT_URL");
+    url = env != nullptr ? std::string(env) : std::string(kProjectLcmUrl);
+  }
+  // Said once, by the processes that open the bus (the ones that ask for the URL).
+  static std::atomic<bool> warned{false};
+  const std::string warning = ReceiveBufferWarning(url, KernelReceiveBufferMax());
+  if (!warning.empty() && !warned.exchange(true)) {
+    std::cerr << g_process_name << ": warning: " << warning << std::endl;
+  }
+  return url;
 }
 
 void InstallShutdownHandlers() {
@@ -84,6 +97,7 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
   std::vector<std::string> switch_flags = spec.switch_flags;
   switch_flags.push_back("help");
   InstallTimedLog();  // every line the process logs carries its time
+  g_process_name = spec.name;
   return Guarded(spec.name, spec.usage, [&] {
     const CommandLine cli(argc, argv, value_flags, switch_flags);
     if (cli.Has("help")) {
@@ -92,8 +106,6 @@ int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
     }
     const std::string config_path =
         cli.Get("config", spec.default_config.empty() ? "" : DefaultConfigPath(spec.default_config));
-    const std::string warning = ReceiveBufferWarning(ResolveLcmUrl(cli), KernelReceiveBufferMax());
-    if (!warning.empty()) std::cerr << spec.name << ": warning: " << warning << "\n";
     InstallShutdownHandlers();
     return body(cli, config_path);
   });

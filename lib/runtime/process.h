@@ -14,6 +14,8 @@ namespace pbvs {
 
 // The LCM URL a process uses: --lcm-url if given, else $LCM_DEFAULT_URL, else the project's
 // URL (runtime/lcm_url.h kProjectLcmUrl: LCM's default group with the image receive buffer).
+// The first call warns on stderr, naming the sysctl, when the kernel's net.core.rmem_max
+// caps the receive buffer the URL asks for (runtime/lcm_url.h ReceiveBufferWarning).
 std::string ResolveLcmUrl(const CommandLine& cli);
 
 // Installs handlers so that SIGINT and SIGTERM set a flag instead of killing the process.
@@ -36,8 +38,7 @@ struct ProcessSpec {
 };
 
 // Times every line written to std::cerr (runtime/timed_log.h), parses the command line
-// (adding the standard flags), prints --help, warns when the kernel's net.core.rmem_max caps
-// the receive buffer the LCM URL asks for, and runs body(cli, config_path) inside a try
+// (adding the standard flags), prints --help, and runs body(cli, config_path) inside a try
 // block: any exception is printed as "<name>: <what>" and the process exits 1; a
 // command-line error exits 2 with the usage.
 int RunProcess(const ProcessSpec& spec, int argc, const char* const* argv,
