@@ -412,7 +412,9 @@ TEST(EstimatorNodeTest, KeepsTheModelThroughALongLossAndReacquiresThePoseWithIt)
   for (const PoseEstimate& pose : All<PoseEstimate>(published)) {
     if (pose.utime < loss_start || pose.utime > loss_end) continue;
     EXPECT_NE(pose.status, PoseEstimateStatus::kInitialising);
-    if (pose.utime == loss_end) EXPECT_EQ(pose.status, PoseEstimateStatus::kTracking);
+    if (pose.utime == loss_end) {
+      EXPECT_EQ(pose.status, PoseEstimateStatus::kTracking);
+    }
     if (pose.utime < loss_end) ++during;
     if (pose.status == PoseEstimateStatus::kLost) {
       ++lost;

@@ -21,7 +21,8 @@ Scenario Base(double duration = 10.0) {
 }
 
 TEST(SceneDistributionTest, TheShippedScenarioDrawsFromTheIssuesRanges) {
-  const SceneDistributionOptions& o = *Base().scene_distribution;
+  const Scenario base = Base();  // kept: o refers into it
+  const SceneDistributionOptions& o = *base.scene_distribution;
   EXPECT_EQ(o.min_features, 4);
   EXPECT_EQ(o.max_features, 8);
   EXPECT_DOUBLE_EQ(o.min_extent, 0.04);
@@ -65,7 +66,9 @@ TEST(SceneDistributionTest, EveryDrawnSceneIsWhatItSays) {
     const TargetLayout layout = s.target.layout();  // throws if the frame labels are wrong
     for (int j = 0; j < p; ++j) {
       const Vector3 point = s.target.points_O.col(j);
-      if (s.target.labels[j] == s.target.origin_label) EXPECT_LT(point.norm(), 1e-12);
+      if (s.target.labels[j] == s.target.origin_label) {
+        EXPECT_LT(point.norm(), 1e-12);
+      }
       if (s.target.labels[j] == s.target.axis_label) {
         EXPECT_GT(point.x(), 0.0);
         EXPECT_LT(point.tail<2>().norm(), 1e-12);
