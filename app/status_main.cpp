@@ -1,10 +1,12 @@
 // pbvs_status: the run's live status line (lib/monitor/run_status.h). Once a period it
 // prints elapsed / duration, the controller's state and reason, the estimator's status,
 // features used and pose age, the model's largest std, the image-to-command delay and what
-// the processes refused or never received: on a terminal it rewrites one line, into a file or
+// the processes refused or never received: on a terminal it rewrites one line (cut to the
+// terminal's width), into a file or
 // pipe it appends one line per period. With --status-file it also writes the same summary as
 // JSON (replaced atomically each period) for scripts. sim/launch.sh starts it.
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -102,7 +104,12 @@ int main(int argc, char** argv) {
       const pbvs::RunStatusSnapshot snapshot = status.Take(now);
       const std::string line = pbvs::FormatStatusLine(snapshot);
       if (terminal) {
-        std::cout << "\r\033[K" << line << std::flush;  // one line, rewritten in place
+        // One line, rewritten in place: cut to the terminal's width, since a wrapped line
+        // cannot be rewritten by a carriage return.
+        winsize size{};
+        const bool known = ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 1;
+        const size_t width = known ? static_cast<size_t>(size.ws_col) - 1 : line.size();
+        std::cout << "\r\033[K" << line.substr(0, width) << std::flush;
       } else {
         std::cout << pbvs::LogLinePrefix(now, start) << line << std::endl;
       }
