@@ -2,9 +2,9 @@
 // prints elapsed / duration, the controller's state and reason, the estimator's status,
 // features used and pose age, the model's largest std, the image-to-command delay and what
 // the processes refused or never received: on a terminal it rewrites one line (cut to the
-// terminal's width), into a file or
-// pipe it appends one line per period. With --status-file it also writes the same summary as
-// JSON (replaced atomically each period) for scripts. sim/launch.sh starts it.
+// terminal's width), into a file or pipe it appends one line per period. With --status-file
+// it also writes the same summary as JSON (replaced atomically each period) for scripts.
+// sim/launch.sh starts it.
 
 #include <sys/ioctl.h>
 #include <unistd.h>
