@@ -53,7 +53,7 @@ CHANNEL_TYPES = {
 
 
 class LogError(Exception):
-    """The file is not an LCM log, or is damaged beyond the last whole event."""
+    """The file is not an LCM log, or is damaged after its last whole event."""
 
 
 def _load_types(types_dir):
@@ -101,26 +101,41 @@ class Log:
         self.messages = {}
         self.malformed = {}  # channel -> events that did not decode as the channel's type
         self.other = {}      # channel -> events on channels that are not the project's
+        self.damage = ""     # why reading stopped before the file's end ("" if it did not)
 
 
 def read(path, types_dir=None, channels=None):
-    """Reads the log at `path`; `channels` (a set) keeps only those channels."""
+    """Reads the log at `path`; `channels` (a set) keeps only those channels. A log damaged
+    or cut short (a run killed while recording) keeps every whole event before the damage and
+    says why in log.damage; a file with no whole event at all raises LogError."""
     types = _load_types(types_dir)
     log = Log()
-    for _, utime, channel, data in events(path):
-        if channels is not None and channel not in channels:
-            continue
-        type_name = CHANNEL_TYPES.get(channel)
-        if type_name is None:
-            log.other[channel] = log.other.get(channel, 0) + 1
-            continue
-        try:
-            message = getattr(types, type_name).decode(data)
-        except (struct.error, ValueError, OverflowError, MemoryError):
-            log.malformed[channel] = log.malformed.get(channel, 0) + 1
-            continue
-        log.messages.setdefault(channel, []).append((utime, message))
+    read_any = False
+    try:
+        for _, utime, channel, data in events(path):
+            read_any = True
+            _keep(log, types, utime, channel, data, channels)
+    except LogError as e:
+        if not read_any:
+            raise
+        log.damage = str(e)
     return log
+
+
+def _keep(log, types, utime, channel, data, channels):
+    """Decodes one event into `log`."""
+    if channels is not None and channel not in channels:
+        return
+    type_name = CHANNEL_TYPES.get(channel)
+    if type_name is None:
+        log.other[channel] = log.other.get(channel, 0) + 1
+        return
+    try:
+        message = getattr(types, type_name).decode(data)
+    except (struct.error, ValueError, OverflowError, MemoryError):
+        log.malformed[channel] = log.malformed.get(channel, 0) + 1
+        return
+    log.messages.setdefault(channel, []).append((utime, message))
 
 
 def _free_coordinates(labels, origin, axis, plane):
@@ -173,6 +188,8 @@ def main():
     except (LogError, OSError) as e:
         print(f"pbvs_log: {e}", file=sys.stderr)
         return 1
+    if log.damage:
+        print(f"pbvs_log: read up to the damage only: {log.damage}", file=sys.stderr)
     for channel in sorted(log.messages):
         bad = log.malformed.get(channel, 0)
         print(f"{channel}: {len(log.messages[channel])} messages" +

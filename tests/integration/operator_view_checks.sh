@@ -6,7 +6,8 @@
 #  - every line of every process log carrying its time ("[t+SECONDS HH:MM:SS.mmm] ");
 #  - report.md with the state timeline and the plots, report.html rendered by a real headless
 #    browser (chromium) with every image loaded (naturalWidth > 0);
-#  - the Python example (tools/pbvs_log.py) printing the model error pbvs_evaluate reports.
+#  - the Python example (tools/pbvs_log.py) printing the model error pbvs_evaluate reports,
+#    reading a cut log up to the damage and refusing a file that is no log.
 #   operator_view_checks.sh BUILD_DIR RUN_DIR DURATION
 set -euo pipefail
 build="$1"; run="$2"; duration="$3"
@@ -67,3 +68,16 @@ eval_rms=$(/usr/bin/python3 -c 'import json, sys; print("%.3f" % json.load(open(
 [ -n "$py_rms" ] && [ "$py_rms" = "$eval_rms" ] || fail "tools/pbvs_log.py: model RMS '$py_rms' mm, pbvs_evaluate $eval_rms mm"
 [ -s "$run/python_model_rms.png" ] || fail "tools/pbvs_log.py --plot wrote no PNG"
 echo "ok   tools/pbvs_log.py: model RMS $py_rms mm, as pbvs_evaluate"
+# A log cut short (a run killed while recording) is read up to its last whole event, and
+# the damage said; a file that is no log at all is an error naming what was expected.
+head -c 1000000 "$run/run.lcmlog" > "$run/cut.lcmlog"
+cut_out=$(PBVS_LCM_PYTHON="$build/lcm_types/python" /usr/bin/python3 "$root/tools/pbvs_log.py" "$run/cut.lcmlog" 2>&1) ||
+  fail "tools/pbvs_log.py on a cut log: $cut_out"
+grep -q "read up to the damage only" <<< "$cut_out" || fail "tools/pbvs_log.py did not say the log is cut: $cut_out"
+echo "not a log" > "$run/not_a_log.lcmlog"
+if PBVS_LCM_PYTHON="$build/lcm_types/python" /usr/bin/python3 "$root/tools/pbvs_log.py" "$run/not_a_log.lcmlog" > "$run/not_a_log.out" 2>&1; then
+  fail "tools/pbvs_log.py accepted a file that is not a log"
+fi
+grep -q "expected an event header" "$run/not_a_log.out" || fail "tools/pbvs_log.py: $(cat "$run/not_a_log.out")"
+rm -f "$run/cut.lcmlog" "$run/not_a_log.lcmlog" "$run/not_a_log.out"
+echo "ok   tools/pbvs_log.py reads a cut log up to the damage and refuses a non-log"
