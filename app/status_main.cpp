@@ -63,8 +63,7 @@ int main(int argc, char** argv) {
     const double period_s = cli.GetDouble("period", 1.0, 0.05);
     const std::string status_file = cli.Get("status-file", "");
     const pbvs::BusConfig bus = pbvs::LoadBusConfig(config_path);
-    const int64_t start =
-        pbvs::ParseRunStart(std::getenv(pbvs::kRunStartEnv)).value_or(pbvs::NowUtime());
+    const int64_t start = pbvs::RunStartUtime();
     pbvs::RunStatus status(pbvs::RunStatusOptions{}, start, duration);
     std::string why;
     std::optional<pbvs::BusKey> key = pbvs::LoadBusKeyFromEnvironment(&why);

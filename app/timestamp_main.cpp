@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
     // take it before the process it times has written its last lines.
     std::signal(SIGINT, SIG_IGN);
     std::signal(SIGTERM, SIG_IGN);
-    const int64_t start =
-        pbvs::ParseRunStart(std::getenv(pbvs::kRunStartEnv)).value_or(pbvs::NowUtime());
+    const int64_t start = pbvs::RunStartUtime();
     // Whole lines, flushed one by one; a line a pbvs process already timed (a driver that is
     // one of ours, run through bash -c) passes as it is.
     for (std::string line; std::getline(std::cin, line);) {

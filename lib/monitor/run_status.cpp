@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lcm_bridge/bus_names.h"
+#include "lcm_bridge/channels.h"
 #include "metrics/json_format.h"
 
 namespace pbvs {
@@ -42,21 +43,21 @@ RunStatus::RunStatus(const RunStatusOptions& options, int64_t start_utime,
 
 void RunStatus::OnServoStatus(const ServoStatus& status, int64_t now_utime) {
   servo_ = status;
-  Heard("PBVS_STATUS", now_utime);
+  Heard(kServoStatusChannel, now_utime);
 }
 
 void RunStatus::OnPose(const PoseEstimate& pose, int64_t now_utime) {
   pose_ = pose;
-  Heard("TARGET_POSE", now_utime);
+  Heard(kTargetPoseChannel, now_utime);
 }
 
 void RunStatus::OnModel(const ModelEstimate& model, int64_t now_utime) {
   model_ = model;
-  Heard("TARGET_MODEL", now_utime);
+  Heard(kTargetModelChannel, now_utime);
 }
 
 void RunStatus::OnCommand(const RobotCommand& command, int64_t now_utime) {
-  Heard("ROBOT_COMMAND", now_utime);
+  Heard(kRobotCommandChannel, now_utime);
   if (command.source_utime <= 0) return;  // computed from nothing measured (a hold)
   const double latency = static_cast<double>(command.utime - command.source_utime) *
                          kSecondsPerUtime;
@@ -65,7 +66,7 @@ void RunStatus::OnCommand(const RobotCommand& command, int64_t now_utime) {
 }
 
 void RunStatus::OnHealth(const ProcessHealth& health, int64_t now_utime) {
-  Heard("PBVS_HEALTH", now_utime);
+  Heard(kHealthChannel, now_utime);
   const std::string who = health.process + " " + std::to_string(health.pid);
   // Bounded: a run has a dozen processes; restarts beyond the bound are not summed.
   if (health_.size() < kMaxProcesses || health_.count(who) > 0) health_[who] = health;

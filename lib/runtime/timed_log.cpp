@@ -74,10 +74,14 @@ int TimedLineBuffer::sync() {
   return sink_->pubsync();
 }
 
+int64_t RunStartUtime() {
+  return ParseRunStart(std::getenv(kRunStartEnv)).value_or(NowUtime());
+}
+
 void InstallTimedLog() {
   static TimedLineBuffer* installed = nullptr;
   if (installed != nullptr) return;
-  const int64_t start = ParseRunStart(std::getenv(kRunStartEnv)).value_or(NowUtime());
+  const int64_t start = RunStartUtime();
   // Never freed: std::cerr may be written to until the very end of the process.
   installed = new TimedLineBuffer(std::cerr.rdbuf(), start, NowUtime);
   std::cerr.rdbuf(installed);

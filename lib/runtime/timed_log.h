@@ -52,6 +52,9 @@ class TimedLineBuffer : public std::streambuf {
   std::mutex mutex_;
 };
 
+// The run's start: $PBVS_RUN_START_UTIME if it holds one (ParseRunStart), else now.
+int64_t RunStartUtime();
+
 // Puts a TimedLineBuffer in front of std::cerr for the rest of the process (once; later calls
 // do nothing), timed from $PBVS_RUN_START_UTIME or else from now.
 void InstallTimedLog();
