@@ -29,7 +29,22 @@ struct Observation {
 struct NormalEquations {
   Eigen::MatrixXd H;
   Eigen::VectorXd b;
-  double cost = 0.0;
+  double cost = 0.0;        // the prior's included
+  double pixel_cost = 0.0;  // the pixels' alone
+};
+
+// What the adjustment moves: the model, the target pose and (estimate_hand_eye) the camera
+// on the flange.
+struct Estimate {
+  Eigen::VectorXd beta_O;
+  Eigen::Matrix3Xd points_O;
+  Pose X_BO = Pose::Identity();
+  Pose X_EC = Pose::Identity();
+};
+
+// Every view's camera X_BC = X_BE * X_EC and its inverse, at one X_EC.
+struct CameraPoses {
+  std::vector<Pose> X_BC, X_CB;
 };
 
 void CheckFinitePose(const Pose& X, const std::string& what) {
@@ -46,14 +61,32 @@ Pose Retract(const Pose& X_BO, const Eigen::Matrix<double, 6, 1>& delta) {
   return X_BO * MakePose(R, delta.tail<3>());
 }
 
+CameraPoses MakeCameraPoses(const std::vector<View>& views, const Pose& X_EC) {
+  CameraPoses cameras;
+  cameras.X_BC.reserve(views.size());
+  cameras.X_CB.reserve(views.size());
+  for (const View& view : views) {
+    cameras.X_BC.push_back(view.X_BE * X_EC);
+    cameras.X_CB.push_back(cameras.X_BC.back().inverse());
+  }
+  return cameras;
+}
+
+// The prior's cost e^T W e / 2 at X_EC (0 without one).
+double PriorCost(const std::optional<HandEyePrior>& prior, const Pose& X_EC) {
+  if (!prior) return 0.0;
+  const Vector6 e = HandEyePriorResidual(*prior, X_EC, nullptr);
+  return 0.5 * e.dot(prior->Weights().asDiagonal() * e);
+}
+
 // Sum of squared pixel residuals, or false as soon as a point is not in front of its camera
 // (then the projection, and so the cost, is undefined). *behind names the first such one.
-bool SquaredResidual(const PinholeCamera& camera, const std::vector<Pose>& X_CB,
-                     const std::vector<Observation>& observations, const Eigen::Matrix3Xd& points_O,
-                     const Pose& X_BO, double* sum, const Observation** behind = nullptr) {
+bool SquaredResidual(const PinholeCamera& camera, const std::vector<Observation>& observations,
+                     const Estimate& x, const CameraPoses& cameras, double* sum,
+                     const Observation** behind = nullptr) {
   *sum = 0.0;
   for (const Observation& obs : observations) {
-    const Vector3 p_C = X_CB[obs.view] * (X_BO * Vector3(points_O.col(obs.point)));
+    const Vector3 p_C = cameras.X_CB[obs.view] * (x.X_BO * Vector3(x.points_O.col(obs.point)));
     if (!(p_C.z() >= PinholeCamera::kMinDepth)) {
       if (behind != nullptr) *behind = &obs;
       return false;
@@ -64,21 +97,24 @@ bool SquaredResidual(const PinholeCamera& camera, const std::vector<Pose>& X_CB,
 }
 
 // Accumulated per measurement, so a run of thousands of views never builds the full
-// 2M x (3p) Jacobian. The caller has checked every point is in front of its camera.
+// 2M x (3p) Jacobian. The caller has checked every point is in front of its camera. With
+// hand_eye the X_EC columns (HandEyeProjectionJacobian) and the prior's residual are added.
 NormalEquations Linearize(const PinholeCamera& camera, const TargetLayout& layout,
-                          const std::vector<Pose>& X_BC, const std::vector<Pose>& X_CB,
-                          const std::vector<Observation>& observations,
-                          const Eigen::Matrix3Xd& points_O, const Pose& X_BO, double pixel_std) {
-  const int m = layout.num_free() + 6;
+                          const std::vector<Observation>& observations, const Estimate& x,
+                          const CameraPoses& cameras, double pixel_std, bool hand_eye,
+                          const std::optional<HandEyePrior>& prior) {
+  const int m = layout.num_free() + (hand_eye ? 12 : 6);
   NormalEquations normal;
   normal.H = Eigen::MatrixXd::Zero(m, m);
   normal.b = Eigen::VectorXd::Zero(m);
   double sum = 0.0;
   for (const Observation& obs : observations) {
-    const Vector3 p_C = X_CB[obs.view] * (X_BO * Vector3(points_O.col(obs.point)));
+    const Vector3 p_C = cameras.X_CB[obs.view] * (x.X_BO * Vector3(x.points_O.col(obs.point)));
     const Vector2 r = obs.uv_px - camera.Project(p_C);
+    const Pose& X_BC = cameras.X_BC[obs.view];
     const Eigen::MatrixXd J =
-        ProjectionJacobian(camera, layout, points_O, X_BO, X_BC[obs.view], obs.point);
+        hand_eye ? HandEyeProjectionJacobian(camera, layout, x.points_O, x.X_BO, X_BC, obs.point)
+                 : ProjectionJacobian(camera, layout, x.points_O, x.X_BO, X_BC, obs.point);
     normal.H.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
     normal.b.noalias() += J.transpose() * r;
     sum += r.squaredNorm();
@@ -88,6 +124,16 @@ NormalEquations Linearize(const PinholeCamera& camera, const TargetLayout& layou
   normal.H *= weight;
   normal.b *= weight;
   normal.cost = 0.5 * weight * sum;
+  normal.pixel_cost = normal.cost;
+  if (hand_eye && prior) {
+    // Residual 0 - e(X_EC), so b gains -J^T W e.
+    Matrix6 J;
+    const Vector6 e = HandEyePriorResidual(*prior, x.X_EC, &J);
+    const Vector6 w = prior->Weights();
+    normal.H.bottomRightCorner<6, 6>() += J.transpose() * w.asDiagonal() * J;
+    normal.b.tail<6>() -= J.transpose() * w.cwiseProduct(e);
+    normal.cost += 0.5 * e.dot(w.cwiseProduct(e));
+  }
   return normal;
 }
 
@@ -158,6 +204,17 @@ void BundleAdjustmentOptions::Validate() const {
   if (!(initial_lambda > 0.0) || !std::isfinite(initial_lambda)) {
     fail("initial_lambda", "a finite number > 0", initial_lambda);
   }
+  if (!(rank_tolerance > 0.0 && rank_tolerance < 1.0)) {
+    fail("rank_tolerance", "a number in (0, 1)", rank_tolerance);
+  }
+  if (hand_eye_prior) {
+    if (!estimate_hand_eye) {
+      throw std::invalid_argument(std::string(kWhere) +
+                                  " options: hand_eye_prior: expected none without "
+                                  "estimate_hand_eye (X_EC is then fixed), received one");
+    }
+    hand_eye_prior->Validate(std::string(kWhere) + " options: hand_eye_prior");
+  }
 }
 
 BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLayout& layout,
@@ -168,7 +225,9 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
   options.Validate();
   const int p = layout.num_points();
   const int n = layout.num_free();
-  const int m = n + 6;
+  const bool hand_eye = options.estimate_hand_eye;
+  const std::optional<HandEyePrior>& prior = options.hand_eye_prior;
+  const int m = n + (hand_eye ? 12 : 6);
   if (!(pixel_std > 0.0) || !std::isfinite(pixel_std)) {
     std::ostringstream msg;
     msg << kWhere << ": pixel_std: expected a finite number > 0, received " << pixel_std;
@@ -188,32 +247,31 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
   CheckFinitePose(initial_X_BO, "initial_X_BO");
 
   BundleAdjustmentResult result;
+  result.num_unknowns = m;
   const std::vector<Observation> observations =
       CollectObservations(layout, views, &result.num_views);
   result.num_measurements = static_cast<int>(observations.size());
   const int num_residuals = 2 * result.num_measurements;
-  if (num_residuals < m) {
+  // The prior's finite axes are residuals too.
+  const int num_prior_axes =
+      prior ? static_cast<int>((prior->Weights().array() > 0.0).count()) : 0;
+  if (num_residuals + num_prior_axes < m) {
     std::ostringstream msg;
-    msg << kWhere << ": expected at least " << m << " pixel residuals (" << n
-        << " model coordinates and 6 pose coordinates), received " << num_residuals << " from "
-        << result.num_measurements << " found features in " << views.size() << " views";
+    msg << kWhere << ": expected at least " << m - num_prior_axes << " pixel residuals (" << n
+        << " model coordinates" << (hand_eye ? ", 6 pose and 6 hand-eye coordinates" : " and 6 "
+                                                                                      "pose coordinates");
+    if (num_prior_axes > 0) msg << ", less " << num_prior_axes << " held by the prior";
+    msg << "), received " << num_residuals << " from " << result.num_measurements
+        << " found features in " << views.size() << " views";
     throw std::invalid_argument(msg.str());
   }
 
-  std::vector<Pose> X_BC, X_CB;
-  X_BC.reserve(views.size());
-  X_CB.reserve(views.size());
-  for (const View& view : views) {
-    X_BC.push_back(view.X_BE * X_EC);
-    X_CB.push_back(X_BC.back().inverse());
-  }
-
-  Eigen::VectorXd beta_O = layout.ModelVectorFromPoints(initial_points_O);
-  Eigen::Matrix3Xd points_O = layout.PointsFromModelVector(beta_O);
-  Pose X_BO = initial_X_BO;
+  const Eigen::VectorXd initial_beta = layout.ModelVectorFromPoints(initial_points_O);
+  Estimate x{initial_beta, layout.PointsFromModelVector(initial_beta), initial_X_BO, X_EC};
+  CameraPoses cameras = MakeCameraPoses(views, X_EC);
   double sum = 0.0;
   const Observation* behind = nullptr;
-  if (!SquaredResidual(camera, X_CB, observations, points_O, X_BO, &sum, &behind)) {
+  if (!SquaredResidual(camera, observations, x, cameras, &sum, &behind)) {
     std::ostringstream msg;
     msg << kWhere << ": expected every measured point in front of its camera at the start, "
         << "received point label " << layout.labels()[behind->point] << " behind the camera of "
@@ -223,7 +281,7 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
   result.initial_rms_px = std::sqrt(sum / num_residuals);
 
   NormalEquations normal =
-      Linearize(camera, layout, X_BC, X_CB, observations, points_O, X_BO, pixel_std);
+      Linearize(camera, layout, observations, x, cameras, pixel_std, hand_eye, prior);
   // Levenberg-Marquardt with Marquardt's diagonal scaling and Nielsen's damping update.
   double lambda = options.initial_lambda;
   double nu = 2.0;
@@ -267,13 +325,19 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
           << options.step_tolerance;
       break;
     }
-    const Eigen::VectorXd trial_beta = beta_O + dx.head(n);
-    const Eigen::Matrix3Xd trial_points = layout.PointsFromModelVector(trial_beta);
-    const Pose trial_X_BO = Retract(X_BO, dx.tail<6>());
+    const Eigen::VectorXd trial_beta = x.beta_O + dx.head(n);
+    Estimate trial{trial_beta, layout.PointsFromModelVector(trial_beta),
+                   Retract(x.X_BO, dx.segment<6>(n)),
+                   hand_eye ? Retract(x.X_EC, dx.tail<6>()) : x.X_EC};
+    // The cameras move only with X_EC.
+    CameraPoses trial_cameras;
+    if (hand_eye) trial_cameras = MakeCameraPoses(views, trial.X_EC);
+    const CameraPoses& cameras_at_trial = hand_eye ? trial_cameras : cameras;
     double trial_sum = 0.0;
-    const bool in_front = dx.allFinite() && SquaredResidual(camera, X_CB, observations,
-                                                            trial_points, trial_X_BO, &trial_sum);
-    const double trial_cost = 0.5 * trial_sum / (pixel_std * pixel_std);
+    const bool in_front = dx.allFinite() &&
+                          SquaredResidual(camera, observations, trial, cameras_at_trial, &trial_sum);
+    const double trial_cost =
+        0.5 * trial_sum / (pixel_std * pixel_std) + (hand_eye ? PriorCost(prior, trial.X_EC) : 0.0);
     if (!in_front || !(trial_cost < normal.cost)) {
       // Rejected (a point behind a camera, or a higher cost): shorter, more gradient-like
       // step next.
@@ -289,10 +353,9 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
     lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
     nu = 2.0;
     const double previous_cost = normal.cost;
-    beta_O = trial_beta;
-    points_O = trial_points;
-    X_BO = trial_X_BO;
-    normal = Linearize(camera, layout, X_BC, X_CB, observations, points_O, X_BO, pixel_std);
+    x = std::move(trial);
+    if (hand_eye) cameras = std::move(trial_cameras);
+    normal = Linearize(camera, layout, observations, x, cameras, pixel_std, hand_eye, prior);
     if (actual <= options.cost_tolerance * previous_cost) {
       result.converged = true;
       why << "converged: relative cost decrease " << actual / previous_cost << " <= cost_tolerance "
@@ -303,11 +366,28 @@ BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLay
   why << " after " << result.iterations << " iterations (" << rejected << " steps rejected, "
       << rejected_behind << " of them with a point behind a camera)";
   result.termination = why.str();
-  result.beta_O = beta_O;
-  result.points_O = points_O;
-  result.X_BO = X_BO;
-  result.rms_px = std::sqrt(2.0 * normal.cost * pixel_std * pixel_std / num_residuals);
-  result.model_covariance = MarginalModelCovariance(normal.H, n, result.num_views);
+  result.beta_O = x.beta_O;
+  result.points_O = x.points_O;
+  result.X_BO = x.X_BO;
+  result.X_EC = x.X_EC;
+  result.rms_px = std::sqrt(2.0 * normal.pixel_cost * pixel_std * pixel_std / num_residuals);
+  if (!hand_eye) {
+    // The model-only call keeps its contract: a singular normal matrix is an error.
+    result.model_covariance = MarginalModelCovariance(normal.H, n, result.num_views);
+    result.information_rank = m;
+  } else {
+    // Reported, not thrown: an online caller keeps collecting views until it is full rank.
+    InformationAnalysis analysis =
+        AnalyseInformation(normal.H, HandEyeUnknownNames(layout), options.rank_tolerance);
+    result.information_rank = analysis.rank;
+    result.null_directions = std::move(analysis.null_directions);
+    if (!analysis.full_rank()) return result;
+    result.model_covariance = analysis.covariance.topLeftCorner(n, n);
+    result.X_EC_covariance = analysis.covariance.bottomRightCorner<6, 6>();
+    result.X_EC_rotation_std = result.X_EC_covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    result.X_EC_translation_std =
+        result.X_EC_covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
+  }
   result.model_covariance = 0.5 * (result.model_covariance + result.model_covariance.transpose());
   result.model_std = result.model_covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   return result;

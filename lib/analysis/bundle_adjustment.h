@@ -8,11 +8,22 @@
 // (analysis/cramer_rao.h) as the views grow; the unknowns and their parametrisation are the
 // bound's, so model_covariance and ModelCramerRaoBound(...).model_covariance compare
 // directly.
+//
+// With estimate_hand_eye the camera's pose on the flange X_EC is estimated too (21 unknowns
+// for 5 points, ordered and perturbed as in analysis/hand_eye_bound.h), for refining the
+// hand-eye calibration online from the servo target (docs/decoupled_ekf.md, "Hand-eye
+// observability"). Whether the views observe it depends on the excitation: a singular
+// information is then reported (information_rank, null_directions), not thrown, so an online
+// caller can keep collecting views; hand_eye_prior (X_EC's config value with a std per axis)
+// holds the gauges the motion leaves open.
 
 #include <Eigen/Core>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "analysis/hand_eye_bound.h"
 #include "camera/pinhole_camera.h"
 #include "estimation/core/model_measurement.h"
 #include "geometry/pose.h"
@@ -33,6 +44,15 @@ struct BundleAdjustmentOptions {
   double cost_tolerance = 1e-12;
   // Damping of the first step, relative to diag(H) (Marquardt scaling).
   double initial_lambda = 1e-3;
+  // Estimate X_EC as well, from the X_EC passed as the start (see the top of this file).
+  bool estimate_hand_eye = false;
+  // Only with estimate_hand_eye: a Gaussian prior on X_EC, its residual weighted beside the
+  // pixels' (HandEyePrior; an axis with an infinite std stays free). Without it the model's
+  // scale and X_EC's axial translation are one gauge under a cone at constant distance.
+  std::optional<HandEyePrior> hand_eye_prior;
+  // Only with estimate_hand_eye: the relative eigenvalue of the scaled information below which
+  // a direction counts as unobserved (AnalyseInformation), in (0, 1).
+  double rank_tolerance = kDefaultRankTolerance;
   // Throws std::invalid_argument naming the field, what was expected and what was received.
   void Validate() const;
 };
@@ -45,7 +65,23 @@ struct BundleAdjustmentResult {
   // the model's covariance with the pose marginalised out.
   Eigen::MatrixXd model_covariance;
   Eigen::VectorXd model_std;  // m, sqrt of its diagonal
-  double rms_px = 0.0;        // px, RMS over every residual coordinate at the estimate
+  // The camera on the flange: estimated with estimate_hand_eye, else the X_EC given.
+  Pose X_EC = Pose::Identity();
+  // With estimate_hand_eye and full rank (else NaN): X_EC's 6 x 6 block of pixel_std^2
+  // (J^T J)^-1 (the prior's information included), over delta_EC = [omega (rad); t (m)] in C,
+  // and the std of its translation (m, along x_C, y_C, z_C) and rotation (rad, about them).
+  Matrix6 X_EC_covariance = Matrix6::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector3 X_EC_translation_std = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector3 X_EC_rotation_std = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  // The unknowns (3p - 6 + 6, + 6 with estimate_hand_eye) and the rank of the information at
+  // the estimate. Below full rank (estimate_hand_eye only; the model-only call throws instead)
+  // model_covariance and model_std are empty, the X_EC figures NaN, and null_directions says
+  // which combinations the views leave open (analysis/hand_eye_bound.h NullDirection).
+  int num_unknowns = 0;
+  int information_rank = 0;
+  bool observable() const { return information_rank == num_unknowns; }
+  std::vector<NullDirection> null_directions;
+  double rms_px = 0.0;        // px, RMS over every pixel residual coordinate at the estimate
   double initial_rms_px = 0.0;
   int iterations = 0;  // LM iterations spent, accepted and rejected
   bool converged = false;
@@ -54,14 +90,15 @@ struct BundleAdjustmentResult {
   int num_measurements = 0;  // features used (each two residuals)
 };
 
-// Adjusts the model and the target pose to every view at once, starting from
-// initial_points_O (3 x p in the layout's frame; the coordinates the frame fixes at zero are
-// taken as zero) and initial_X_BO. Non-convergence is reported in the result, never thrown.
-// A trial step that puts a point behind a camera is rejected like one that raises the cost.
-// Throws std::invalid_argument for bad input (no views, a view without p positions and p
-// flags, non-finite poses or points, pixel_std <= 0, fewer residuals than the 3p unknowns,
-// invalid options) and std::domain_error for degenerate geometry (a point behind a camera at
-// the start, a singular normal matrix at the estimate).
+// Adjusts the model and the target pose (and with estimate_hand_eye X_EC) to every view at
+// once, starting from initial_points_O (3 x p in the layout's frame; the coordinates the frame
+// fixes at zero are taken as zero), initial_X_BO and X_EC. Non-convergence is reported in the
+// result, never thrown. A trial step that puts a point behind a camera is rejected like one
+// that raises the cost. Throws std::invalid_argument for bad input (no views, a view without
+// p positions and p flags, non-finite poses or points, pixel_std <= 0, fewer residuals than
+// the unknowns, the prior's axes counted as residuals, invalid options) and
+// std::domain_error for degenerate geometry (a point behind a camera at the start; for the
+// model-only call, a singular normal matrix at the estimate).
 BundleAdjustmentResult AdjustBundle(const PinholeCamera& camera, const TargetLayout& layout,
                                     const Pose& X_EC, const std::vector<View>& views,
                                     const Eigen::Matrix3Xd& initial_points_O,

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "analysis/cramer_rao.h"
+#include "analysis/hand_eye_observability.h"
 #include "estimation/init/estimator_start.h"
 #include "test_support/config_test_support.h"
 #include "test_support/synthetic_scene.h"
@@ -204,6 +205,174 @@ TEST(BundleAdjustmentTest, SkipsFeaturesWithNonFinitePixels) {
                    scene.X_BO(), kPixelStd);
   EXPECT_EQ(result.num_measurements, 12 * 5 - 1);
   EXPECT_TRUE(result.converged);
+}
+
+TEST(BundleAdjustmentTest, ModelOnlyCallKeepsXecAndReportsFullRank) {
+  const SyntheticScene scene;
+  const BundleAdjustmentResult result =
+      AdjustBundle(scene.camera(), PaperLayout(), scene.X_EC(), OrbitViews(scene, 12),
+                   PerturbedPoints(scene, 0.002), scene.X_BO(), kPixelStd);
+  EXPECT_TRUE(result.X_EC.isApprox(scene.X_EC(), 0.0));
+  EXPECT_EQ(result.num_unknowns, 15);
+  EXPECT_EQ(result.information_rank, 15);
+  EXPECT_TRUE(result.observable());
+  EXPECT_TRUE(result.null_directions.empty());
+  EXPECT_TRUE(std::isnan(result.X_EC_translation_std.x()));
+}
+
+// Hand-eye estimation (options.estimate_hand_eye): views of the study's excitations
+// (analysis/hand_eye_observability.h) about the scene's target.
+std::vector<View> ExcitationViews(const SyntheticScene& scene,
+                                  const HandEyeExcitationOptions& excitation, int frames) {
+  std::vector<View> views;
+  for (const Pose& X_BC :
+       ExcitationCameraPoses(excitation, scene.target_centre_B(), Vector3::UnitZ(), frames)) {
+    views.push_back(scene.ViewFrom(X_BC, 33333 * static_cast<int64_t>(views.size())));
+  }
+  return views;
+}
+
+// X_EC off by 5 mm and 2 degrees.
+Pose OffX_EC(const Pose& X_EC) {
+  return X_EC * MakePose(Eigen::AngleAxisd(2.0 * M_PI / 180.0, Vector3(1.0, 2.0, -1.0).normalized())
+                             .toRotationMatrix(),
+                         Vector3(0.003, -0.004, 0.0));
+}
+
+BundleAdjustmentOptions HandEyeOptions() {
+  BundleAdjustmentOptions options;
+  options.estimate_hand_eye = true;
+  return options;
+}
+
+HandEyeBound BoundAt(const SyntheticScene& scene, const std::vector<View>& views) {
+  std::vector<Pose> X_BE;
+  for (const View& view : views) X_BE.push_back(view.X_BE);
+  return HandEyeCramerRaoBound(scene.camera(), PaperLayout(), scene.points_O(), scene.X_BO(),
+                               scene.X_EC(), X_BE);
+}
+
+TEST(BundleAdjustmentHandEyeTest, RecoversXecAndTheModelWithoutNoise) {
+  const SyntheticScene scene;
+  const TargetLayout layout = PaperLayout();
+  const std::vector<View> views = ExcitationViews(scene, RichHandEyeExcitation(), 150);
+  const BundleAdjustmentResult result = AdjustBundle(
+      scene.camera(), layout, OffX_EC(scene.X_EC()), views, PerturbedPoints(scene, 0.003),
+      PerturbedPose(scene.X_BO(), 3.0 * M_PI / 180.0, Vector3(0.01, -0.01, 0.005)), kPixelStd,
+      HandEyeOptions());
+  EXPECT_TRUE(result.converged) << result.termination;
+  EXPECT_GT(result.initial_rms_px, 5.0);
+  EXPECT_LT(result.rms_px, 1e-6);
+  EXPECT_EQ(result.num_unknowns, 21);
+  EXPECT_EQ(result.information_rank, 21);
+  EXPECT_TRUE(result.observable());
+  EXPECT_LT((result.X_EC.translation() - scene.X_EC().translation()).norm(), 1e-9);
+  EXPECT_LT(RotationAngleBetween(result.X_EC.linear(), scene.X_EC().linear()), 1e-9);
+  EXPECT_LT((result.points_O - scene.points_O()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((result.X_BO.translation() - scene.X_BO().translation()).norm(), 1e-9);
+  // Its covariance at the truth is the hand-eye Cramér-Rao bound.
+  const HandEyeBound bound = BoundAt(scene, views);
+  ASSERT_TRUE(bound.analysis.full_rank());
+  EXPECT_TRUE(result.X_EC_covariance.isApprox(bound.X_EC_covariance, 1e-6));
+  EXPECT_TRUE(result.X_EC_translation_std.isApprox(bound.X_EC_translation_std, 1e-6));
+  EXPECT_TRUE(result.X_EC_rotation_std.isApprox(bound.X_EC_rotation_std, 1e-6));
+  EXPECT_TRUE(result.model_std.isApprox(bound.model_std, 1e-6));
+}
+
+TEST(BundleAdjustmentHandEyeTest, ConeReportsTheScaleGaugeWithoutThrowing) {
+  const SyntheticScene scene;
+  HandEyeExcitationOptions cone;
+  cone.roll_amplitude = 20.0 * M_PI / 180.0;
+  const std::vector<View> views = ExcitationViews(scene, cone, 150);
+  const BundleAdjustmentResult result =
+      AdjustBundle(scene.camera(), PaperLayout(), OffX_EC(scene.X_EC()), views,
+                   PerturbedPoints(scene, 0.002), scene.X_BO(), kPixelStd, HandEyeOptions());
+  EXPECT_LT(result.rms_px, 1e-6) << result.termination;  // a whole family fits exactly
+  EXPECT_FALSE(result.observable());
+  EXPECT_EQ(result.information_rank, 20);
+  ASSERT_EQ(result.null_directions.size(), 1u);
+  EXPECT_EQ(HandEyeUnknownNames(PaperLayout())[result.null_directions[0].pivot], "X_EC.t_z[C]");
+  EXPECT_EQ(result.model_covariance.size(), 0);
+  EXPECT_EQ(result.model_std.size(), 0);
+  EXPECT_TRUE(std::isnan(result.X_EC_covariance(0, 0)));
+  // The model-only call on the same views still has X_EC to fix the scale.
+  EXPECT_TRUE(AdjustBundle(scene.camera(), PaperLayout(), scene.X_EC(), views, scene.points_O(),
+                           scene.X_BO(), kPixelStd)
+                  .observable());
+}
+
+TEST(BundleAdjustmentHandEyeTest, APriorOnTheAxialTranslationHoldsTheGauge) {
+  const SyntheticScene scene;
+  HandEyeExcitationOptions cone;
+  cone.roll_amplitude = 20.0 * M_PI / 180.0;
+  BundleAdjustmentOptions options = HandEyeOptions();
+  const double inf = std::numeric_limits<double>::infinity();
+  options.hand_eye_prior =
+      HandEyePrior{scene.X_EC(), Vector3::Constant(inf), Vector3(inf, inf, 0.001)};
+  const BundleAdjustmentResult result = AdjustBundle(
+      scene.camera(), PaperLayout(), OffX_EC(scene.X_EC()), ExcitationViews(scene, cone, 150),
+      PerturbedPoints(scene, 0.002), scene.X_BO(), kPixelStd, options);
+  EXPECT_TRUE(result.converged) << result.termination;
+  EXPECT_TRUE(result.observable());
+  EXPECT_LT((result.X_EC.translation() - scene.X_EC().translation()).norm(), 1e-9);
+  EXPECT_LT(RotationAngleBetween(result.X_EC.linear(), scene.X_EC().linear()), 1e-9);
+  EXPECT_LT((result.points_O - scene.points_O()).cwiseAbs().maxCoeff(), 1e-9);
+  // The axial std is the prior's, less what the pixels add (nothing along the gauge).
+  EXPECT_NEAR(result.X_EC_translation_std.z(), 0.001, 1e-6);
+}
+
+TEST(BundleAdjustmentHandEyeTest, NormalisedXecErrorsUnderPixelNoiseAreChiSquare) {
+  // e^T P^-1 e of X_EC's error (its perturbation from the truth) over trials: chi-square with
+  // 6 dof per trial if the estimate is efficient and its covariance honest.
+  const SyntheticScene scene;
+  const std::vector<View> exact = ExcitationViews(scene, RichHandEyeExcitation(), 120);
+  const HandEyePrior truth{scene.X_EC(), Vector3::Ones(), Vector3::Ones()};
+  constexpr int kTrials = 40;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, kPixelStd);
+  double sum_nees = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    std::vector<View> views = exact;
+    for (View& view : views) {
+      for (int j = 0; j < view.uv_px.cols(); ++j) view.uv_px.col(j) += Vector2(noise(rng), noise(rng));
+    }
+    const BundleAdjustmentResult result =
+        AdjustBundle(scene.camera(), PaperLayout(), OffX_EC(scene.X_EC()), views,
+                     PerturbedPoints(scene, 0.002), scene.X_BO(), kPixelStd, HandEyeOptions());
+    ASSERT_TRUE(result.converged) << "trial " << trial << ": " << result.termination;
+    ASSERT_TRUE(result.observable());
+    const Vector6 e = HandEyePriorResidual(truth, result.X_EC, nullptr);
+    sum_nees += e.dot(result.X_EC_covariance.ldlt().solve(e));
+  }
+  const double dof = 6.0 * kTrials;
+  EXPECT_GT(sum_nees, ChiSquareQuantile(dof, -2.575829));
+  EXPECT_LT(sum_nees, ChiSquareQuantile(dof, 2.575829));
+}
+
+TEST(BundleAdjustmentHandEyeTest, OptionsAndInputNameTheField) {
+  BundleAdjustmentOptions options;
+  options.hand_eye_prior = HandEyePrior{Pose::Identity(), Vector3::Ones(), Vector3::Ones()};
+  EXPECT_TRUE(Contains(ErrorOf<std::invalid_argument>([&] { options.Validate(); }),
+                       "bundle adjustment options: hand_eye_prior: expected none without "
+                       "estimate_hand_eye"));
+  options.estimate_hand_eye = true;
+  options.hand_eye_prior->rotation_std.y() = -1.0;
+  EXPECT_TRUE(Contains(ErrorOf<std::invalid_argument>([&] { options.Validate(); }),
+                       "bundle adjustment options: hand_eye_prior.rotation_std[1]: expected a "
+                       "std in (0, +inf] rad, received -1"));
+  options = HandEyeOptions();
+  options.rank_tolerance = 1.0;
+  EXPECT_TRUE(Contains(ErrorOf<std::invalid_argument>([&] { options.Validate(); }),
+                       "rank_tolerance: expected a number in (0, 1), received 1"));
+  const SyntheticScene scene;
+  const std::vector<View> views = OrbitViews(scene, 8);
+  EXPECT_TRUE(Contains(ErrorOf<std::invalid_argument>([&] {
+                         AdjustBundle(scene.camera(), PaperLayout(), scene.X_EC(),
+                                      {views[0], views[1]}, scene.points_O(), scene.X_BO(),
+                                      kPixelStd, HandEyeOptions());
+                       }),
+                       "expected at least 21 pixel residuals (9 model coordinates, 6 pose and 6 "
+                       "hand-eye coordinates), received 20 from 10 found features in 2 views"));
 }
 
 class BundleAdjustmentInputTest : public ::testing::Test {
