@@ -15,6 +15,7 @@
 // a roll (roll_amplitude sin(2 pi t / roll_period)). The flange follows as X_BE = X_BC X_EC^-1:
 // the study is about the geometry of the views, not about an arm that could make them.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
