@@ -111,6 +111,13 @@ excite:
     min_scale: 0.25
     shrink_factor: 0.8
     centre_speed: 0.02           # m/s
+    # The depth changes by depth_amplitude (at twice the cone's frequency) and the aim
+    # point circles the centre by aim_amplitude (three times): without them X_EC's
+    # translation along the optical axis is not observable from the target
+    # (docs/decoupled_ekf.md, "Hand-eye observability"). 0: the plain cone.
+    depth_amplitude: 0.04         # m
+    aim_amplitude: 0.02           # m
+    roll_amplitude_deg: 20.0      # deg, once per period, about the line of sight
     replan_period: 1.0           # s, at most one re-plan per this (a plan is costly)
   while_initialising: true       # base_ellipse only
   approach_time: 3.0             # s, base_ellipse: shortest move to the ellipse start

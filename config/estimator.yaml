@@ -48,6 +48,13 @@ pose_ekf:
   # Predict the relative pose by the end-effector motion the encoders measured between
   # frames (not in the paper, which uses the constant-velocity model alone).
   ego_motion: false
+  # The still arm (docs/decoupled_ekf.md, "A precise finish"): while the flange moved less
+  # than this between two frames by the encoders (at 30 Hz: 3 mm/s and 0.86 deg/s, a few
+  # encoder steps of 1e-4 rad at the arm's 0.3-0.5 m levers), the pose is moved by that
+  # measured motion with the rates held at zero and no process noise, so it integrates every
+  # frame of the still phase. 0 for either turns it off.
+  still_translation: 1.0e-4    # m per frame
+  still_rotation: 5.0e-4       # rad per frame
 
 model_ekf:
   # Multiplies R_k propagated from the pixel noise: 1, no factor. Disjoint pairs are

@@ -44,3 +44,25 @@ prediction:
   min_half_size_px: 6.0
   max_half_size_px: 60.0
   include_model_covariance: true   # the model EKF's point covariance widens the windows
+
+# The hand-eye pose X_EC refined online from the target the loop servos to
+# (docs/decoupled_ekf.md, "Hand-eye refined online"): the views the loop makes anyway, with
+# the encoders' X_BE, adjusted together (model, target pose, X_EC); once every axis of X_EC's
+# std is within the trusted_* figures and the residuals fit the pixel noise, the estimator
+# restarts with it and TARGET_MODEL carries it (hand_eye_state REFINED).
+hand_eye:
+  enabled: true
+  view_interval_s: 0.03          # s of image time between the views kept (every 30 Hz frame)
+  min_view_translation: 0.001    # m: a view is kept only once the flange moved this much
+  min_view_rotation: 0.0035      # rad (0.2 deg) or turned this much since the last kept one
+  max_views: 300                 # when full, every second view goes and the interval doubles
+  min_views: 30
+  refine_interval_s: 1.0         # s of image time between adjustments
+  max_iterations: 30
+  prior_translation_std: 0.02    # m per axis: camera.yaml's X_EC is taken to be within this
+  prior_rotation_std: 0.17       # rad per axis (~10 deg)
+  # An X_EC error enters X_EO = X_EC X_CO, and so the final error, one to one: trusted at half
+  # the finish's accuracy (0.1 mm, 0.03 deg), the other half left to the pose estimate.
+  trusted_translation_std: 5.0e-5  # m, every axis of C
+  trusted_rotation_std: 2.6e-4     # rad (0.015 deg), every axis
+  max_rms_ratio: 1.5             # residual RMS at most this times pose_ekf.pixel_std

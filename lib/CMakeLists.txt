@@ -83,7 +83,7 @@ pbvs_add_folder(analysis DEPS geometry camera target estimation)
 pbvs_add_folder(tracking DEPS bus config lcm_bridge runtime LIBS ${PBVS_VISP})
 pbvs_add_folder(control DEPS geometry camera robot bus config lcm_bridge runtime LIBS ${PBVS_VISP})
 pbvs_add_folder(estimator_node
-                DEPS geometry robot target estimation bus config lcm_bridge runtime)
+                DEPS geometry camera robot target estimation analysis bus config lcm_bridge runtime)
 pbvs_add_folder(robot_driver DEPS robot bus config lcm_bridge runtime)
 pbvs_add_folder(camera_driver DEPS camera bus config lcm_bridge LIBS ${PBVS_VISP} ${PBVS_OPENCV})
 pbvs_add_folder(calibration DEPS geometry camera robot lcm_bridge LIBS ${PBVS_VISP} ${PBVS_OPENCV})

@@ -34,6 +34,8 @@ void Serialize(Archive* a, PoseEkfOptions* o) {
   a->Visit("min_features", &o->min_features);
   a->Visit("gate_chi2", &o->gate_chi2);
   a->Visit("ego_motion", &o->ego_motion);
+  a->Visit("still_translation", &o->still_translation);
+  a->Visit("still_rotation", &o->still_rotation);
 }
 
 template <typename Archive>

@@ -58,6 +58,9 @@ void Serialize(Archive* a, TargetExcitationOptions* o) {
   a->Visit("min_scale", &o->min_scale);
   a->Visit("shrink_factor", &o->shrink_factor);
   a->Visit("centre_speed", &o->centre_speed);
+  a->Visit("depth_amplitude", &o->depth_amplitude);
+  a->Visit("aim_amplitude", &o->aim_amplitude);
+  a->VisitScaled("roll_amplitude_deg", &o->roll_amplitude, kRadiansPerDegree);
   a->Visit("replan_period", &o->replan_period);
   a->Visit("samples", &o->samples);
 }

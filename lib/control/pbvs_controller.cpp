@@ -101,8 +101,9 @@ PbvsController::PbvsController(const SerialArmOptions& arm, const Pose& X_EC,
                                const JointVector& home_position,
                                const PbvsControllerOptions& options)
     : arm_(arm), X_EC_(X_EC), home_position_(home_position), options_(options),
-      law_(PbvsLawOptions{options.gain, options.priority, X_EC,
-                          PbvsTranslationFeature::kTargetPoint, options.align_before_approach}) {
+      law_(std::make_unique<PbvsLaw>(
+          PbvsLawOptions{options.gain, options.priority, X_EC,
+                         PbvsTranslationFeature::kTargetPoint, options.align_before_approach})) {
   options_.Validate();
   if (!IsRigid(X_EC_)) {
     throw std::invalid_argument("PBVS controller X_EC: expected a finite rigid pose");
@@ -114,6 +115,11 @@ PbvsController::PbvsController(const SerialArmOptions& arm, const Pose& X_EC,
   }
   startup_check_ = CheckDesiredPoseSanity(arm_, X_EC_, options_.X_EO_desired,
                                           options_.reachability);
+}
+
+Vector3 PbvsController::ServoPoint() const {
+  return model_ && model_->points_O.cols() > 0 ? Vector3(model_->points_O.rowwise().mean())
+                                               : Vector3::Zero();
 }
 
 // ---- inputs ----
@@ -142,7 +148,27 @@ void PbvsController::RejectRobotStatus(const std::string& reason) {
   robot_status_invalid_ = reason.empty() ? "ROBOT_STATUS rejected" : reason;
 }
 
-void PbvsController::OnModel(const ModelEstimate& model) { model_ = model; }
+void PbvsController::OnModel(const ModelEstimate& model) {
+  model_ = model;
+  // The estimator refined X_EC from the target (TARGET_MODEL.hand_eye_state REFINED): the
+  // servo frame, the excitation plan and the predicted images use it from now on. The goal
+  // X_EO* is in E and does not depend on it.
+  if (model.hand_eye_state == HandEyeState::kRefined && IsRigid(model.X_EC) &&
+      !model.X_EC.isApprox(X_EC_, 1e-12)) {
+    const Pose X_CC = X_EC_.inverse(Eigen::Isometry) * model.X_EC;
+    std::ostringstream event;
+    event << "using the X_EC the estimator refined from the target ("
+          << Fixed(1e3 * X_CC.translation().norm(), 2) << " mm, "
+          << Fixed(kDegreesPerRadian * Eigen::AngleAxisd(X_CC.linear()).angle(), 3)
+          << " deg from the one in use)";
+    pending_events_.push_back(event.str());
+    X_EC_ = model.X_EC;
+    x_ec_refined_ = true;
+    law_ = std::make_unique<PbvsLaw>(PbvsLawOptions{
+        options_.gain, options_.priority, X_EC_, PbvsTranslationFeature::kTargetPoint,
+        options_.align_before_approach});
+  }
+}
 
 void PbvsController::RejectPose(const std::string& reason) {
   pose_invalid_ = reason.empty() ? "TARGET_POSE rejected" : reason;
@@ -299,7 +325,11 @@ std::string PbvsController::ModelSummary() const {
   text << "model std " << Fixed(1e3 * max_std, 2) << " mm "
        << (model_->converged ? "within " : "above ") << Fixed(1e3 * model_->converged_std, 2)
        << " mm after " << model_->update_count << " updates";
-  if (!model_->converged && !model_->last_skip_reason.empty()) {
+  if (!model_->converged && !model_->consistency_warning.empty()) {
+    // The std may be within the threshold: what withholds convergence is the estimator's
+    // check of its innovations against the pixel noise.
+    text << "; convergence withheld: " << model_->consistency_warning;
+  } else if (!model_->converged && !model_->last_skip_reason.empty()) {
     text << " (last update skipped: " << model_->last_skip_reason << ")";
   }
   return text.str();
@@ -499,9 +529,14 @@ void PbvsController::TryStartServo(int64_t now_utime, ControllerOutput* out) {
   // From where the arm is first (the branch it would servo on), then the other branches.
   std::vector<JointVector> seeds = ReachabilitySeeds(arm_, q);
   seeds.push_back(home_position_);
-  const ReachabilityResult reach =
-      CheckDesiredPoseReachable(arm_, X_BO, options_.X_EO_desired, seeds, options_.reachability);
+  // The point the law holds exact (the model's centroid, pbvs_law.h kTargetPoint) where the
+  // goal puts it in E*: the reach check holds the same point, so a goal it accepts with a
+  // rotation released is the pose the law converges to.
+  const Vector3 p_EP_desired = options_.X_EO_desired * ServoPoint();
+  const ReachabilityResult reach = CheckDesiredPoseReachable(
+      arm_, X_BO, options_.X_EO_desired, seeds, options_.reachability, p_EP_desired);
   reach_message_ = reach.message;
+  released_theta_u_ = reach.released_theta_u;
   if (!reach.reachable) {
     const std::string reason = "refusing to servo: " + reach.message;
     if (mode_ == ServoMode::kExcite) {
@@ -547,6 +582,8 @@ void PbvsController::ReExcite(int64_t now_utime, ControllerOutput* out) {
 }
 
 void PbvsController::Update(int64_t now_utime, ControllerOutput* out) {
+  for (std::string& event : pending_events_) out->events.push_back(std::move(event));
+  pending_events_.clear();
   if (!startup_check_.reachable) return;  // refused for good: WAIT, no commands
   // Servoing needs a TRACKING estimate; the excitation does not use the pose, and may run on
   // an INITIALISING one if so configured (a two-view estimator start needs the motion).
@@ -622,10 +659,8 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   try {
     // The model's centroid moves on a straight line in the camera (pbvs_law.h): the target
     // stays in view. Before a model, the target frame's origin.
-    const Vector3 p_OP = model_ && model_->points_O.cols() > 0
-                             ? Vector3(model_->points_O.rowwise().mean())
-                             : Vector3::Zero();
-    step = law_.Compute(pose_->X_EO, options_.X_EO_desired, FlangeJacobian(arm_, q), p_OP);
+    step = law_->Compute(pose_->X_EO, options_.X_EO_desired, FlangeJacobian(arm_, q),
+                        ServoPoint());
   } catch (const std::exception& e) {
     // Inputs are checked before; this is the last line, so the arm holds rather than
     // the process dying mid-motion.
@@ -681,8 +716,10 @@ std::optional<RobotCommand> PbvsController::ServoCommand(int64_t now_utime,
   const bool at_rest = t_norm <= options_.converged_translation &&
                        r_norm <= options_.converged_rotation;
   last_unreachable_translation_ = unreachable.head<3>().norm();
+  // The rotation the goal released (reachability.h) is not the servo's to take out.
   const bool reached = last_unreachable_translation_ <= options_.reachability.position_tolerance &&
-                       last_unreachable_rotation_ <= options_.reachability.rotation_tolerance;
+                       last_unreachable_rotation_ <= options_.reachability.rotation_tolerance +
+                                                         released_theta_u_.norm();
   const bool within = at_rest && reached;
   // At rest short of the goal: nothing the law can still take out, more than the goal was
   // accepted with left (a joint limit or another branch of the arm in the way).
@@ -783,6 +820,7 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
   status.publish_utime = now_utime;
   status.mode = mode_;
   status.X_EO_desired = options_.X_EO_desired;
+  status.released_theta_u = released_theta_u_;
   if (pose_) {
     status.utime = pose_->utime;
     const PbvsError error = ComputePbvsError(pose_->X_EO, options_.X_EO_desired);
@@ -881,7 +919,12 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
           << " deg";
       if (last_unreachable_rotation_ > 1e-6) {
         msg << " (" << Fixed(kDegreesPerRadian * last_unreachable_rotation_, 3)
-            << " deg of it the arm cannot turn)";
+            << " deg of it the arm cannot turn";
+        if (released_theta_u_.norm() > options_.reachability.rotation_tolerance) {
+          msg << ": the goal releases " << Fixed(kDegreesPerRadian * released_theta_u_.norm(), 3)
+              << " deg about the axis the arm lacks";
+        }
+        msg << ")";
       }
       msg << "; regulating";
       break;
@@ -891,6 +934,7 @@ void PbvsController::FillStatus(int64_t now_utime, ControllerOutput* out) const 
           << ToString(resume_mode_) << ": " << hold_reason_;
       break;
   }
+  if (x_ec_refined_) msg << "; X_EC refined from the target";
   status.message = msg.str();
 }
 

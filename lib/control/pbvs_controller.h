@@ -61,6 +61,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -185,6 +186,9 @@ class PbvsController {
   std::string FeaturesOutOfView() const;
   // The plan's view of the target: the pose carried into B by the latest joints.
   std::optional<ExcitationTarget> EstimatedTarget() const;
+  // The target point the law servoes (m, in O): the model's centroid, before a model the
+  // target frame's origin.
+  Vector3 ServoPoint() const;
   // Where the servo will put the camera for that target: X_BC* = X_BO X_EO*^-1 X_EC.
   Pose GoalCameraPose(const ExcitationTarget& target) const;
 
@@ -211,7 +215,9 @@ class PbvsController {
   Pose X_EC_;
   JointVector home_position_;
   PbvsControllerOptions options_;
-  PbvsLaw law_;
+  std::unique_ptr<PbvsLaw> law_;  // rebuilt when X_EC is refined (its servo frame)
+  bool x_ec_refined_ = false;      // X_EC_ is the estimator's refinement, not camera.yaml's
+  std::vector<std::string> pending_events_;  // from OnModel, logged by the next Update
   ReachabilityResult startup_check_;
 
   std::optional<RobotStatus> robot_status_;
@@ -250,6 +256,9 @@ class PbvsController {
   double last_gain_ = 0.0;
   double last_velocity_scale_ = 1.0;
   double last_unreachable_rotation_ = 0.0;  // rad, the error the arm cannot turn out
+  // rad, theta*u in E*: the rotation the accepted goal releases (reachability.h), zero
+  // before a goal is accepted or when the arm reaches it whole.
+  Vector3 released_theta_u_ = Vector3::Zero();
   double last_unreachable_translation_ = 0.0;  // m, likewise
   int stalled_count_ = 0;  // poses in a row at rest short of the goal
   int clamped_joint_ = -1;  // the joint the limits clamped in the last servo step, or -1

@@ -2,6 +2,7 @@
 
 #include "geometry/so3.h"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -13,6 +14,31 @@ namespace pbvs {
 namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
+
+// The arm with its flange moved to the point Q fixed in E at p_EQ: its flange pose task is
+// "Q at p_BQ*, R_BE at R_BE*", and a solver that holds its position holds Q.
+SerialArm WithFlangePoint(const SerialArm& arm, const Vector3& p_EQ) {
+  SerialArmOptions options = arm.options();
+  options.X_NE = options.X_NE * MakePose(Matrix3::Identity(), p_EQ);
+  return SerialArm(options);
+}
+
+// The rotation the joints could still take out of r (rotation vector in B) with the flange
+// point held: r's projection onto the range of J_r (I - J_t^+ J_t), J = [J_t; J_r] the
+// geometric Jacobian in B of the arm whose flange point is held. Zero at the constrained
+// optimum; not zero where a joint limit, not the arm's design, leaves the rotation.
+Vector3 RotationTheJointsCouldTakeOut(const SerialArm& arm, const JointVector& q,
+                                      const Vector3& r) {
+  const ArmJacobian J = arm.Jacobian(q);
+  const Eigen::MatrixXd J_t = J.topRows<3>();
+  const Eigen::MatrixXd J_r = J.bottomRows<3>();
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_t_inverse(J_t);
+  const Eigen::MatrixXd P_t =
+      Eigen::MatrixXd::Identity(q.size(), q.size()) - J_t_inverse.pseudoInverse() * J_t;
+  const Eigen::MatrixXd A = J_r * P_t;
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> A_inverse(A);
+  return A * (A_inverse.pseudoInverse() * r);
+}
 
 }  // namespace
 
@@ -30,6 +56,9 @@ void ReachabilityOptions::Validate() const {
   } else if (!(std::isfinite(limit_margin) && limit_margin >= 0.0)) {
     msg << "reachability limit_margin: expected a finite number >= 0 rad, received "
         << limit_margin;
+  } else if (!(max_released_rotation >= 0.0 && max_released_rotation <= M_PI)) {
+    msg << "reachability max_released_rotation: expected a number in [0, pi] rad, received "
+        << max_released_rotation;
   } else {
     return;
   }
@@ -90,9 +119,13 @@ ReachabilityResult CheckDesiredPoseSanity(const SerialArm& arm, const Pose& X_EC
 ReachabilityResult CheckDesiredPoseReachable(const SerialArm& arm, const Pose& X_BO,
                                              const Pose& X_EO_desired,
                                              const std::vector<JointVector>& seeds,
-                                             const ReachabilityOptions& options) {
+                                             const ReachabilityOptions& options,
+                                             const Vector3& p_EP_desired) {
   options.Validate();
   if (seeds.empty()) throw std::invalid_argument("reachability: expected >= 1 IK seed");
+  if (!p_EP_desired.allFinite()) {
+    throw std::invalid_argument("reachability p_EP_desired: expected finite numbers (m)");
+  }
   ReachabilityResult result;
   std::ostringstream msg;
   if (!IsRigid(X_BO) || !IsRigid(X_EO_desired)) {
@@ -123,17 +156,53 @@ ReachabilityResult CheckDesiredPoseReachable(const SerialArm& arm, const Pose& X
       result.rotation_error = ik.rotation_error;
     }
   }
+  // The best answer refined with the servo point P held (position first): the rotation then
+  // as close as the joints that keep P allow. A weighted least squares with a rotation weight
+  // so small (1e-3 m/rad) that P's residual is below 1e-9 m whatever rotation is left.
+  const SerialArm held = WithFlangePoint(arm, p_EP_desired);
+  const Pose X_BQ_desired = result.X_BE_desired * MakePose(Matrix3::Identity(), p_EP_desired);
+  IkOptions held_options = ik_options;
+  held_options.rotation_weight = 1e-3;
+  held_options.damping = 1e-12;
+  const IkResult refined = SolveInverseKinematics(held, X_BQ_desired, result.q_goal, held_options);
+  if (refined.position_error <= options.position_tolerance &&
+      (arm.WithinLimits(refined.q, options.limit_margin) ||
+       !arm.WithinLimits(result.q_goal, options.limit_margin))) {
+    result.q_goal = refined.q;
+  }
+  result.X_BE_goal = arm.ForwardKinematics(result.q_goal);
+  result.position_error = ((result.X_BE_goal * p_EP_desired) - X_BQ_desired.translation()).norm();
+  const Matrix3 R_EdEg = result.X_BE_desired.linear().transpose() * result.X_BE_goal.linear();
+  const Eigen::AngleAxisd released(R_EdEg);
+  result.rotation_error = released.angle();
+  // The rotation left, as the rotation vector log(R_BEg R_BE*^T) in B.
+  const Vector3 r_B = result.X_BE_desired.linear() * (released.angle() * released.axis());
+  const double could_take_out =
+      RotationTheJointsCouldTakeOut(held, result.q_goal, r_B).norm();
+
   const Vector3 p_BE = result.X_BE_desired.translation();
   const Vector3 z_E = result.X_BE_desired.linear().col(2);
   msg << "the goal flange pose X_BE* = X_BO * X_EO*^-1 (p_BE* = [" << p_BE.transpose()
       << "] m, flange axis z_E in B = [" << z_E.transpose() << "])";
-  if (result.position_error > options.position_tolerance ||
-      result.rotation_error > options.rotation_tolerance) {
+  const bool rotation_whole = result.rotation_error <= options.rotation_tolerance;
+  const bool releasable = result.rotation_error <= options.max_released_rotation &&
+                          could_take_out <= options.rotation_tolerance;
+  if (result.position_error > options.position_tolerance || !(rotation_whole || releasable)) {
     msg << " is out of the arm's reach: the closest the arm gets is "
         << 1e3 * result.position_error << " mm and "
         << kDegreesPerRadian * result.rotation_error << " deg away, expected at most "
         << 1e3 * options.position_tolerance << " mm and "
         << kDegreesPerRadian * options.rotation_tolerance << " deg";
+    if (result.position_error <= options.position_tolerance) {
+      if (result.rotation_error > options.max_released_rotation) {
+        msg << " (or a release of at most " << kDegreesPerRadian * options.max_released_rotation
+            << " deg of the rotation the arm lacks: max_released_rotation)";
+      } else {
+        msg << " (" << kDegreesPerRadian * could_take_out
+            << " deg of it is a rotation the joints could make but do not reach: a joint "
+               "limit in the way)";
+      }
+    }
   } else if (!arm.WithinLimits(result.q_goal, options.limit_margin)) {
     msg << " needs joints [" << result.q_goal.transpose()
         << "] rad, expected every joint at least " << options.limit_margin
@@ -149,6 +218,12 @@ ReachabilityResult CheckDesiredPoseReachable(const SerialArm& arm, const Pose& X
   } else {
     result.reachable = true;
     msg << " is reachable at q = [" << result.q_goal.transpose() << "] rad";
+    if (!rotation_whole) {
+      result.released_theta_u = released.angle() * released.axis();
+      msg << " with " << kDegreesPerRadian * result.rotation_error
+          << " deg released about [" << released.axis().transpose()
+          << "] in E* (the rotation the arm lacks there; the servo point is exact)";
+    }
   }
   result.message = msg.str();
   return result;

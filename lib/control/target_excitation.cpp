@@ -61,6 +61,12 @@ void TargetExcitationOptions::Validate() const {
   Require(shrink_factor > 0.0 && shrink_factor < 1.0, "shrink_factor", "a share in (0, 1)",
           shrink_factor);
   Require(positive(centre_speed), "centre_speed", "a speed > 0 m/s", centre_speed);
+  Require(std::isfinite(depth_amplitude) && depth_amplitude >= 0.0, "depth_amplitude",
+          "a number >= 0 m", depth_amplitude);
+  Require(std::isfinite(aim_amplitude) && aim_amplitude >= 0.0, "aim_amplitude",
+          "a number >= 0 m", aim_amplitude);
+  Require(std::isfinite(roll_amplitude) && roll_amplitude >= 0.0 && roll_amplitude < M_PI,
+          "roll_amplitude", "an angle in [0, 180) deg", roll_amplitude * kDegreesPerRadian);
   Require(positive(replan_period), "replan_period", "a time > 0 s", replan_period);
   Require(samples >= 8, "samples", "an integer >= 8", samples);
 }
@@ -85,12 +91,24 @@ Vector3 ConeGeometry::XReference(double roll) const {
   return std::cos(roll) * across_u_B + std::sin(roll) * axis_B.cross(across_u_B);
 }
 
+double ConeGeometry::RollWobble(double phase, const Eigen::Vector2d& scale) const {
+  return std::max(0.0, scale.minCoeff()) * roll_amplitude * std::sin(phase + 0.25 * M_PI);
+}
+
+Vector3 ConeGeometry::AimPoint(double phase, const Eigen::Vector2d& scale) const {
+  const double s = std::max(0.0, scale.minCoeff());
+  return centre_B + s * aim_amplitude *
+                        (std::cos(3.0 * phase) * across_u_B + std::sin(3.0 * phase) * across_v_B);
+}
+
 Vector3 ConeGeometry::CameraPosition(double phase, const Eigen::Vector2d& scale,
                                      const Eigen::Vector2d& alpha) const {
   const Vector3 direction = axis_B +
                             std::tan(scale.x() * alpha.x() * std::cos(phase)) * across_u_B +
                             std::tan(scale.y() * alpha.y() * std::sin(phase)) * across_v_B;
-  return centre_B + depth * direction.normalized();
+  const double s = std::max(0.0, scale.minCoeff());
+  return AimPoint(phase, scale) +
+         (depth + s * depth_amplitude * std::sin(2.0 * phase)) * direction.normalized();
 }
 
 TargetExcitation::TargetExcitation(const SerialArm& arm, const Pose& X_EC,
@@ -179,7 +197,8 @@ std::optional<TargetExcitation::ConeFailure> TargetExcitation::CheckCone(
     };
     const Vector3 p_BC = cone.CameraPosition(phi, scale, alpha);
     const std::optional<JointVector> solved =
-        SolveView(p_BC, cone.centre_B, cone.XReference(roll), cone.depth, q);
+        SolveView(p_BC, cone.AimPoint(phi, scale),
+                  cone.XReference(roll + cone.RollWobble(phi, scale)), cone.depth, q);
     if (!solved) {
       return fail("the arm cannot put the camera at [" + Fixed(p_BC.x(), 3) + ", " +
                   Fixed(p_BC.y(), 3) + ", " + Fixed(p_BC.z(), 3) + "] m looking at the target " +
@@ -310,6 +329,9 @@ ExcitationPlanReport TargetExcitation::Start(const JointVector& q_start,
   // translation any arm can make (the target may start anywhere in the image).
   cone.axis_B = -X_BC.linear().col(2);
   cone.depth = (X_BC.inverse(Eigen::Isometry) * cone.centre_B).z();
+  cone.depth_amplitude = options_.depth_amplitude;
+  cone.aim_amplitude = options_.aim_amplitude;
+  cone.roll_amplitude = options_.roll_amplitude;
   ExcitationPlanReport report;
   if (!(cone.depth > 1e-3)) {
     report.message = "no excitation: the estimated target centre is not in front of the camera";
@@ -390,7 +412,8 @@ JointVector TargetExcitation::Step(double dt) {
   roll_ = MoveTowards(roll_, planned_roll_, RollRate() * dt);
   const Vector3 p_BC = cone_.CameraPosition(phase_, scale_, 0.5 * options_.parallax);
   const std::optional<JointVector> q =
-      SolveView(p_BC, cone_.centre_B, cone_.XReference(roll_), cone_.depth, q_path_);
+      SolveView(p_BC, cone_.AimPoint(phase_, scale_),
+                cone_.XReference(roll_ + cone_.RollWobble(phase_, scale_)), cone_.depth, q_path_);
   if (!q) {
     std::ostringstream msg;
     msg << "the arm cannot follow the excitation: no look-at solution for the camera at ["

@@ -44,6 +44,20 @@ struct TargetExcitationOptions {
   double min_scale = 0.25;          // (0, 1]: the smallest share of `parallax` tried
   double shrink_factor = 0.8;       // (0, 1): each try's share of the previous
   double centre_speed = 0.02;       // m/s, > 0
+  // What makes the hand-eye pose observable from the target (docs/decoupled_ekf.md,
+  // "Hand-eye observability"): a cone about the line of sight at constant depth, always aimed
+  // at the target centre, trades X_EC's translation along the optical axis with the model's
+  // scale, whatever its duration. The depth therefore changes by depth_amplitude (m, >= 0) at
+  // twice the cone's frequency and the aim point circles the centre by aim_amplitude (m, >= 0)
+  // at three times it, both scaled like the parallax: one period still holds the whole
+  // motion, so the feasibility checks below cover it. 0 for both: the plain cone.
+  double depth_amplitude = 0.0;
+  double aim_amplitude = 0.0;
+  // ... and the view turns about the line of sight by roll_amplitude (rad, >= 0) once per
+  // period on top of its turn towards the goal's roll: the rotation about the optical axis
+  // that makes X_EC's translation across the axis observable. A 5-joint arm makes it only in
+  // part (its look-at leaves no joint for it; the least-squares view trades a little aim).
+  double roll_amplitude = 0.0;
   // s, > 0: a new estimate re-plans at most this often (a plan is ~40-300 look-at solutions;
   // the all-images estimator changes the model on every frame).
   double replan_period = 1.0;
@@ -79,7 +93,16 @@ struct ConeGeometry {
   Vector3 across_u_B = Vector3::UnitX();  // e_u, unit, perpendicular to a
   Vector3 across_v_B = Vector3::UnitY();  // e_v = a x e_u
   double depth = 0.3;                  // D, m
-  // The camera centre at phase phi (rad) and scales s, for half-angles alpha (rad).
+  double depth_amplitude = 0.0;        // m, TargetExcitationOptions::depth_amplitude
+  double aim_amplitude = 0.0;          // m, TargetExcitationOptions::aim_amplitude
+  double roll_amplitude = 0.0;         // rad, TargetExcitationOptions::roll_amplitude
+  // The views' extra turn about the axis at phase phi: s a_roll sin(phi + pi/4).
+  double RollWobble(double phase, const Eigen::Vector2d& scale) const;
+  // The point the camera looks at, phase phi: c + s a_aim (cos 3phi e_u + sin 3phi e_v),
+  // s = min(scale) (ramped like the parallax).
+  Vector3 AimPoint(double phase, const Eigen::Vector2d& scale) const;
+  // The camera centre at phase phi (rad) and scales s, for half-angles alpha (rad): on the
+  // cone's ray at depth D + s a_depth sin(2 phi) from the aim point.
   Vector3 CameraPosition(double phase, const Eigen::Vector2d& scale,
                          const Eigen::Vector2d& alpha) const;
 };

@@ -1,5 +1,6 @@
 #include "estimation/decoupled_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include "estimation/core/pose_from_model.h"
 #include "estimation/core/pose_reseed.h"
 #include "estimation/core/view_checks.h"
+#include "geometry/so3.h"
 #include "target/target_frame.h"
 
 namespace pbvs {
@@ -95,11 +97,24 @@ EstimatorFrameReport DecoupledEstimator::Step(const View& view) {
     return report;
   }
   const double dt = 1e-6 * static_cast<double>(view.utime - last_utime_);
-  if (options_.pose_ekf.ego_motion && !history_.empty()) {
+  const bool was_still = still_;
+  still_ = false;
+  if (!history_.empty() && options_.pose_ekf.still_enabled()) {
+    const Pose X_EkEkm1 = view.X_BE.inverse() * history_.back().X_BE;
+    still_ = X_EkEkm1.translation().norm() < options_.pose_ekf.still_translation &&
+             Eigen::AngleAxisd(X_EkEkm1.linear()).angle() < options_.pose_ekf.still_rotation;
+  }
+  if (was_still && !still_) pose_ekf_.ReleaseRates();
+  if (still_) {
+    // docs/decoupled_ekf.md, "A precise finish": the arm still, the target static.
+    pose_ekf_.PredictStill(view.X_BE.inverse() * history_.back().X_BE);
+    ++still_frames_;
+  } else if (options_.pose_ekf.ego_motion && !history_.empty()) {
     pose_ekf_.PredictWithEgoMotion(dt, view.X_BE.inverse() * history_.back().X_BE);
   } else {
     pose_ekf_.Predict(dt);
   }
+  if (!still_) still_frames_ = 0;
   last_utime_ = view.utime;
   if (tracking_.status() == EstimatorStatus::kLost) ReacquirePose(view, &report);
   if (!report.reacquire_refusal.empty()) {
@@ -158,6 +173,47 @@ void DecoupledEstimator::StartFrom(const StartEstimate& start, const View& view)
   InitializeFrom(start.points_O, start.X_EO, start.model_std, view);
 }
 
+void DecoupledEstimator::RestartWithHandEye(const Pose& X_EC, const Eigen::VectorXd& beta_O,
+                                            const Eigen::MatrixXd& model_covariance,
+                                            const Pose& X_BO, const View& view) {
+  CheckRigid(X_EC, "decoupled EKF hand-eye restart: X_EC");
+  CheckRigid(X_BO, "decoupled EKF hand-eye restart: X_BO");
+  const int n = layout_.num_free();
+  if (beta_O.size() != n || !beta_O.allFinite() || model_covariance.rows() != n ||
+      model_covariance.cols() != n || !model_covariance.allFinite() ||
+      !model_covariance.isApprox(model_covariance.transpose(), 1e-9)) {
+    std::ostringstream msg;
+    msg << "decoupled EKF hand-eye restart: expected a finite model of " << n
+        << " coordinates and a finite symmetric " << n << " x " << n
+        << " covariance, received " << beta_O.size() << " and " << model_covariance.rows()
+        << " x " << model_covariance.cols();
+    throw std::invalid_argument(msg.str());
+  }
+  CheckStartView(kWho, view, has_frame_, last_utime_ - 1);
+  const PoseVector rates =
+      pose_ekf_.initialized() ? PoseRatesOf(pose_ekf_.state()) : PoseVector::Zero();
+  X_EC_ = X_EC;
+  pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
+  model_ekf_ = MakeModelEkf(camera_, layout_, options_);
+  model_ekf_.Initialize(beta_O, model_covariance, X_BO);
+  nis_monitor_.Reset();
+  model_points_O_ = model_ekf_.points_O();
+  ++model_version_;
+  pose_ekf_.Initialize(PoseVectorFromPose(view.X_BE.inverse() * X_BO), rates);
+  tracking_.Start(view.utime);
+  history_.clear();
+  history_.push_back(view);
+  has_frame_ = true;
+  last_utime_ = std::max(last_utime_, view.utime);
+  frames_since_init_ = 0;
+  update_retry_pending_ = false;
+  frames_retried_ = 0;
+  midpoint_anchor_.reset();
+  midpoint_pending_ = false;
+  still_ = false;
+  still_frames_ = 0;
+}
+
 void DecoupledEstimator::Reset() {
   pose_ekf_ = PoseEkf(camera_, X_EC_, options_.pose_ekf);
   model_ekf_ = MakeModelEkf(camera_, layout_, options_);
@@ -169,6 +225,8 @@ void DecoupledEstimator::Reset() {
   midpoint_pending_ = false;
   tracking_.Reset();
   frames_since_init_ = 0;
+  still_ = false;
+  still_frames_ = 0;
 }
 
 bool DecoupledEstimator::TrySwitchToMidpoint(const View& view) {

@@ -37,6 +37,16 @@ class DecoupledEstimator final : public TargetEstimator {
   // model_version() keeps counting, so that consumers see the new model as a change.
   void StartFrom(const StartEstimate& start, const View& view) override;
   void Reset() override;
+  // Starts again with another hand-eye pose X_EC (a refinement from the target,
+  // estimator_node/hand_eye_refiner.h) and the model, its covariance ((3p-6)^2) and the
+  // target pose X_BO found with it: the model EKF from them, the pose EKF at
+  // X_EO = X_BE^-1 X_BO for `view` (its rates kept), the history from `view` on. `view`
+  // must not be older than the last frame. Throws std::invalid_argument for a non-rigid
+  // pose, a model of the wrong size or a covariance that is not finite and symmetric.
+  void RestartWithHandEye(const Pose& X_EC, const Eigen::VectorXd& beta_O,
+                          const Eigen::MatrixXd& model_covariance, const Pose& X_BO,
+                          const View& view);
+  const Pose& X_EC() const { return X_EC_; }
 
   std::string name() const override { return "dekf"; }
   EstimatorStatus status() const override { return tracking_.status(); }
@@ -57,6 +67,10 @@ class DecoupledEstimator final : public TargetEstimator {
   const NisMonitor& nis_monitor() const { return nis_monitor_; }
   // Incremented by every change of the model the pose EKF uses.
   int model_version() const { return model_version_; }
+  // pose_ekf.still_*: the arm was still at the latest frame, and for how many frames in a row
+  // (the pose EKF integrating them, docs/decoupled_ekf.md "A precise finish").
+  bool still() const { return still_; }
+  int64_t still_frames() const { return still_frames_; }
   int64_t last_utime() const { return last_utime_; }
   const TargetLayout& layout() const { return layout_; }
   const EstimatorOptions& options() const { return options_; }
@@ -97,6 +111,8 @@ class DecoupledEstimator final : public TargetEstimator {
   bool update_retry_pending_ = false;  // retry_skipped_updates: the last scheduled one failed
   int frames_retried_ = 0;             // frames since the scheduled frame while retrying
   int model_version_ = 0;
+  bool still_ = false;
+  int64_t still_frames_ = 0;
 };
 
 }  // namespace pbvs

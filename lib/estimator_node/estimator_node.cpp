@@ -70,6 +70,7 @@ void EstimatorNodeOptions::Validate() const {
     throw std::invalid_argument(msg.str());
   }
   prediction.Validate();
+  hand_eye.Validate();
 }
 
 const char* ChannelOf(const EstimatorNodeMessage& message) {
@@ -106,7 +107,9 @@ EstimatorNode::EstimatorNode(const CameraConfig& camera, const RobotConfig& robo
       label_map_(layout_),
       feature_radii_(static_cast<size_t>(layout_.num_points()), 0.0),
       estimator_(PinholeCamera(camera.intrinsics), layout_, camera.X_EC, estimator),
-      joints_(arm_.num_joints(), options.joint_history) {
+      joints_(arm_.num_joints(), options.joint_history),
+      refiner_(PinholeCamera(camera.intrinsics), layout_, camera.X_EC,
+               estimator.pose_ekf.pixel_std, options.hand_eye) {
   options_.Validate();
   if (target.dot_diameters.size() == feature_radii_.size()) {
     for (size_t j = 0; j < feature_radii_.size(); ++j) {
@@ -397,6 +400,7 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
               ": re-initialising",
           now_utime);
   }
+  RefineHandEye(view, now_utime);
 
   const PoseEstimateStatus status_now = status();
   if (status_now != status_before && !report.initialized_now) {
@@ -439,6 +443,58 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
     std::optional<FeatureFrame> prediction = MakePrediction(frame, q, now_utime);
     if (prediction) Emit(std::move(*prediction), now_utime, out);
   }
+}
+
+void EstimatorNode::RefineHandEye(const View& view, int64_t now_utime) {
+  if (!options_.hand_eye.enabled) return;
+  if (!estimator_.initialized()) {
+    // A reset (a loss the kept model could not explain, a non-finite state): the views
+    // were of what may no longer be there.
+    if (refiner_.num_views() > 0) refiner_.Clear();
+    return;
+  }
+  // Views from the first model update on: before it the model is the rough start's, too far
+  // off for the adjustment to start from.
+  if (estimator_.model_ekf().num_updates() == 0 && !applied_) return;
+  refiner_.AddView(view);
+  const Pose X_BO = view.X_BE * estimator_.X_EO();
+  std::optional<HandEyeRefinement> refinement =
+      refiner_.MaybeRefine(view.utime, estimator_.points_O(), X_BO, estimator_.X_EC());
+  if (!refinement) return;
+  ++counters_.hand_eye_refinements;
+  refinement_ = refinement;
+  if (hand_eye_state_ == HandEyeState::kConfig) hand_eye_state_ = HandEyeState::kRefining;
+  bool apply = refinement->trusted && refinement->model_covariance.size() > 0;
+  if (apply && applied_) {
+    // Only a refinement that says the one in use is wrong, or knows it twice as well,
+    // replaces it: a difference beyond 3 of the new stds on some axis of C, or every std at
+    // most half the applied one's (restarting the filters costs their state).
+    const Pose X_CC = applied_->X_EC.inverse(Eigen::Isometry) * refinement->X_EC;
+    const Eigen::AngleAxisd turn(X_CC.linear());
+    const Vector3 omega = turn.angle() * turn.axis();
+    const bool differs =
+        ((X_CC.translation().cwiseAbs().array() > 3.0 * refinement->translation_std.array()) ||
+         (omega.cwiseAbs().array() > 3.0 * refinement->rotation_std.array()))
+            .any();
+    const bool better =
+        (refinement->translation_std.array() <= 0.5 * applied_->translation_std.array()).all() &&
+        (refinement->rotation_std.array() <= 0.5 * applied_->rotation_std.array()).all();
+    apply = differs || better;
+  }
+  Event("hand_eye", refinement->message + (apply ? ": applied" : ""), now_utime);
+  if (!apply) return;
+  try {
+    estimator_.RestartWithHandEye(refinement->X_EC, refinement->beta_O,
+                                  refinement->model_covariance, refinement->X_BO, view);
+  } catch (const std::exception& e) {
+    ++counters_.estimator_errors;
+    Event("estimator_error", std::string("hand-eye restart failed: ") + e.what(), now_utime);
+    return;
+  }
+  ++counters_.hand_eye_applied;
+  applied_ = refinement;
+  hand_eye_state_ = HandEyeState::kRefined;
+  last_good_utime_ = view.utime;
 }
 
 void EstimatorNode::Emit(EstimatorNodeMessage message, int64_t now_utime,
@@ -492,6 +548,26 @@ ModelEstimate EstimatorNode::MakeModel(int64_t utime, int64_t now_utime) const {
   estimate.origin_label = layout_.origin_label();
   estimate.axis_label = layout_.axis_label();
   estimate.plane_label = layout_.plane_label();
+  // The monitor withholds `converged` (decoupled_estimator.h): say so, with the pixel noise
+  // the innovations fit and what usually makes them misfit.
+  const NisMonitor& nis = estimator_.nis_monitor();
+  if (nis.full() && std::isfinite(nis.nis_per_dof())) {
+    estimate.innovation_fit_px =
+        estimator_.options().pose_ekf.pixel_std * std::sqrt(nis.nis_per_dof());
+  }
+  estimate.X_EC = estimator_.X_EC();
+  if (applied_) {
+    estimate.std_p_EC = applied_->translation_std;
+    estimate.std_theta_EC = applied_->rotation_std;
+  }
+  estimate.hand_eye_state = hand_eye_state_;
+  if (refinement_) estimate.hand_eye_message = refinement_->message;
+  if (nis.too_large()) {
+    estimate.consistency_warning =
+        estimator_.consistency_warning() +
+        "; likely causes: camera.yaml's X_EC (the hand-eye calibration) or intrinsics off, "
+        "or the tracker's noise above pose_ekf.pixel_std";
+  }
   return estimate;
 }
 

@@ -31,6 +31,12 @@
 //     motion extrapolated from the encoders (end_effector_motion.h), else constant velocity.
 //     Nothing with a NaN or infinity is ever returned: such a message is counted and
 //     skipped, and a filter whose state is no longer finite is reset.
+//  6. hand_eye.enabled: every processed view of an initialised estimate whose model has been
+//     updated is offered to the hand-eye refiner (hand_eye_refiner.h); when a refinement is
+//     trusted the estimator restarts with its X_EC, model and target pose
+//     (DecoupledEstimator::RestartWithHandEye), and TARGET_MODEL carries the X_EC in use,
+//     its std and the latest refinement's message (hand_eye_state REFINED). A later
+//     refinement replaces it only if it differs by more than 3 of its stds on some axis.
 //
 // Time: every call takes `now_utime`, the caller's clock (the wall clock live, the log's event
 // timestamps in replay). It only stamps publish_utime and runs the frame wait; everything
@@ -50,6 +56,7 @@
 #include "estimation/decoupled_estimator.h"
 #include "estimator_node/feature_mapping.h"
 #include "estimator_node/feature_prediction.h"
+#include "estimator_node/hand_eye_refiner.h"
 #include "estimator_node/joint_history.h"
 #include "lcm_bridge/bus_types.h"
 #include "robot/serial_arm.h"
@@ -71,6 +78,7 @@ struct EstimatorNodeOptions {
   // (pose_ekf.ego_motion only; end_effector_motion.h).
   double joint_velocity_window_s = 0.05;
   FeaturePredictionOptions prediction;
+  HandEyeRefinerOptions hand_eye;  // X_EC refined from the target (6. above)
   void Validate() const;
 };
 
@@ -114,6 +122,8 @@ struct EstimatorNodeCounters {
   // With pose_ekf.ego_motion: predictions that fell back to constant velocity for want of
   // a joint velocity (too few ROBOT_STATUS samples in joint_velocity_window_s).
   int64_t ego_prediction_fallbacks = 0;
+  int64_t hand_eye_refinements = 0;  // adjustments run
+  int64_t hand_eye_applied = 0;      // of those, trusted and taken into the estimator
 };
 
 // One message to publish: TARGET_MODEL, TARGET_POSE or FEATURE_PREDICTION.
@@ -150,6 +160,10 @@ class EstimatorNode {
 
   const EstimatorNodeCounters& counters() const { return counters_; }
   const DecoupledEstimator& estimator() const { return estimator_; }
+  // The X_EC in use (camera.yaml's until a refinement is applied) and how it came to be.
+  const Pose& X_EC() const { return estimator_.X_EC(); }
+  HandEyeState hand_eye_state() const { return hand_eye_state_; }
+  const std::optional<HandEyeRefinement>& latest_refinement() const { return refinement_; }
   PoseEstimateStatus status() const;
   int num_waiting_frames() const { return static_cast<int>(waiting_.size()); }
   const EstimatorNodeOptions& options() const { return options_; }
@@ -174,6 +188,8 @@ class EstimatorNode {
   std::optional<FeatureFrame> MakePrediction(const FeatureFrame& frame, const JointVector& q,
                                              int64_t now_utime);
   void Event(const std::string& kind, const std::string& what, int64_t now_utime) const;
+  // 6. above, after the frame's estimator step.
+  void RefineHandEye(const View& view, int64_t now_utime);
 
   EstimatorNodeOptions options_;
   SerialArm arm_;
@@ -195,6 +211,10 @@ class EstimatorNode {
   int64_t last_model_publish_utime_ = 0;  // image time
   int64_t last_model_change_utime_ = 0;   // image time of the frame that changed the model
   std::string last_skip_reason_;  // the latest model update attempt's, "" if it updated
+  HandEyeRefiner refiner_;
+  HandEyeState hand_eye_state_ = HandEyeState::kConfig;
+  std::optional<HandEyeRefinement> refinement_;  // the latest
+  std::optional<HandEyeRefinement> applied_;     // the one in use
 };
 
 }  // namespace pbvs

@@ -25,6 +25,23 @@ void Serialize(Archive* a, FeaturePredictionOptions* o) {
 }
 
 template <typename Archive>
+void Serialize(Archive* a, HandEyeRefinerOptions* o) {
+  a->Visit("enabled", &o->enabled);
+  a->Visit("view_interval_s", &o->view_interval_s);
+  a->Visit("min_view_translation", &o->min_view_translation);
+  a->Visit("min_view_rotation", &o->min_view_rotation);
+  a->Visit("max_views", &o->max_views);
+  a->Visit("min_views", &o->min_views);
+  a->Visit("refine_interval_s", &o->refine_interval_s);
+  a->Visit("max_iterations", &o->max_iterations);
+  a->Visit("prior_translation_std", &o->prior_translation_std);
+  a->Visit("prior_rotation_std", &o->prior_rotation_std);
+  a->Visit("trusted_translation_std", &o->trusted_translation_std);
+  a->Visit("trusted_rotation_std", &o->trusted_rotation_std);
+  a->Visit("max_rms_ratio", &o->max_rms_ratio);
+}
+
+template <typename Archive>
 void Serialize(Archive* a, EstimatorNodeOptions* o) {
   a->Visit("joint_history_s", &o->joint_history.span_s);
   a->Visit("max_wait_s", &o->max_wait_s);
@@ -36,6 +53,7 @@ void Serialize(Archive* a, EstimatorNodeOptions* o) {
   a->Visit("publish_predictions", &o->publish_predictions);
   a->Visit("joint_velocity_window_s", &o->joint_velocity_window_s);
   a->VisitChild("prediction", &o->prediction, "valid feature prediction options");
+  a->VisitChild("hand_eye", &o->hand_eye, "valid hand-eye refinement options");
 }
 
 EstimatorNodeConfig LoadEstimatorNodeConfig(const std::string& path) {

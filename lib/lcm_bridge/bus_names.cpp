@@ -54,4 +54,16 @@ const char* ToString(ServoReason reason) {
   return "UNKNOWN";
 }
 
+const char* ToString(HandEyeState state) {
+  switch (state) {
+    case HandEyeState::kConfig:
+      return "CONFIG";
+    case HandEyeState::kRefining:
+      return "REFINING";
+    case HandEyeState::kRefined:
+      return "REFINED";
+  }
+  return "UNKNOWN";
+}
+
 }  // namespace pbvs

@@ -8,5 +8,6 @@ namespace pbvs {
 const char* ToString(PoseEstimateStatus status);  // "INITIALISING", "TRACKING", "LOST"
 const char* ToString(ServoMode mode);             // "WAIT", "EXCITE", ..., "HOLD"
 const char* ToString(ServoReason reason);         // "NONE", "ROBOT_STATUS", ..., "COMMAND"
+const char* ToString(HandEyeState state);         // "CONFIG", "REFINING", "REFINED"
 
 }  // namespace pbvs

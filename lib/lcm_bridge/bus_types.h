@@ -116,6 +116,9 @@ struct PoseEstimate {
   int num_features_used = 0;
 };
 
+// Values match target_model_t::HAND_EYE_*.
+enum class HandEyeState : int8_t { kConfig = 0, kRefining = 1, kRefined = 2 };
+
 struct ModelEstimate {
   int64_t utime = 0;          // us; exposure time of the latest image used
   int64_t publish_utime = 0;  // us
@@ -135,6 +138,17 @@ struct ModelEstimate {
   int origin_label = 0;
   int axis_label = 0;
   int plane_label = 0;
+  // Why `converged` is withheld by the innovations (NIS monitor), "" while they fit; the
+  // pixel noise they fit (px, 0 while unknown).
+  std::string consistency_warning;
+  double innovation_fit_px = 0.0;
+  // The X_EC in use and its std (m, rad, along/about C's axes; zero for camera.yaml's), how it
+  // came to be, and what the latest refinement found (target_model_t.hand_eye_*).
+  Pose X_EC = Pose::Identity();
+  Vector3 std_p_EC = Vector3::Zero();
+  Vector3 std_theta_EC = Vector3::Zero();
+  HandEyeState hand_eye_state = HandEyeState::kConfig;
+  std::string hand_eye_message;
 };
 
 // ---- PBVS_STATUS (servo_status_t) ----
@@ -165,6 +179,8 @@ struct ServoStatus {
   double error_translation_norm = 0.0;  // m
   double error_rotation_norm = 0.0;     // rad
   Pose X_EO_desired = Pose::Identity();
+  // rad, theta*u in E* of the rotation the goal releases (control/reachability.h).
+  Vector3 released_theta_u = Vector3::Zero();
   ServoReason reason = ServoReason::kNone;
   std::string message;
 };

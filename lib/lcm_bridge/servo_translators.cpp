@@ -41,6 +41,7 @@ void CheckServoStatus(const servo_status_t& message) {
                    /* non_negative = */ true);
   CheckFiniteArray("servo_status_t.desired_p_EO", message.desired_p_EO, 3);
   CheckFiniteArray("servo_status_t.desired_rpy_EO", message.desired_rpy_EO, 3);
+  CheckFiniteArray("servo_status_t.released_theta_u", message.released_theta_u, 3);
 }
 
 }  // namespace
@@ -57,6 +58,7 @@ ServoStatus FromLcm(const servo_status_t& message) {
   status.error_rotation_norm = message.error_rotation_norm;
   status.X_EO_desired = PoseFromFields("servo_status_t.desired_p_EO", message.desired_p_EO,
                                        "servo_status_t.desired_rpy_EO", message.desired_rpy_EO);
+  status.released_theta_u = Eigen::Map<const Vector3>(message.released_theta_u);
   status.reason = static_cast<ServoReason>(message.reason);
   status.message = LcmText(message.message);
   return status;
@@ -73,6 +75,7 @@ servo_status_t ToLcm(const ServoStatus& status) {
   message.error_rotation_norm = status.error_rotation_norm;
   PoseToFields("ServoStatus.X_EO_desired", status.X_EO_desired, message.desired_p_EO,
                message.desired_rpy_EO);
+  Eigen::Map<Vector3>(message.released_theta_u) = status.released_theta_u;
   message.reason = static_cast<int8_t>(status.reason);
   message.message = LcmText(status.message);
   CheckServoStatus(message);

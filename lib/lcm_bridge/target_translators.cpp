@@ -16,6 +16,9 @@ static_assert(static_cast<int>(PoseEstimateStatus::kInitialising) ==
               target_pose_t::STATUS_INITIALISING);
 static_assert(static_cast<int>(PoseEstimateStatus::kTracking) == target_pose_t::STATUS_TRACKING);
 static_assert(static_cast<int>(PoseEstimateStatus::kLost) == target_pose_t::STATUS_LOST);
+static_assert(static_cast<int>(HandEyeState::kConfig) == target_model_t::HAND_EYE_CONFIG);
+static_assert(static_cast<int>(HandEyeState::kRefining) == target_model_t::HAND_EYE_REFINING);
+static_assert(static_cast<int>(HandEyeState::kRefined) == target_model_t::HAND_EYE_REFINED);
 
 void CheckPose(const target_pose_t& message) {
   CheckNonNegative("target_pose_t.utime", message.utime);
@@ -57,6 +60,15 @@ void CheckModel(const target_model_t& message) {
   CheckNonNegative("target_model_t.skips_feature_missing", message.skips_feature_missing);
   CheckNonNegative("target_model_t.skips_low_parallax", message.skips_low_parallax);
   CheckNonNegative("target_model_t.skips_degenerate", message.skips_degenerate);
+  CheckFiniteArray("target_model_t.innovation_fit_px", &message.innovation_fit_px, 1,
+                   /* non_negative = */ true);
+  CheckFiniteArray("target_model_t.p_EC", message.p_EC, 3);
+  CheckFiniteArray("target_model_t.rpy_EC", message.rpy_EC, 3);
+  CheckFiniteArray("target_model_t.std_p_EC", message.std_p_EC, 3, /* non_negative = */ true);
+  CheckFiniteArray("target_model_t.std_theta_EC", message.std_theta_EC, 3,
+                   /* non_negative = */ true);
+  CheckEnumValue("target_model_t.hand_eye_state", message.hand_eye_state,
+                 {"HAND_EYE_CONFIG", "HAND_EYE_REFINING", "HAND_EYE_REFINED"});
   // An empty model (before initialisation) has no frame yet; a non-empty one is expressed in
   // the frame these three features define, so they must be distinct members of it.
   if (message.num_features > 0) {
@@ -141,6 +153,14 @@ ModelEstimate FromLcm(const target_model_t& message) {
   estimate.origin_label = message.origin_label;
   estimate.axis_label = message.axis_label;
   estimate.plane_label = message.plane_label;
+  estimate.consistency_warning = LcmText(message.consistency_warning);
+  estimate.innovation_fit_px = message.innovation_fit_px;
+  estimate.X_EC = PoseFromFields("target_model_t.p_EC", message.p_EC, "target_model_t.rpy_EC",
+                                 message.rpy_EC);
+  estimate.std_p_EC = Eigen::Map<const Vector3>(message.std_p_EC);
+  estimate.std_theta_EC = Eigen::Map<const Vector3>(message.std_theta_EC);
+  estimate.hand_eye_state = static_cast<HandEyeState>(message.hand_eye_state);
+  estimate.hand_eye_message = LcmText(message.hand_eye_message);
   return estimate;
 }
 
@@ -170,6 +190,13 @@ target_model_t ToLcm(const ModelEstimate& estimate) {
   message.origin_label = estimate.origin_label;
   message.axis_label = estimate.axis_label;
   message.plane_label = estimate.plane_label;
+  message.consistency_warning = LcmText(estimate.consistency_warning);
+  message.innovation_fit_px = estimate.innovation_fit_px;
+  PoseToFields("ModelEstimate.X_EC", estimate.X_EC, message.p_EC, message.rpy_EC);
+  Eigen::Map<Vector3>(message.std_p_EC) = estimate.std_p_EC;
+  Eigen::Map<Vector3>(message.std_theta_EC) = estimate.std_theta_EC;
+  message.hand_eye_state = static_cast<int8_t>(estimate.hand_eye_state);
+  message.hand_eye_message = LcmText(estimate.hand_eye_message);
   CheckModel(message);
   return message;
 }

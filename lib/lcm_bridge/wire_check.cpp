@@ -312,6 +312,11 @@ void CheckWire<target_model_t>(const void* data, std::size_t size, const WireLim
   wire.Skip("skips_*", 3 * kInt32);
   wire.String("last_skip_reason", limits.max_string_bytes);
   wire.Skip("origin_label, axis_label, plane_label", 3 * kInt32);
+  wire.String("consistency_warning", limits.max_string_bytes);
+  wire.Doubles("innovation_fit_px", 1);
+  wire.Doubles("p_EC, rpy_EC, std_p_EC, std_theta_EC", 12);
+  wire.Skip("hand_eye_state", kInt8);
+  wire.String("hand_eye_message", limits.max_string_bytes);
   wire.Auth(limits);
   wire.End();
 }
@@ -324,8 +329,9 @@ void CheckWire<servo_status_t>(const void* data, std::size_t size, const WireLim
   wire.Stamp("utime");
   wire.Stamp("publish_utime");
   wire.Skip("mode", kInt8);
-  // error_translation[3], error_theta_u[3], two norms, desired_p_EO[3], desired_rpy_EO[3].
-  wire.Doubles("error_*, desired_*", 14);
+  // error_translation[3], error_theta_u[3], two norms, desired_p_EO[3], desired_rpy_EO[3],
+  // released_theta_u[3].
+  wire.Doubles("error_*, desired_*, released_theta_u", 17);
   wire.Skip("reason", kInt8);
   wire.String("message", limits.max_string_bytes);
   wire.Auth(limits);

@@ -96,6 +96,8 @@ RunStatusSnapshot RunStatus::Take(int64_t now_utime) {
     s.model_updates = model_->update_count;
     s.model_skips =
         model_->skips_feature_missing + model_->skips_low_parallax + model_->skips_degenerate;
+    s.model_fit_px = model_->innovation_fit_px;
+    s.model_withheld = !model_->consistency_warning.empty();
   }
   // A window without commands shows the last one's delay (a hold publishes none).
   s.latency_s = window_latency_s_ ? window_latency_s_ : last_latency_s_;
@@ -132,6 +134,10 @@ std::string FormatStatusLine(const RunStatusSnapshot& s) {
     line << "std " << Fixed(*s.model_std_max_m * 1e3, 2) << " mm"
          << (s.model_converged ? " converged" : "") << " (" << s.model_updates << " updates, "
          << s.model_skips << " skips)";
+    if (s.model_withheld) {
+      line << " withheld: innovations fit " << Fixed(s.model_fit_px, 2)
+           << " px (X_EC, intrinsics or tracker noise?)";
+    }
   } else {
     line << "none yet";
   }
@@ -162,7 +168,9 @@ std::string StatusJson(const RunStatusSnapshot& s) {
        << ", \"pose_age_s\": " << OptionalJson(s.pose_age_s) << "}"
        << ", \"model\": {\"std_max_m\": " << OptionalJson(s.model_std_max_m)
        << ", \"converged\": " << (s.model_converged ? "true" : "false")
-       << ", \"updates\": " << s.model_updates << ", \"skips\": " << s.model_skips << "}"
+       << ", \"updates\": " << s.model_updates << ", \"skips\": " << s.model_skips
+       << ", \"innovation_fit_px\": " << Json(s.model_fit_px)
+       << ", \"withheld\": " << (s.model_withheld ? "true" : "false") << "}"
        << ", \"image_to_command_s\": " << OptionalJson(s.latency_s)
        << ", \"refused\": " << s.refused << ", \"missed_images\": " << s.missed_images
        << ", \"alert\": " << JsonString(s.alert) << ", \"silent\": [";

@@ -37,6 +37,9 @@ struct RunStatusSnapshot {
   bool model_converged = false;
   int model_updates = 0;
   int model_skips = 0;
+  // TARGET_MODEL's innovation fit (px, 0 unknown) and whether it withholds convergence.
+  double model_fit_px = 0.0;
+  bool model_withheld = false;
   std::optional<double> latency_s;       // the largest image-to-command delay since the last
                                          // snapshot (ROBOT_COMMAND utime - source_utime)
   int64_t refused = 0;                   // messages the processes' gates refused, summed

@@ -48,10 +48,14 @@ ClosedLoopSummary Summarise(const std::vector<ClosedLoopTrial>& trials) {
   ClosedLoopSummary s;
   s.trials = static_cast<int>(trials.size());
   std::vector<double> converged_time, servo_time, translation, rotation, holds, rmse_servo,
-      rmse_final, lost, wall;
+      rmse_final, lost, wall, released, told_ec, final_ec_mm, final_ec_deg, refined_time;
   for (const ClosedLoopTrial& t : trials) {
     if (t.goal_reachable) {
       ++s.reachable;
+      if (t.released_rotation > 0.0) {
+        ++s.released;
+        released.push_back(kDeg * t.released_rotation);
+      }
       if (t.converged) {
         ++s.reachable_converged;
         converged_time.push_back(t.time_to_converged);
@@ -67,6 +71,13 @@ ClosedLoopSummary Summarise(const std::vector<ClosedLoopTrial>& trials) {
     if (t.converged) {
       translation.push_back(kMm * t.final_translation_error);
       rotation.push_back(kDeg * t.final_rotation_error);
+    }
+    told_ec.push_back(kMm * t.told_X_EC_translation_error);
+    final_ec_mm.push_back(kMm * t.final_X_EC_translation_error);
+    final_ec_deg.push_back(kDeg * t.final_X_EC_rotation_error);
+    if (t.time_hand_eye_refined >= 0.0) {
+      ++s.hand_eye_refined;
+      refined_time.push_back(t.time_hand_eye_refined);
     }
     servo_time.push_back(TimeOrNan(t.time_to_servo));
     holds.push_back(t.holds);
@@ -84,6 +95,11 @@ ClosedLoopSummary Summarise(const std::vector<ClosedLoopTrial>& trials) {
   s.final_model_rmse_mm = Summarize(rmse_final);
   s.features_lost_percent = Summarize(lost);
   s.wall_seconds = Summarize(wall);
+  s.released_rotation_deg = Summarize(released);
+  s.told_X_EC_mm = Summarize(told_ec);
+  s.final_X_EC_mm = Summarize(final_ec_mm);
+  s.final_X_EC_deg = Summarize(final_ec_deg);
+  s.time_hand_eye_refined = Summarize(refined_time);
   return s;
 }
 
@@ -121,6 +137,8 @@ void WriteClosedLoopMarkdown(const ClosedLoopResults& r, std::ostream& out) {
       << "| unreachable runs refused with REASON_GOAL_UNREACHABLE | " << s.unreachable_refused
       << " of " << s.unreachable << " |\n"
       << "| unreachable runs that converged anyway | " << s.unreachable_converged << " |\n"
+      << "| reachable goals that release a rotation (the arm lacks it; not in the errors) | "
+      << s.released << ", released deg " << Spread(s.released_rotation_deg, 2) << " |\n"
       << "| runs not converged with no reason on PBVS_STATUS | " << s.silent << " |\n"
       << "| time to CONVERGED, s (median / p95 / max) | " << Spread(s.time_to_converged, 2)
       << " |\n"
@@ -128,6 +146,11 @@ void WriteClosedLoopMarkdown(const ClosedLoopResults& r, std::ostream& out) {
       << "| true final error, mm (converged runs) | " << Spread(s.final_translation_mm, 3)
       << " |\n"
       << "| true final error, deg | " << Spread(s.final_rotation_deg, 3) << " |\n"
+      << "| X_EC error told, mm | " << Spread(s.told_X_EC_mm, 2) << " |\n"
+      << "| runs whose X_EC was refined from the target | " << s.hand_eye_refined << " of "
+      << s.trials << ", at s " << Spread(s.time_hand_eye_refined, 2) << " |\n"
+      << "| X_EC error at the end, mm | " << Spread(s.final_X_EC_mm, 3) << " |\n"
+      << "| X_EC error at the end, deg | " << Spread(s.final_X_EC_deg, 4) << " |\n"
       << "| model RMSE when SERVO began, mm | " << Spread(s.model_rmse_at_servo_mm, 3) << " |\n"
       << "| final model RMSE, mm | " << Spread(s.final_model_rmse_mm, 3) << " |\n"
       << "| HOLDs per run | " << Spread(s.holds, 0) << " |\n"
@@ -165,7 +188,13 @@ void WriteClosedLoopJson(const ClosedLoopResults& r, std::ostream& out) {
       << s.reachable_converged << ", \"unreachable\": " << s.unreachable
       << ", \"unreachable_refused\": " << s.unreachable_refused
       << ", \"unreachable_converged\": " << s.unreachable_converged
-      << ", \"silent\": " << s.silent
+      << ", \"silent\": " << s.silent << ", \"released\": " << s.released
+      << ",\n    \"released_rotation_deg\": " << JsonStatistics(s.released_rotation_deg)
+      << ", \"hand_eye_refined\": " << s.hand_eye_refined
+      << ",\n    \"X_EC_told_error_mm\": " << JsonStatistics(s.told_X_EC_mm)
+      << ",\n    \"X_EC_final_error_mm\": " << JsonStatistics(s.final_X_EC_mm)
+      << ",\n    \"X_EC_final_error_deg\": " << JsonStatistics(s.final_X_EC_deg)
+      << ",\n    \"time_hand_eye_refined_s\": " << JsonStatistics(s.time_hand_eye_refined)
       << ",\n    \"time_to_converged_s\": " << JsonStatistics(s.time_to_converged)
       << ",\n    \"time_to_servo_s\": " << JsonStatistics(s.time_to_servo)
       << ",\n    \"final_translation_error_mm\": " << JsonStatistics(s.final_translation_mm)
@@ -184,7 +213,9 @@ void WriteClosedLoopJson(const ClosedLoopResults& r, std::ostream& out) {
         << "], \"rpy_deg\": [" << Json(kDeg * rpy[0]) << ", " << Json(kDeg * rpy[1]) << ", "
         << Json(kDeg * rpy[2]) << "]}, \"goal_reachable\": "
         << (t.goal_reachable ? "true" : "false") << ", \"goal_check\": "
-        << JsonString(t.goal_check) << ", \"converged\": " << (t.converged ? "true" : "false")
+        << JsonString(t.goal_check)
+        << ", \"released_rotation_deg\": " << Json(kDeg * t.released_rotation)
+        << ", \"converged\": " << (t.converged ? "true" : "false")
         << ", \"time_to_converged_s\": " << Json(TimeOrNan(t.time_to_converged))
         << ", \"time_to_servo_s\": " << Json(TimeOrNan(t.time_to_servo))
         << ", \"time_model_converged_s\": " << Json(TimeOrNan(t.time_model_converged))
@@ -194,6 +225,13 @@ void WriteClosedLoopJson(const ClosedLoopResults& r, std::ostream& out) {
         << Json(kMm * t.final_estimated_translation_error)
         << ", \"final_pose_error_mm\": " << Json(kMm * t.final_pose_translation_error)
         << ", \"final_pose_error_deg\": " << Json(kDeg * t.final_pose_rotation_error)
+        << ", \"X_EC_told_error_mm\": " << Json(kMm * t.told_X_EC_translation_error)
+        << ", \"X_EC_told_error_deg\": " << Json(kDeg * t.told_X_EC_rotation_error)
+        << ", \"X_EC_final_error_mm\": " << Json(kMm * t.final_X_EC_translation_error)
+        << ", \"X_EC_final_error_deg\": " << Json(kDeg * t.final_X_EC_rotation_error)
+        << ", \"time_hand_eye_refined_s\": " << Json(TimeOrNan(t.time_hand_eye_refined))
+        << ", \"hand_eye_state\": " << JsonString(t.hand_eye_state)
+        << ", \"hand_eye_message\": " << JsonString(t.hand_eye_message)
         << ", \"final_mode\": " << JsonString(ToString(t.final_mode))
         << ", \"final_reason\": " << JsonString(t.final_reason)
         << ", \"final_message\": " << JsonString(t.final_message) << ", \"holds\": " << t.holds

@@ -21,6 +21,13 @@ struct ClosedLoopSummary {
   int unreachable_refused = 0;   // of those, ended refusing with REASON_GOAL_UNREACHABLE
   int unreachable_converged = 0; // of those, converged anyway (the check's tolerance)
   int silent = 0;                // not converged and PBVS_STATUS gave REASON_NONE
+  int released = 0;              // reachable runs whose true goal releases a rotation
+  SampleStatistics released_rotation_deg;  // of those, the rotation released
+  int hand_eye_refined = 0;                // runs whose estimator applied a refined X_EC
+  SampleStatistics told_X_EC_mm;           // every run: the X_EC error the configs were told
+  SampleStatistics final_X_EC_mm;          // every run: the X_EC in use at the end, its error
+  SampleStatistics final_X_EC_deg;
+  SampleStatistics time_hand_eye_refined;  // s, refined runs
   SampleStatistics time_to_converged;      // s, converged reachable runs
   SampleStatistics time_to_servo;          // s
   SampleStatistics final_translation_mm;   // converged runs, true error at the end

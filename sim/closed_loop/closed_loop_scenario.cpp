@@ -18,6 +18,16 @@ constexpr int kMaxPlacementDraws = 1000;
 // The lowest feature of a random target stands this far above the table (m).
 constexpr double kPostClearance = 0.005;
 
+// A unit vector drawn uniformly on the sphere.
+Vector3 RandomDirection(std::mt19937_64* rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Vector3 v;
+  do {
+    v = Vector3(normal(*rng), normal(*rng), normal(*rng));
+  } while (v.norm() < 1e-9);
+  return v.normalized();
+}
+
 }  // namespace
 
 // The scenario's own keys, declared once (config/yaml_fields.h); the config files and "kind"
@@ -42,6 +52,15 @@ void Serialize(Archive* a, ClosedLoopScenario* s) {
       placement->VisitRange("yaw_deg", &s->min_yaw_deg, &s->max_yaw_deg);
       placement->VisitChecked("border_px", &s->placement_border_px, "a number >= 0 px",
                               [](double px) { return px >= 0.0; });
+      placement->VisitChecked("tilt_deg", &s->max_tilt_deg, "a number in [0, 90) deg",
+                              [](double deg) { return deg >= 0.0 && deg < 90.0; });
+    });
+    in->VisitSection("hand_eye_error", [s](auto* error) {
+      error->VisitChecked("translation", &s->hand_eye_error_translation, "a number >= 0 m",
+                          [](double m) { return m >= 0.0 && std::isfinite(m); });
+      error->VisitChecked("rotation_deg", &s->hand_eye_error_rotation_deg,
+                          "a number in [0, 180] deg",
+                          [](double deg) { return deg >= 0.0 && deg <= 180.0; });
     });
     in->VisitSection("target", [s](auto* target) {
       RandomTargetOptions& o = s->target;
@@ -128,6 +147,35 @@ ClosedLoopSetup TrialSetup(const ClosedLoopScenario& scenario, int trial) {
                std::max(0.0, -lowest);
     setup.X_BO.translation() = p_BO;
   }
+  // The hand-eye error has a stream of its own too: the same trial draws the same scene with
+  // and without it.
+  if (scenario.hand_eye_error_translation > 0.0 || scenario.hand_eye_error_rotation_deg > 0.0) {
+    std::seed_seq error_seed{setup.seed, uint64_t{0x4a0de}};
+    std::mt19937_64 error_rng(error_seed);
+    const Vector3 p = scenario.hand_eye_error_translation * RandomDirection(&error_rng);
+    const Matrix3 R =
+        Eigen::AngleAxisd(kRadiansPerDegree * scenario.hand_eye_error_rotation_deg,
+                          RandomDirection(&error_rng))
+            .toRotationMatrix();
+    // The error in C: X_EC_told = X_EC_true * X_CC', the told camera C' off the true C.
+    const Pose X_EC_told = setup.camera.X_EC * MakePose(R, p);
+    setup.estimator.camera.X_EC = X_EC_told;
+    setup.controller.camera.X_EC = X_EC_told;
+  }
+  double tilt = 0.0;
+  Vector3 tilt_axis = Vector3::UnitX();
+  if (scenario.max_tilt_deg > 0.0) {
+    std::seed_seq tilt_seed{setup.seed, uint64_t{0x7117}};
+    std::mt19937_64 tilt_rng(tilt_seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    tilt = kRadiansPerDegree * scenario.max_tilt_deg * unit(tilt_rng);
+    const double azimuth = 2.0 * M_PI * unit(tilt_rng);
+    tilt_axis = Vector3(std::cos(azimuth), std::sin(azimuth), 0.0);
+  }
+  const Matrix3 R_tilt = Eigen::AngleAxisd(tilt, tilt_axis).toRotationMatrix();
+  if (!scenario.random_placement && tilt > 0.0) {
+    setup.X_BO.linear() = R_tilt * setup.X_BO.linear();
+  }
   if (scenario.random_placement) {
     const SerialArm arm(setup.robot_sim.options.robot.arm);
     const Pose X_BE_home = arm.ForwardKinematics(setup.robot_sim.options.StartPosition());
@@ -142,7 +190,7 @@ ClosedLoopSetup TrialSetup(const ClosedLoopScenario& scenario, int trial) {
       const double yaw = min_yaw + (max_yaw - min_yaw) * unit(rng);
       const Vector3 p_BO(box[0] + (box[1] - box[0]) * unit(rng),
                          box[2] + (box[3] - box[2]) * unit(rng), z);
-      const Pose X_BO = MakePose(RotationFromRpy(Vector3(yaw, 0.0, 0.0)), p_BO);
+      const Pose X_BO = MakePose(R_tilt * RotationFromRpy(Vector3(yaw, 0.0, 0.0)), p_BO);
       FeatureCameraOptions home_view = setup.feature_camera;
       home_view.border_px = std::max(home_view.border_px, scenario.placement_border_px);
       const FeatureCamera camera(setup.camera.intrinsics, setup.camera.X_EC, setup.target, X_BO,

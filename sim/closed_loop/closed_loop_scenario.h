@@ -21,6 +21,13 @@
 //       each trial draws a target (experiment/random_scene.h) and its desired pose (the
 //       camera above it, the target filling desired_fill of the image); else the target
 //       and the controller's desired pose of the configs
+//   placement: {tilt_deg: t}  tilts each trial's target by an angle drawn uniformly in
+//       [0, t] about a random horizontal axis through its origin (a real object rarely
+//       lies flat; a 5-joint arm cannot follow every tilt: control/reachability.h)
+//   hand_eye_error: {translation: m, rotation_deg: deg}
+//       the estimator and the controller are told an X_EC off the true one (the camera's,
+//       which renders) by this much, in a random direction per trial (translation and
+//       rotation axis drawn uniformly on the sphere): a real calibration's error
 
 #include <cstdint>
 #include <string>
@@ -45,6 +52,9 @@ struct ClosedLoopScenario {
   bool random_target = false;
   RandomTargetOptions target;
   double desired_fill = 0.5;  // share of the image the random target spans at the goal
+  double max_tilt_deg = 0.0;  // deg, [0, 90), the random placement's largest tilt
+  double hand_eye_error_translation = 0.0;   // m, >= 0, |p| of the X_EC error told
+  double hand_eye_error_rotation_deg = 0.0;  // deg, >= 0, its angle
 };
 
 // Throws ConfigError naming the file, key, what was expected and what was received.

@@ -77,6 +77,7 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
   const TargetLayout layout = setup.target.layout();
 
   ClosedLoopTrial trial;
+  Pose X_EO_goal = cc.controller.X_EO_desired;  // the reachable goal, below
   trial.seed = setup.seed;
   trial.X_BO = setup.X_BO;
   trial.num_features = layout.num_points();
@@ -85,10 +86,20 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
     // same seeds around where the arm is when it has located the target).
     std::vector<JointVector> seeds =
         ReachabilitySeeds(true_arm, setup.robot_sim.options.StartPosition());
-    const ReachabilityResult reach = CheckDesiredPoseReachable(
-        true_arm, setup.X_BO, cc.controller.X_EO_desired, seeds, cc.controller.reachability);
+    // The point the controller's law holds: the true target's centroid.
+    const Vector3 p_EP_desired =
+        cc.controller.X_EO_desired * Vector3(setup.target.points_O.rowwise().mean());
+    const ReachabilityResult reach =
+        CheckDesiredPoseReachable(true_arm, setup.X_BO, cc.controller.X_EO_desired, seeds,
+                                  cc.controller.reachability, p_EP_desired);
     trial.goal_reachable = reach.reachable;
     trial.goal_check = reach.message;
+    trial.released_rotation = reach.released_rotation();
+    // The goal as the arm can reach it: X_E*O with E* the reachable goal flange, so the
+    // true error below leaves out the rotation the goal releases (zero when none is).
+    if (reach.reachable && reach.released_rotation() > 0.0) {
+      X_EO_goal = reach.X_BE_goal.inverse() * setup.X_BO;
+    }
   }
 
   const auto seconds = [](int64_t utime) {
@@ -133,6 +144,9 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
     for (const EstimatorNodeMessage& message : messages) {
       if (const auto* model = std::get_if<ModelEstimate>(&message)) {
         controller.OnModel(*model);
+        if (model->hand_eye_state == HandEyeState::kRefined && trial.time_hand_eye_refined < 0.0) {
+          trial.time_hand_eye_refined = seconds(now);
+        }
         if (model->converged && trial.time_model_converged < 0.0) {
           trial.time_model_converged = seconds(now);
         }
@@ -159,7 +173,7 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
     s.t = seconds(now);
     s.mode = controller.mode();
     const Pose X_EO_true = true_arm.ForwardKinematics(robot.position()).inverse() * setup.X_BO;
-    const PbvsError truth = ComputePbvsError(X_EO_true, cc.controller.X_EO_desired);
+    const PbvsError truth = ComputePbvsError(X_EO_true, X_EO_goal);
     s.translation_error = truth.translation_norm();
     s.rotation_error = truth.rotation_norm();
     if (const auto error = pose_error()) {
@@ -224,7 +238,7 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
   const double t_end = seconds(end);
   if (!trial.modes.empty()) trial.modes.back().end = t_end;
   const Pose X_EO_true = true_arm.ForwardKinematics(robot.position()).inverse() * setup.X_BO;
-  const PbvsError truth = ComputePbvsError(X_EO_true, cc.controller.X_EO_desired);
+  const PbvsError truth = ComputePbvsError(X_EO_true, X_EO_goal);
   trial.final_translation_error = truth.translation_norm();
   trial.final_rotation_error = truth.rotation_norm();
   trial.final_estimated_translation_error = last_status.error_translation_norm;
@@ -237,6 +251,15 @@ ClosedLoopTrial RunClosedLoop(const ClosedLoopSetup& setup) {
   trial.final_message = last_status.message;
   trial.final_reason = ToString(last_status.reason);
   trial.estimator_counters = node.counters();
+  const auto X_EC_error = [&](const Pose& X_EC, double* translation, double* rotation) {
+    *translation = (X_EC.translation() - setup.camera.X_EC.translation()).norm();
+    *rotation = Eigen::AngleAxisd(setup.camera.X_EC.linear().transpose() * X_EC.linear()).angle();
+  };
+  X_EC_error(setup.estimator.camera.X_EC, &trial.told_X_EC_translation_error,
+             &trial.told_X_EC_rotation_error);
+  X_EC_error(node.X_EC(), &trial.final_X_EC_translation_error, &trial.final_X_EC_rotation_error);
+  trial.hand_eye_state = ToString(node.hand_eye_state());
+  if (node.latest_refinement()) trial.hand_eye_message = node.latest_refinement()->message;
   if (node.estimator().initialized()) {
     trial.final_model_rmse = ModelRmse(layout, node.estimator().points_O(), setup.target.points_O);
   }

@@ -75,12 +75,16 @@ struct ClosedLoopTrial {
   // The goal checked against the true target (control/reachability.h) from home.
   bool goal_reachable = false;
   std::string goal_check;
+  // rad, the rotation the true goal releases (a target tilted across a 5-joint arm's plane);
+  // the true errors below are against the goal as released, not counting it.
+  double released_rotation = 0.0;
   bool converged = false;          // the controller reached CONVERGED
   double time_to_converged = -1.0; // s, -1 if never
   double time_to_servo = -1.0;     // s, first SERVO, -1 if never
   double time_model_converged = -1.0;  // s, TARGET_MODEL.converged first true, -1 if never
   // At the end of the run: the true PBVS error |p_E*E|, |theta u| (from the true joints
-  // and target), the controller's estimate of it, the mode and its message.
+  // and target; E* the goal as released), the controller's estimate of it, the mode and its
+  // message.
   double final_translation_error = -1.0;  // m
   double final_rotation_error = -1.0;     // rad
   double final_estimated_translation_error = -1.0;  // m
@@ -96,6 +100,16 @@ struct ClosedLoopTrial {
   std::vector<ClosedLoopSample> history;
   std::vector<ClosedLoopEvent> events;
   EstimatorNodeCounters estimator_counters;
+  // The hand-eye pose the estimator ended with against the true X_EC (m, rad; the told one's
+  // error when it was never refined), when it first applied a refinement (s, -1 if never),
+  // how many adjustments it ran, and its last refinement message.
+  double told_X_EC_translation_error = 0.0;
+  double told_X_EC_rotation_error = 0.0;
+  double final_X_EC_translation_error = 0.0;
+  double final_X_EC_rotation_error = 0.0;
+  double time_hand_eye_refined = -1.0;
+  std::string hand_eye_state = "CONFIG";
+  std::string hand_eye_message;
   double model_rmse_at_servo = -1.0;  // m, over the free coordinates, when SERVO began
   double final_model_rmse = -1.0;     // m, at the end
   double features_lost_fraction = 0.0;  // of feature observations, over the run

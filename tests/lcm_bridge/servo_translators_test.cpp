@@ -25,6 +25,7 @@ ServoStatus MakeServoStatus() {
   PoseVector W;
   W << 0.0, 0.0, 0.4, 0.0, 0.0, 3.0;
   status.X_EO_desired = PoseFromVector(W);
+  status.released_theta_u = Vector3(0.01, -0.004, 0.0);
   status.reason = ServoReason::kOutOfView;
   status.message = "servoing: 5 features";
   return status;
@@ -38,6 +39,7 @@ TEST(ServoTranslatorsTest, RoundTripThroughBytes) {
   EXPECT_EQ(received.mode, sent.mode);
   EXPECT_TRUE(received.error_translation == sent.error_translation);
   EXPECT_TRUE(received.error_theta_u == sent.error_theta_u);
+  EXPECT_TRUE(received.released_theta_u == sent.released_theta_u);
   EXPECT_EQ(received.error_translation_norm, sent.error_translation_norm);
   EXPECT_EQ(received.error_rotation_norm, sent.error_rotation_norm);
   EXPECT_TRUE(received.X_EO_desired.translation() == sent.X_EO_desired.translation());
@@ -89,6 +91,9 @@ TEST(ServoTranslatorsTest, FromLcmRejectsBadInput) {
   message = good;
   message.desired_rpy_EO[1] = -kInf;
   EXPECT_REJECTED(FromLcm(message), "servo_status_t.desired_rpy_EO[1]");
+  message = good;
+  message.released_theta_u[2] = kNaN;
+  EXPECT_REJECTED(FromLcm(message), "servo_status_t.released_theta_u[2]");
   message = good;
   message.mode = 5;
   EXPECT_REJECTED(FromLcm(message), "servo_status_t.mode: expected one of MODE_WAIT (0)");

@@ -55,6 +55,15 @@ ModelEstimate MakeModelEstimate() {
   estimate.origin_label = 5;
   estimate.axis_label = 1;
   estimate.plane_label = 4;
+  estimate.consistency_warning = "model innovations too large";
+  estimate.innovation_fit_px = 6.33;
+  PoseVector W_EC;
+  W_EC << 0.0, 0.045, 0.03, 1.5, 0.01, -0.02;
+  estimate.X_EC = PoseFromVector(W_EC);
+  estimate.std_p_EC = Vector3(1e-4, 2e-4, 3e-4);
+  estimate.std_theta_EC = Vector3(1e-3, 2e-3, 5e-4);
+  estimate.hand_eye_state = HandEyeState::kRefined;
+  estimate.hand_eye_message = "refined from 120 views";
   return estimate;
 }
 
@@ -161,6 +170,14 @@ TEST(TargetTranslatorsTest, ModelRoundTripThroughBytesIsExact) {
   EXPECT_EQ(received.origin_label, sent.origin_label);
   EXPECT_EQ(received.axis_label, sent.axis_label);
   EXPECT_EQ(received.plane_label, sent.plane_label);
+  EXPECT_EQ(received.consistency_warning, sent.consistency_warning);
+  EXPECT_EQ(received.innovation_fit_px, sent.innovation_fit_px);
+  EXPECT_TRUE(received.X_EC.translation() == sent.X_EC.translation());
+  EXPECT_TRUE(received.X_EC.linear().isApprox(sent.X_EC.linear(), 1e-14));
+  EXPECT_TRUE(received.std_p_EC == sent.std_p_EC);
+  EXPECT_TRUE(received.std_theta_EC == sent.std_theta_EC);
+  EXPECT_EQ(received.hand_eye_state, sent.hand_eye_state);
+  EXPECT_EQ(received.hand_eye_message, sent.hand_eye_message);
 }
 
 TEST(TargetTranslatorsTest, EmptyModelBeforeInitialisationRoundTrips) {
@@ -214,6 +231,18 @@ TEST(TargetTranslatorsTest, ModelFromLcmRejectsBadValues) {
   message = good;
   message.skips_low_parallax = -1;
   EXPECT_REJECTED(FromLcm(message), "target_model_t.skips_low_parallax");
+  message = good;
+  message.innovation_fit_px = -1.0;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.innovation_fit_px");
+  message = good;
+  message.p_EC[1] = kNaN;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.p_EC[1]");
+  message = good;
+  message.std_theta_EC[0] = -1e-3;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.std_theta_EC[0]");
+  message = good;
+  message.hand_eye_state = 3;
+  EXPECT_REJECTED(FromLcm(message), "target_model_t.hand_eye_state");
 }
 
 TEST(TargetTranslatorsTest, ModelFrameLabelsMustBeDistinctModelLabels) {

@@ -296,6 +296,14 @@ struct Wire<target_model_t> {
     m.origin_label = 1;
     m.axis_label = 2;
     m.plane_label = 3;
+    m.consistency_warning = "innovations too large";
+    m.innovation_fit_px = 2.5;
+    for (int i = 0; i < 3; ++i) {
+      m.p_EC[i] = 0.01 * i;
+      m.std_p_EC[i] = 1e-4;
+    }
+    m.hand_eye_state = target_model_t::HAND_EYE_REFINED;
+    m.hand_eye_message = "trusted";
     FillAuth(&m.auth);
     return m;
   }
@@ -307,6 +315,9 @@ struct Wire<target_model_t> {
     layout.Skip(4 + 4 + 1 + 8 + 3 * 4);
     layout.String("last_skip_reason", m.last_skip_reason);
     layout.Skip(3 * 4);
+    layout.String("consistency_warning", m.consistency_warning);
+    layout.Skip(8 + 12 * 8 + 1);
+    layout.String("hand_eye_message", m.hand_eye_message);
     layout.Auth(m.auth);
     return layout;
   }
@@ -324,6 +335,7 @@ struct Wire<servo_status_t> {
       m.error_theta_u[i] = 0.02 * i;
       m.desired_p_EO[i] = 0.1 * i;
       m.desired_rpy_EO[i] = 0.2 * i;
+      m.released_theta_u[i] = 0.001 * i;
     }
     m.error_translation_norm = 0.5;
     m.error_rotation_norm = 0.25;
@@ -334,7 +346,7 @@ struct Wire<servo_status_t> {
   }
   static Layout Describe(const servo_status_t& m, const WireLimits&) {
     Layout layout;
-    layout.Skip(8 + 8 + 1 + 14 * 8 + 1);
+    layout.Skip(8 + 8 + 1 + 17 * 8 + 1);
     layout.String("message", m.message);
     layout.Auth(m.auth);
     return layout;

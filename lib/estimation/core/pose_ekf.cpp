@@ -30,6 +30,8 @@ void PoseEkfOptions::Validate() const {
   RequirePositive(initial_linear_rate_std, "initial_linear_rate_std");
   RequirePositive(initial_angular_rate_std, "initial_angular_rate_std");
   RequirePositive(gate_chi2, "gate_chi2", true);
+  RequirePositive(still_translation, "still_translation", true);
+  RequirePositive(still_rotation, "still_rotation", true);
   if (min_features < 3) {
     std::ostringstream msg;
     msg << "pose EKF: min_features: expected >= 3 (6 pose unknowns), received " << min_features;
@@ -82,6 +84,33 @@ void PoseEkf::PredictWithEgoMotion(double dt, const Pose& X_EkEkm1) {
   PoseCovariance F;
   x_ = EgoMotionTransition(x_, X_EkEkm1, dt, &F);
   P_ = F * P_ * F.transpose() + PoseProcessCovariance(dt, options_.process_noise);
+}
+
+void PoseEkf::PredictStill(const Pose& X_EkEkm1) {
+  if (!initialized_) throw std::logic_error("pose EKF: PredictStill before Initialize");
+  // The rates are zero while the arm is still: drop them (and their correlation with the
+  // pose) first, so that dt = 0 below moves the pose by the flange motion alone. Zeroing
+  // rows and columns of a covariance keeps it positive semi-definite.
+  for (int i = 0; i < 6; ++i) {
+    x_[RateIndexOf(i)] = 0.0;
+    P_.row(RateIndexOf(i)).setZero();
+    P_.col(RateIndexOf(i)).setZero();
+  }
+  PoseCovariance F;
+  x_ = EgoMotionTransition(x_, X_EkEkm1, 0.0, &F);
+  P_ = F * P_ * F.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+}
+
+void PoseEkf::ReleaseRates() {
+  if (!initialized_) throw std::logic_error("pose EKF: ReleaseRates before Initialize");
+  for (int i = 0; i < 6; ++i) {
+    const double rate_std =
+        i < 3 ? options_.initial_linear_rate_std : options_.initial_angular_rate_std;
+    P_.row(RateIndexOf(i)).setZero();
+    P_.col(RateIndexOf(i)).setZero();
+    P_(RateIndexOf(i), RateIndexOf(i)) = rate_std * rate_std;
+  }
 }
 
 PoseUpdateResult PoseEkf::Update(const Eigen::Matrix2Xd& uv_px, const std::vector<bool>& found,

@@ -24,6 +24,17 @@ struct PoseEkfOptions {
   // Predict with the encoders' end-effector motion (PredictWithEgoMotion) instead of the
   // paper's pure constant-velocity model, wherever the caller has that motion.
   bool ego_motion = false;
+  // The still arm (docs/decoupled_ekf.md, "A precise finish"): while the flange moved less
+  // than still_translation (m) and still_rotation (rad) since the previous frame by the
+  // encoders, the target being static, the relative pose changes only by that measured
+  // motion. The prediction then moves the pose by it (PredictStill), holds the rates at zero
+  // and adds no process noise, so the estimate integrates every frame of the still phase and
+  // its std falls as 1 / sqrt(frames) instead of settling where the random-walk process noise
+  // meets the pixel noise. Any larger motion returns to the constant-velocity model, the
+  // rates free again. 0 for either disables it.
+  double still_translation = 0.0;  // m per frame, >= 0
+  double still_rotation = 0.0;     // rad per frame, >= 0
+  bool still_enabled() const { return still_translation > 0.0 && still_rotation > 0.0; }
   // Per-feature chi-square gate on the normalised innovation (2 dof); 0 disables it.
   double gate_chi2 = 0.0;
   void Validate() const;
@@ -53,6 +64,12 @@ class PoseEkf {
   // end-effector motion X_{E_k E_{k-1}} measured by the encoders, P = F P F^T + Q. Throws
   // std::logic_error before Initialize.
   void PredictWithEgoMotion(double dt, const Pose& X_EkEkm1);
+  // The still arm's prediction (still_translation above): the pose moved by the measured
+  // flange motion, the rates and their covariance set to zero, no process noise.
+  void PredictStill(const Pose& X_EkEkm1);
+  // Leaves the still phase: the rates, zero, get their initial covariance back
+  // (initial_*_rate_std), so the constant-velocity model can follow motion again.
+  void ReleaseRates();
   // The measurement update with the features flagged in `found` (uv_px: 2 x p, layout
   // order) and the model points_O (3 x p). `point_covariances` (empty, or one 3 x 3 per
   // point, in O) is the model's own uncertainty: the gate adds J_j Sigma_j J_j^T

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -240,6 +241,76 @@ TEST(PoseEkfTest, ModelCovarianceWidensTheGate) {
                    std::vector<Matrix3>(3, Matrix3::Zero()));
       },
       {"expected no point covariances or 5, received 3"});
+}
+
+// A static relative pose seen with pixel noise: the still prediction integrates every frame,
+// so the pose std falls as 1 / sqrt(frames), where the constant-velocity model's settles.
+TEST(PoseEkfTest, StillPredictionIntegratesEveryFrame) {
+  const ConstantVelocityTruth truth;
+  const PoseVector W = truth.W(0);
+  const Eigen::Matrix2Xd exact = truth.Pixels(0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  PoseEkf moving(TestCamera(), TestX_EC(), PoseEkfOptions{});
+  PoseEkf still(TestCamera(), TestX_EC(), PoseEkfOptions{});
+  moving.Initialize(Perturbed(W));
+  still.Initialize(Perturbed(W));
+  std::vector<double> std_at;
+  for (int k = 0; k < 400; ++k) {
+    Eigen::Matrix2Xd uv = exact;
+    for (int i = 0; i < uv.size(); ++i) uv.data()[i] += noise(rng);
+    if (k > 0) {
+      moving.Predict(kDt);
+      still.PredictStill(Pose::Identity());
+    }
+    moving.Update(uv, test::AllFound(5), PaperPointsO());
+    still.Update(uv, test::AllFound(5), PaperPointsO());
+    if (k == 99 || k == 399) std_at.push_back(still.pose_std()[kPoseZ]);
+  }
+  // Four times the frames: half the std (information adds up, nothing leaks out).
+  EXPECT_NEAR(std_at[1] / std_at[0], 0.5, 0.02);
+  EXPECT_LT(still.pose_std()[kPoseZ], 0.5 * moving.pose_std()[kPoseZ]);
+  EXPECT_EQ(PoseRatesOf(still.state()), PoseVector::Zero());
+  EXPECT_EQ(still.covariance(), still.covariance().transpose());
+  // The rates' covariance is zero while still, the pose block positive definite.
+  EXPECT_EQ((still.covariance().bottomRightCorner<1, 1>()(0, 0)), 0.0);
+  const Eigen::Matrix<double, 6, 6> P_pose = [&] {
+    Eigen::Matrix<double, 6, 6> P;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) P(i, j) = still.covariance()(PositionIndexOf(i), PositionIndexOf(j));
+    }
+    return P;
+  }();
+  EXPECT_EQ(P_pose.llt().info(), Eigen::Success);
+  // Released: the rates get their initial std back.
+  still.ReleaseRates();
+  EXPECT_NEAR(std::sqrt(still.covariance()(RateIndexOf(0), RateIndexOf(0))),
+              PoseEkfOptions{}.initial_linear_rate_std, 1e-15);
+}
+
+TEST(PoseEkfTest, StillPredictionMovesThePoseByTheMeasuredFlangeMotion) {
+  const ConstantVelocityTruth truth;
+  PoseEkf ekf(TestCamera(), TestX_EC(), PoseEkfOptions{});
+  const PoseVector W = truth.W(0);
+  ekf.Initialize(W, truth.W_dot());
+  // The flange moved by X_{E_{k-1} E_k}; the static target is then at X_{E_k E_{k-1}} X_{E_{k-1}O}.
+  const Pose X_Ekm1Ek = MakePose(RotationFromRpy(Vector3(0.001, -0.002, 0.0005)),
+                                 Vector3(0.0002, -0.0001, 0.0003));
+  const Pose X_EkEkm1 = X_Ekm1Ek.inverse();
+  ekf.PredictStill(X_EkEkm1);
+  const Pose expected = X_EkEkm1 * PoseFromVector(W);
+  EXPECT_LT(PositionError(ekf.pose(), PoseVectorFromPose(expected)), 1e-12);
+  EXPECT_LT(AngleError(ekf.pose(), PoseVectorFromPose(expected)), 1e-12);
+  EXPECT_EQ(PoseRatesOf(ekf.state()), PoseVector::Zero());
+}
+
+TEST(PoseEkfTest, StillOptionsMustBeNonNegative) {
+  PoseEkfOptions options;
+  options.still_translation = -1e-4;
+  EXPECT_THROW(options.Validate(), std::invalid_argument);
+  options.still_translation = 1e-4;
+  options.still_rotation = kNaN;
+  EXPECT_THROW(options.Validate(), std::invalid_argument);
 }
 
 TEST(PoseEkfTest, WrongSizesThrow) {
