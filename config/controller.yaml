@@ -138,4 +138,9 @@ reachability:
   position_tolerance: 0.002    # m
   rotation_tolerance_deg: 1.0  # deg
   limit_margin: 0.05           # rad
+  # A 5-joint arm lacks one rotation at every pose: a goal it can reach only with that
+  # rotation released (the servo point exact, the rest as close as the joints allow) is
+  # accepted and the release reported (docs/closed_loop.md, "A goal the arm can reach"), up
+  # to this much; 0 refuses any rotation beyond rotation_tolerance_deg.
+  max_released_rotation_deg: 30.0  # deg
   recheck_period: 1.0          # s

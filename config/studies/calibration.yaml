@@ -12,6 +12,24 @@ overrides:
   duration: 40.0
   in_process: {pixel_noise_std: 0.05, placement: {random: true, yaw_deg: [-180, 180]}}
 variants:
+  - name: as_before
+    description: "X_EC as rendered, 100 placements, with the estimator and controller as they were before (config/estimator_node_fixed_hand_eye.yaml, config/controller_plain_cone.yaml): no online X_EC, no still-arm integration, the plain cone, no release."
+    overrides:
+      estimator: ../estimator_node_fixed_hand_eye.yaml
+      controller: ../controller_plain_cone.yaml
+      in_process: {trials: 100}
+  - name: as_before_0.5px
+    description: "As before, at 0.5 px pixel noise, 100 placements."
+    overrides:
+      estimator: ../estimator_node_fixed_hand_eye.yaml
+      controller: ../controller_plain_cone.yaml
+      in_process: {trials: 100, pixel_noise_std: 0.5}
+  - name: as_before_X_EC_2mm
+    description: "As before, with X_EC told 2 mm and 0.4 deg off, 100 placements."
+    overrides:
+      estimator: ../estimator_node_fixed_hand_eye.yaml
+      controller: ../controller_plain_cone.yaml
+      in_process: {trials: 100, hand_eye_error: {translation: 0.002, rotation_deg: 0.4}}
   - name: true_X_EC
     description: "X_EC as rendered, 100 placements (the reference of the other variants)."
     overrides: {in_process: {trials: 100}}

@@ -121,6 +121,8 @@ void Serialize(Archive* a, ControllerConfig* c) {
     s->VisitScaled("rotation_tolerance_deg", &o->reachability.rotation_tolerance,
                    kRadiansPerDegree);
     s->Visit("limit_margin", &o->reachability.limit_margin);
+    s->VisitScaled("max_released_rotation_deg", &o->reachability.max_released_rotation,
+                   kRadiansPerDegree);
     s->Visit("recheck_period", &o->reach_recheck_period);
   });
 }

@@ -14,6 +14,8 @@ namespace pbvs {
 namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / M_PI;
+// rad: a rotation left this small is the solver's round-off, not a release.
+constexpr double kNegligibleRotation = 1e-7;
 
 // The arm with its flange moved to the point Q fixed in E at p_EQ: its flange pose task is
 // "Q at p_BQ*, R_BE at R_BE*", and a solver that holds its position holds Q.
@@ -218,11 +220,18 @@ ReachabilityResult CheckDesiredPoseReachable(const SerialArm& arm, const Pose& X
   } else {
     result.reachable = true;
     msg << " is reachable at q = [" << result.q_goal.transpose() << "] rad";
-    if (!rotation_whole) {
+    // What is left is released, however small: the goal is the pose the arm reaches (within
+    // rotation_tolerance the servo would reach it anyway; beyond it only as a release).
+    if (result.rotation_error > kNegligibleRotation) {
       result.released_theta_u = released.angle() * released.axis();
+    }
+    if (!rotation_whole) {
       msg << " with " << kDegreesPerRadian * result.rotation_error
           << " deg released about [" << released.axis().transpose()
           << "] in E* (the rotation the arm lacks there; the servo point is exact)";
+    } else if (result.rotation_error > kNegligibleRotation) {
+      msg << " (" << kDegreesPerRadian * result.rotation_error
+          << " deg of the rotation released, within the tolerance)";
     }
   }
   result.message = msg.str();

@@ -50,7 +50,8 @@ struct ReachabilityResult {
   double position_error = 0.0;           // m, IK residual of the servo point P
   double rotation_error = 0.0;           // rad, |R_E*E| at q_goal (released included)
   // rad, theta*u of R_E*Eg, the reachable goal flange Eg in the desired E*: the rotation the
-  // goal releases (zero when the arm reaches X_BE* whole).
+  // goal releases (zero when the arm reaches X_BE* whole; also set, though the goal is
+  // reachable within rotation_tolerance anyway, for a residual below it).
   Vector3 released_theta_u = Vector3::Zero();
   Pose X_BE_goal = Pose::Identity();     // the reachable goal flange pose FK(q_goal)
   double released_rotation() const { return released_theta_u.norm(); }  // rad

@@ -5,6 +5,8 @@
 // with an encoder read. Positions are interpolated linearly in time between the two samples
 // around the query; joint angles are not wrapped (every joint has limits inside (-pi, pi], see
 // config/robot.yaml), so the straight line between two reads is the motion between them.
+// With a sample on either side of those two, the cubic through all four is used instead:
+// an accelerating arm leaves the straight line (joint_history.cpp says by how much).
 
 #include <cstdint>
 #include <deque>
@@ -45,7 +47,8 @@ class JointHistory {
   // `position` has the wrong size or is not finite.
   bool Add(int64_t utime, const JointVector& position);
 
-  // The joint positions at `utime`: interpolated between the samples around it; after the
+  // The joint positions at `utime`: interpolated between the samples around it (the cubic
+  // through them and their outer neighbours where those exist, else linearly); after the
   // newest sample, extrapolated linearly along the last two samples (held, with a single
   // sample) if at most max_extrapolation_us (>= 0) beyond it.
   JointQuery At(int64_t utime, int64_t max_extrapolation_us = 0) const;

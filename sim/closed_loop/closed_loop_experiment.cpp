@@ -265,6 +265,15 @@ void WriteClosedLoopJson(const ClosedLoopResults& r, std::ostream& out) {
           << ", \"text\": " << JsonString(event.text) << "}";
       first_event = false;
     }
+    // The hand-eye refinement's story: every adjustment's figures and verdict.
+    out << "], \"hand_eye_events\": [";
+    first_event = true;
+    for (const ClosedLoopEvent& event : t.events) {
+      if (event.source != "estimator:hand_eye") continue;
+      out << (first_event ? "" : ", ") << "{\"t_s\": " << Json(event.t)
+          << ", \"text\": " << JsonString(event.text) << "}";
+      first_event = false;
+    }
     out << "], \"history\": {\"t_s\": [";
     const auto series = [&](const char* name, const auto& value) {
       out << "], \"" << name << "\": [";
