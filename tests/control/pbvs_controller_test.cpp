@@ -671,6 +671,32 @@ TEST(PbvsControllerTest, RefusesAGoalOutOfReachOnceTheTargetIsLocated) {
   EXPECT_LT(farthest, 1e-4);
 }
 
+TEST(PbvsControllerTest, AdoptsTheXecTheEstimatorRefinedAndSaysSo) {
+  PbvsController controller(test::MakeA255ArmOptions(), test::ShippedX_EC(),
+                            test::A255HomePosition(), ShippedLikeOptions());
+  ModelEstimate model = PaperModel(1e-4, 5);
+  model.X_EC = test::ShippedX_EC() * MakePose(Matrix3::Identity(), Vector3(0.002, 0.0, 0.0));
+  // Still refining: camera.yaml's stays.
+  model.hand_eye_state = HandEyeState::kRefining;
+  controller.OnModel(model);
+  ControllerOutput out = controller.Tick(1'000'000);
+  EXPECT_FALSE(Contains(out.status.message, "X_EC refined"));
+  for (const std::string& event : out.events) EXPECT_FALSE(Contains(event, "refined"));
+  model.hand_eye_state = HandEyeState::kRefined;
+  controller.OnModel(model);
+  out = controller.Tick(1'020'000);
+  bool said = false;
+  for (const std::string& event : out.events) {
+    said = said || Contains(event, "using the X_EC the estimator refined from the target (2.00 mm");
+  }
+  EXPECT_TRUE(said);
+  EXPECT_TRUE(Contains(out.status.message, "X_EC refined from the target")) << out.status.message;
+  // Said once: the same X_EC again changes nothing.
+  controller.OnModel(model);
+  out = controller.Tick(1'040'000);
+  for (const std::string& event : out.events) EXPECT_FALSE(Contains(event, "using the X_EC"));
+}
+
 TEST(PbvsControllerTest, RejectsInvalidOptionsAndAnUnreachableEllipse) {
   const SerialArm arm(test::MakeA255ArmOptions());
   PbvsControllerOptions options = ShippedLikeOptions();

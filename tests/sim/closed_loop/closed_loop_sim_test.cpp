@@ -71,6 +71,43 @@ TEST(ClosedLoopSimTest, AGoalOutOfReachIsRefusedWithTheReasonAndNoServo) {
   EXPECT_TRUE(Contains(trial.final_message, "is out of the arm's reach")) << trial.final_message;
 }
 
+TEST(ClosedLoopSimTest, AWrongHandEyePoseIsRefinedFromTheTargetAndTheLoopConverges) {
+  // camera.yaml's X_EC 5 mm and 2 deg off for the estimator and the controller, the camera
+  // rendering with the true one: the refinement from the servo target is applied, and the
+  // loop ends where the true goal is.
+  ClosedLoopSetup setup = ShippedSetup();
+  setup.duration = 25.0;
+  const Pose error = MakePose(
+      Eigen::AngleAxisd(2.0 * M_PI / 180.0, Vector3(1, -1, 0.5).normalized()).toRotationMatrix(),
+      Vector3(0.003, 0.004, 0.0));
+  setup.estimator.camera.X_EC = setup.camera.X_EC * error;
+  setup.controller.camera.X_EC = setup.camera.X_EC * error;
+  const ClosedLoopTrial trial = RunClosedLoop(setup);
+  ASSERT_TRUE(trial.converged) << trial.final_message << " / " << trial.hand_eye_message;
+  EXPECT_EQ(trial.hand_eye_state, "REFINED") << trial.hand_eye_message;
+  EXPECT_GT(trial.time_hand_eye_refined, 0.0);
+  EXPECT_NEAR(trial.told_X_EC_translation_error, 0.005, 1e-12);
+  // Correctness, not the acceptance figures (the calibration study measures those).
+  EXPECT_LT(trial.final_X_EC_translation_error, 0.0005) << trial.hand_eye_message;
+  EXPECT_LT(trial.final_X_EC_rotation_error, 0.1 * M_PI / 180.0) << trial.hand_eye_message;
+  EXPECT_LT(trial.final_translation_error, 0.001);
+  EXPECT_TRUE(Contains(trial.final_message, "X_EC refined from the target")) << trial.final_message;
+}
+
+TEST(ClosedLoopSimTest, ATiltedTargetIsReachedWithTheRotationTheArmLacksReleased) {
+  ClosedLoopSetup setup = ShippedSetup();
+  // 6 deg about the base's x axis: across the arm's plane at the shipped placement.
+  setup.X_BO.linear() =
+      Eigen::AngleAxisd(6.0 * M_PI / 180.0, Vector3::UnitX()).toRotationMatrix() *
+      setup.X_BO.linear();
+  const ClosedLoopTrial trial = RunClosedLoop(setup);
+  ASSERT_TRUE(trial.goal_reachable) << trial.goal_check;
+  EXPECT_GT(trial.released_rotation, 0.5 * M_PI / 180.0) << trial.goal_check;
+  ASSERT_TRUE(trial.converged) << trial.final_message;
+  EXPECT_LT(trial.final_translation_error, 0.001);
+  EXPECT_LT(trial.final_rotation_error, 0.3 * M_PI / 180.0);
+}
+
 TEST(ClosedLoopScenarioTest, RandomPlacementsKeepTheWholeTargetInTheHomeView) {
   ClosedLoopScenario scenario =
       LoadClosedLoopScenario(std::string(PBVS_SOURCE_DIR) + "/config/scenarios/closed_loop.yaml");
@@ -112,6 +149,10 @@ TEST(ClosedLoopScenarioTest, TheInProcessSectionIsCheckedKeyByKey) {
   EXPECT_TRUE(Contains(error_for("{pixel_noise_std: -1}"), "pixel_noise_std"));
   EXPECT_TRUE(Contains(error_for("{placement: {yaw_deg: [10, -10]}}"), "lo <= hi"));
   EXPECT_TRUE(Contains(error_for("{target: {features: [4]}}"), "[min, max] feature counts"));
+  EXPECT_TRUE(Contains(error_for("{placement: {tilt_deg: 95}}"), "a number in [0, 90) deg"));
+  EXPECT_TRUE(Contains(error_for("{hand_eye_error: {translation: -0.001}}"), "a number >= 0 m"));
+  EXPECT_TRUE(Contains(error_for("{hand_eye_error: {rotation_deg: 200}}"), "[0, 180] deg"));
+  EXPECT_TRUE(Contains(error_for("{hand_eye_error: {translaton: 0.001}}"), "translaton"));
   const ClosedLoopScenario ok = LoadClosedLoopScenario(dir.Write(
       "ok.yaml", head + "in_process: {trials: 3, seed: 9, X_BO: {translation: [0.4, 0, 0.015], "
                         "rpy_deg: [45, 0, 0]}, pixel_noise_std: 0.1}\n"));
@@ -119,6 +160,16 @@ TEST(ClosedLoopScenarioTest, TheInProcessSectionIsCheckedKeyByKey) {
   EXPECT_EQ(TrialSetup(ok, 2).seed, 11u);
   EXPECT_NEAR(ok.setup.X_BO.translation().x(), 0.4, 1e-15);
   EXPECT_EQ(ok.setup.feature_camera.pixel_noise_std, 0.1);
+  // The told X_EC is off the true one by exactly the configured error, per trial.
+  const ClosedLoopScenario told = LoadClosedLoopScenario(dir.Write(
+      "told.yaml", head + "in_process: {hand_eye_error: {translation: 0.002, rotation_deg: 0.4}}\n"));
+  for (int trial = 0; trial < 3; ++trial) {
+    const ClosedLoopSetup setup = TrialSetup(told, trial);
+    const Pose X_CC = setup.camera.X_EC.inverse(Eigen::Isometry) * setup.estimator.camera.X_EC;
+    EXPECT_NEAR(X_CC.translation().norm(), 0.002, 1e-12);
+    EXPECT_NEAR(Eigen::AngleAxisd(X_CC.linear()).angle(), 0.4 * M_PI / 180.0, 1e-12);
+    EXPECT_TRUE(setup.controller.camera.X_EC.isApprox(setup.estimator.camera.X_EC, 0.0));
+  }
 }
 
 }  // namespace
