@@ -40,9 +40,11 @@ whole calibration board in view, it takes a sample: the flange pose from the joi
 board's pose in the camera from its image (solvePnP with camera.yaml's intrinsics). It never
 commands the arm: move it yourself, or through the views pbvs_calibration_poses plans with
 pbvs_send_robot_command, with the controller stopped. The board must not move. With
---samples samples it solves X_EC with ViSP's vpHandEyeCalibration, prints X_EC, its change
-from camera.yaml's, the board's residuals in B and the spread of the rotation axes, and
-writes camera.yaml with the new X_EC (--out) and ViSP's eMc file (--emc).
+--samples samples it solves X_EC: AX = XB (ViSP's vpHandEyeCalibration, or --solver), then
+the maximum-likelihood refinement on the board points' reprojection in every sample. It
+prints X_EC and its std (1 sigma, mm and deg: how good the calibration is), its change from
+camera.yaml's, the reprojection RMS, the board's residuals in B and the spread of the
+rotation axes, and writes camera.yaml with the new X_EC (--out) and ViSP's eMc file (--emc).
 
 options:
   --board SPEC     chessboard:COLSxROWS:SPACING or circles:COLSxROWS:SPACING (required)
@@ -55,6 +57,10 @@ options:
   --emc FILE       write ViSP's eMc pose vector there
   --report FILE    write the report there
   --timeout S      give up after S without a new sample (default 60)
+  --solver NAME    the AX = XB start: visp (default), tsai, park, horaud, andreff,
+                   daniilidis, shah, li (OpenCV's)
+  --no-refine      AX = XB alone, without the refinement (not recommended: several times
+                   less accurate, docs/hardware.md)
   --lcm-url URL    LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)
   --help           this text
 )";
@@ -121,6 +127,13 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   } catch (const std::invalid_argument& e) {
     throw pbvs::CommandLineError(e.what());
   }
+  pbvs::HandEyeOptions solve;
+  try {
+    solve.solver = pbvs::ParseHandEyeSolver(cli.Get("solver", "visp"));
+  } catch (const std::invalid_argument& e) {
+    throw pbvs::CommandLineError(e.what());
+  }
+  solve.refine = !cli.Has("no-refine");
   const int wanted = cli.GetInt("samples", 12, 3);
   const double timeout_s = cli.GetDouble("timeout", 60.0);
   const std::string camera_file = cli.Get("camera", pbvs::DefaultConfigPath("camera.yaml"));
@@ -164,7 +177,8 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   }
   const std::vector<pbvs::HandEyeSample>& samples = collector.samples();
   std::cerr << kName << ": " << samples.size() << " samples; solving" << std::endl;
-  const pbvs::HandEyeResult result = pbvs::CalibrateHandEye(samples, pbvs::HandEyeOptions{});
+  const pbvs::HandEyeResult result =
+      pbvs::CalibrateHandEye(samples, board, camera.intrinsics, solve);
   std::ostringstream report;
   report << pbvs::HandEyeReport(result, samples) << std::fixed << std::setprecision(3)
          << "change from " << camera_file << "'s X_EC: "
@@ -174,9 +188,13 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   std::cout << report.str();
   if (cli.Has("report")) std::ofstream(cli.Get("report", "")) << report.str();
   if (cli.Has("out")) {
-    const std::string updated = pbvs::ReplaceCameraYamlXec(
-        ReadFile(camera_file), result.X_EC,
-        "pbvs_calibrate_hand_eye, " + std::to_string(samples.size()) + " samples");
+    std::ostringstream note;
+    note << "pbvs_calibrate_hand_eye, " << samples.size() << " samples";
+    if (result.refinement) {
+      note << std::setprecision(2) << ", std " << 1e3 * result.refinement->position_std_norm
+           << " mm / " << result.refinement->angle_std_norm * 180.0 / M_PI << " deg";
+    }
+    const std::string updated = pbvs::ReplaceCameraYamlXec(ReadFile(camera_file), result.X_EC, note.str());
     const std::string out = cli.Get("out", "");
     std::ofstream(out) << updated;
     std::cerr << kName << ": wrote " << out << std::endl;
@@ -189,5 +207,6 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 
 int main(int argc, char** argv) {
   return pbvs::RunProcess(
-      {kName, kUsage, {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout"}, {}}, argc, argv, Run);
+      {kName, kUsage, {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout", "solver"},
+       {"no-refine"}}, argc, argv, Run);
 }

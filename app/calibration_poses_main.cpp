@@ -34,6 +34,9 @@ options:
   --azimuths N      views per non-zero tilt (default 6)
   --rolls A,B,...   each view again with the last joint turned by these, deg
                     (default 0,-45,45)
+  --centre-rolls    aim each rolled view at the point again (the camera is off the roll
+                    axis, so a roll alone moves the point off the image's centre): for a
+                    hand-eye calibration with a board too large to stay in view otherwise
   --robot FILE      robot config (default: config/robot.yaml)
   --camera FILE     camera config with X_EC (default: config/camera.yaml)
   --help            this text
@@ -51,6 +54,7 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
   if (cli.Has("tilts")) options.tilts_deg = pbvs::ParseNumberList("tilts", cli.Get("tilts", ""));
   options.azimuths = cli.GetInt("azimuths", options.azimuths, 1);
   if (cli.Has("rolls")) options.rolls_deg = pbvs::ParseNumberList("rolls", cli.Get("rolls", ""));
+  options.centre_rolled_views = cli.Has("centre-rolls");
   const pbvs::RobotConfig robot = pbvs::LoadRobotConfig(
       cli.Get("robot", pbvs::DefaultConfigPath("robot.yaml")));
   const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(
@@ -73,5 +77,5 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 
 int main(int argc, char** argv) {
   return pbvs::RunProcess(
-      {kName, kUsage, {"look-at", "distance", "tilts", "azimuths", "rolls", "robot", "camera"}, {}}, argc, argv, Run);
+      {kName, kUsage, {"look-at", "distance", "tilts", "azimuths", "rolls", "robot", "camera"}, {"centre-rolls"}}, argc, argv, Run);
 }

@@ -104,7 +104,7 @@ bool HandEyeCollector::OnImage(const GrayImage& image) {
     return false;
   }
   const Pose X_CO = pose->X_CO;
-  samples_.push_back({X_BE, X_CO, "image " + std::to_string(image.seq)});
+  samples_.push_back({X_BE, X_CO, "image " + std::to_string(image.seq), *points});
   pnp_rms_.push_back(rms);
   taken_at_this_rest_ = true;
   status_ = "sample " + std::to_string(samples_.size()) + " taken (board at " +

@@ -1,6 +1,7 @@
 #include "calibration/view_planner.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,36 @@ namespace {
 
 constexpr double kNearEnoughPosition = 0.005;          // m
 constexpr double kNearEnoughAngle = 2.0 * M_PI / 180;  // rad
+
+// A rolled view aimed at the point again (ViewPlanOptions::centre_rolled_views). With the
+// camera off the roll axis, a 5-DOF arm aims it at the point with a given roll only from
+// one azimuth about the point (the arm's plane must pass the point at the camera's lateral
+// offset, which the roll sets): the azimuths near the planned one are tried, nearest
+// first, at the planned tilt and distance, each look-at IK seeded with the rolled joints;
+// the first that reaches the point with the roll joint within 10 deg of the rolled one
+// is taken.
+std::optional<JointVector> CentreRolledView(const SerialArm& arm, const Pose& X_EC,
+                                            const Vector3& look_at_B, const PlannedView& rolled,
+                                            const ViewPlanOptions& options) {
+  const double tilt = rolled.tilt_deg * M_PI / 180.0;
+  const int roll_joint = static_cast<int>(rolled.q.size()) - 1;
+  for (const double offset_deg : {0.0, 4.0, -4.0, 8.0, -8.0, 12.0, -12.0, 16.0, -16.0, 24.0,
+                                  -24.0, 32.0, -32.0, 45.0, -45.0}) {
+    if (tilt == 0.0 && offset_deg != 0.0) break;  // straight above: one centre
+    const double azimuth = (rolled.azimuth_deg + offset_deg) * M_PI / 180.0;
+    const Vector3 p_BC = look_at_B + options.distance * Vector3(std::sin(tilt) * std::cos(azimuth),
+                                                                std::sin(tilt) * std::sin(azimuth),
+                                                                std::cos(tilt));
+    const IkResult ik = SolveLookAtInverseKinematics(arm, X_EC, p_BC, look_at_B, rolled.q);
+    if ((ik.converged || (ik.position_error < kNearEnoughPosition &&
+                          ik.rotation_error < kNearEnoughAngle)) &&
+        std::abs(ik.q[roll_joint] - rolled.q[roll_joint]) < 10.0 * M_PI / 180.0 &&
+        arm.WithinLimits(ik.q)) {
+      return ik.q;
+    }
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -71,6 +102,11 @@ std::vector<PlannedView> PlanCalibrationViews(const SerialArm& arm, const Pose& 
         rolled.q[rolled.q.size() - 1] += roll_deg * M_PI / 180.0;
         rolled.roll_deg = roll_deg;
         if (!arm.WithinLimits(rolled.q)) continue;
+        if (options.centre_rolled_views && roll_deg != 0.0) {
+          const std::optional<JointVector> centred = CentreRolledView(arm, X_EC, look_at_B, rolled, options);
+          if (!centred) continue;
+          rolled.q = *centred;
+        }
         views.push_back(rolled);
       }
     }

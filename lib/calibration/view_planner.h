@@ -20,6 +20,13 @@ struct ViewPlanOptions {
   // 5-DOF arm tilts the camera only in its own vertical plane, and turning the roll turns
   // that tilt's axis in the image, which a calibration needs too.
   std::vector<double> rolls_deg = {0.0, -45.0, 45.0};
+  // Each rolled view aimed at the point again. The camera sits off the roll axis (45 mm in
+  // config/camera.yaml), so the roll alone swings the point up to 140 px off the image's
+  // centre at 90 deg and a board larger than about 80 mm out of the image; re-solved from
+  // the rolled camera's centre, the look-at IK keeps the roll and brings the board back to
+  // the centre, which is what a hand-eye calibration with a large board needs. Off by
+  // default: pbvs_calibrate_camera wants the board all over the image.
+  bool centre_rolled_views = false;
   // Throws std::invalid_argument naming the field, what was expected and what was received.
   void Validate() const;
 };

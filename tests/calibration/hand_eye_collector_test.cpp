@@ -44,6 +44,7 @@ TEST(HandEyeCollectorTest, TakesOneSampleAtEachRestAndSaysWhatItWaitsFor) {
   // starts from, one of the four extreme ones (a symmetric chessboard does not say which):
   // X_BE X_EC X_CO must put it on one of the four the sim has.
   const HandEyeSample& sample = collector.samples()[0];
+  EXPECT_EQ(sample.points.size(), 54u);  // kept for the refinement
   const Pose X_BO = sample.X_BE * config.camera.X_EC * sample.X_CO;
   EXPECT_LT(collector.pnp_rms_px()[0], 0.2);
   const Eigen::Matrix3Xd corners = ChessboardCorners_O(config.scene);

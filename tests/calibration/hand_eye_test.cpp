@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "calibration/board_pose.h"
 #include "config/camera_config.h"
 #include "config/yaml_reader.h"
 #include "test_support/config_test_support.h"
@@ -40,7 +41,27 @@ std::vector<HandEyeSample> Samples(int count, const std::vector<Vector3>& axes, 
       X_CO = MakePose(X_CO.linear() * Eigen::AngleAxisd(noise * w.norm(), w.normalized()).toRotationMatrix(),
                       X_CO.translation() + 0.3 * noise * Vector3(gauss(rng), gauss(rng), gauss(rng)));
     }
-    samples.push_back({X_BE, X_CO, "sample " + std::to_string(i)});
+    samples.push_back({X_BE, X_CO, "sample " + std::to_string(i), {}});
+  }
+  return samples;
+}
+
+CalibrationBoard Board() { return ParseBoardSpec("chessboard:9x6:0.009"); }
+
+// Samples(count, {}, 0) with the board's points projected with the truth and Gaussian noise
+// of noise_px added, and X_CO from solvePnP on them, as the collector has them.
+std::vector<HandEyeSample> PixelSamples(int count, double noise_px, uint32_t seed = 5) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const PinholeCamera camera{CameraIntrinsics{}};
+  const Eigen::Matrix3Xd points_O = Board().Points();
+  std::vector<HandEyeSample> samples = Samples(count, {}, 0.0);
+  for (HandEyeSample& s : samples) {
+    for (int k = 0; k < points_O.cols(); ++k) {
+      s.points.push_back(camera.Project(s.X_CO * Vector3(points_O.col(k))) +
+                         noise_px * Vector2(gauss(rng), gauss(rng)));
+    }
+    s.X_CO = EstimateBoardPose(s.points, Board(), camera.intrinsics()).value().X_CO;
   }
   return samples;
 }
@@ -74,6 +95,59 @@ TEST(HandEyeTest, TooFewSamplesOrParallelAxesAreRefused) {
   ExpectThrowWithMessage<CalibrationRefused>(
       [] { CalibrateHandEye(Samples(10, {Vector3::UnitZ()}, 0.0), HandEyeOptions{}); },
       {"rotation axes are nearly parallel", "tilt as well as roll"});
+}
+
+TEST(HandEyeTest, RefinedExactSamplesGiveTheExactXecAndItsStd) {
+  const std::vector<HandEyeSample> samples = PixelSamples(10, 0.0);
+  const HandEyeResult result = CalibrateHandEye(samples, Board(), CameraIntrinsics{}, HandEyeOptions{});
+  ASSERT_TRUE(result.refinement.has_value());
+  EXPECT_TRUE(result.refinement->converged) << result.refinement->termination;
+  EXPECT_LT(test::TranslationError(result.X_EC, TrueXec()), 1e-9);
+  EXPECT_LT(test::RotationError(result.X_EC, TrueXec()), 1e-9);
+  EXPECT_LT(result.position_rms, 1e-7);  // solvePnP's X_CO, good to about 1e-9 m here
+  const std::string report = HandEyeReport(result, samples);
+  for (const char* line : {"X_EC std (1 sigma", "refined on 540 points", "visp AX = XB start",
+                           "| reprojection RMS (px) |"}) {
+    EXPECT_NE(report.find(line), std::string::npos) << line << "\n" << report;
+  }
+}
+
+// At 0.5 px the refinement is the maximum-likelihood X_EC; AX = XB on the PnP poses is
+// several times worse (docs/RESULTS.md "The hardware path" on the arm's planned views).
+TEST(HandEyeTest, RefinementBeatsAxXbAtHalfAPixel) {
+  double refined = 0.0, initial = 0.0, refined_angle = 0.0, initial_angle = 0.0;
+  for (uint32_t trial = 0; trial < 20; ++trial) {
+    const HandEyeResult r = CalibrateHandEye(PixelSamples(10, 0.5, 20 + trial), Board(),
+                                             CameraIntrinsics{}, HandEyeOptions{});
+    refined += std::pow(test::TranslationError(r.X_EC, TrueXec()), 2);
+    initial += std::pow(test::TranslationError(r.initial_X_EC, TrueXec()), 2);
+    refined_angle += std::pow(test::RotationError(r.X_EC, TrueXec()), 2);
+    initial_angle += std::pow(test::RotationError(r.initial_X_EC, TrueXec()), 2);
+  }
+  EXPECT_LT(std::sqrt(refined), 0.5 * std::sqrt(initial));
+  EXPECT_LT(std::sqrt(refined_angle), 0.5 * std::sqrt(initial_angle));
+}
+
+TEST(HandEyeTest, RefinementWithoutEverySamplesPointsIsRefused) {
+  std::vector<HandEyeSample> samples = PixelSamples(10, 0.0);
+  samples[3].points.clear();
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [&] { CalibrateHandEye(samples, Board(), CameraIntrinsics{}, HandEyeOptions{}); },
+      {"hand-eye sample 3 (sample 3)", "expected the board's 54 points", "received 0"});
+  HandEyeOptions no_refine;
+  no_refine.refine = false;
+  const HandEyeResult r = CalibrateHandEye(samples, Board(), CameraIntrinsics{}, no_refine);
+  EXPECT_FALSE(r.refinement.has_value());
+  EXPECT_NE(HandEyeReport(r, samples).find("not refined"), std::string::npos);
+}
+
+TEST(HandEyeTest, SolversHaveNamesAndAWrongNameIsRefused) {
+  for (const HandEyeSolver solver : AllHandEyeSolvers()) {
+    EXPECT_EQ(ParseHandEyeSolver(HandEyeSolverName(solver)), solver);
+  }
+  EXPECT_EQ(AllHandEyeSolvers().size(), 8u);
+  ExpectThrowWithMessage<std::invalid_argument>(
+      [] { ParseHandEyeSolver("tsay"); }, {"--solver: expected one of visp, tsai, park", "received 'tsay'"});
 }
 
 TEST(HandEyeTest, CameraYamlGetsTheNewXecAndKeepsTheRest) {
