@@ -109,7 +109,8 @@ EstimatorNode::EstimatorNode(const CameraConfig& camera, const RobotConfig& robo
       estimator_(PinholeCamera(camera.intrinsics), layout_, camera.X_EC, estimator),
       joints_(arm_.num_joints(), options.joint_history),
       refiner_(PinholeCamera(camera.intrinsics), layout_, camera.X_EC,
-               estimator.pose_ekf.pixel_std, options.hand_eye) {
+               estimator.pose_ekf.pixel_std, options.hand_eye),
+      encoder_resolution_(robot.encoder_resolution) {
   options_.Validate();
   if (target.dot_diameters.size() == feature_radii_.size()) {
     for (size_t j = 0; j < feature_radii_.size(); ++j) {
@@ -400,7 +401,7 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
               ": re-initialising",
           now_utime);
   }
-  RefineHandEye(view, now_utime);
+  RefineHandEye(view, q, now_utime);
 
   const PoseEstimateStatus status_now = status();
   if (status_now != status_before && !report.initialized_now) {
@@ -445,7 +446,7 @@ void EstimatorNode::Process(const FeatureFrame& frame, const JointVector& q, int
   }
 }
 
-void EstimatorNode::RefineHandEye(const View& view, int64_t now_utime) {
+void EstimatorNode::RefineHandEye(const View& view, const JointVector& q, int64_t now_utime) {
   if (!options_.hand_eye.enabled) return;
   if (!estimator_.initialized()) {
     // A reset (a loss the kept model could not explain, a non-finite state): the views
@@ -456,7 +457,19 @@ void EstimatorNode::RefineHandEye(const View& view, int64_t now_utime) {
   // Views from the first model update on: before it the model is the rough start's, too far
   // off for the adjustment to start from.
   if (estimator_.model_ekf().num_updates() == 0 && !applied_) return;
-  refiner_.AddView(view);
+  // The view's flange pose error: each joint read to within the encoders' step, uniform
+  // (variance step^2 / 12), through the arm's Jacobian into E's [omega; t].
+  Matrix6 flange_covariance = Matrix6::Zero();
+  if (encoder_resolution_ > 0.0) {
+    const ArmJacobian J_B = arm_.Jacobian(q);
+    const Matrix3 R_EB = view.X_BE.linear().transpose();
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J_E(6, J_B.cols());
+    J_E.topRows<3>() = R_EB * J_B.bottomRows<3>();
+    J_E.bottomRows<3>() = R_EB * J_B.topRows<3>();
+    flange_covariance =
+        (encoder_resolution_ * encoder_resolution_ / 12.0) * J_E * J_E.transpose();
+  }
+  refiner_.AddView(view, flange_covariance);
   const Pose X_BO = view.X_BE * estimator_.X_EO();
   std::optional<HandEyeRefinement> refinement =
       refiner_.MaybeRefine(view.utime, estimator_.points_O(), X_BO, estimator_.X_EC());

@@ -189,7 +189,7 @@ class EstimatorNode {
                                              int64_t now_utime);
   void Event(const std::string& kind, const std::string& what, int64_t now_utime) const;
   // 6. above, after the frame's estimator step.
-  void RefineHandEye(const View& view, int64_t now_utime);
+  void RefineHandEye(const View& view, const JointVector& q, int64_t now_utime);
 
   EstimatorNodeOptions options_;
   SerialArm arm_;
@@ -212,6 +212,7 @@ class EstimatorNode {
   int64_t last_model_change_utime_ = 0;   // image time of the frame that changed the model
   std::string last_skip_reason_;  // the latest model update attempt's, "" if it updated
   HandEyeRefiner refiner_;
+  double encoder_resolution_ = 0.0;  // rad, robot.yaml's: the views' flange pose noise
   HandEyeState hand_eye_state_ = HandEyeState::kConfig;
   std::optional<HandEyeRefinement> refinement_;  // the latest
   std::optional<HandEyeRefinement> applied_;     // the one in use

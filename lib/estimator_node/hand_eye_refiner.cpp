@@ -1,5 +1,6 @@
 #include "estimator_node/hand_eye_refiner.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -67,12 +68,13 @@ HandEyeRefiner::HandEyeRefiner(const PinholeCamera& camera, const TargetLayout& 
 
 void HandEyeRefiner::Clear() {
   views_.clear();
+  view_covariances_.clear();
   interval_s_ = options_.view_interval_s;
   last_kept_utime_ = 0;
   last_refine_utime_ = 0;
 }
 
-void HandEyeRefiner::AddView(const View& view) {
+void HandEyeRefiner::AddView(const View& view, const Matrix6& flange_pose_covariance) {
   if (!options_.enabled) return;
   if (!views_.empty() && view.utime <= views_.back().utime) return;
   if (!views_.empty() && 1e-6 * static_cast<double>(view.utime - last_kept_utime_) < interval_s_) {
@@ -86,18 +88,83 @@ void HandEyeRefiner::AddView(const View& view) {
     }
   }
   views_.push_back(view);
+  view_covariances_.push_back(flange_pose_covariance.allFinite() ? flange_pose_covariance
+                                                                 : Matrix6::Zero());
   last_kept_utime_ = view.utime;
   if (static_cast<int>(views_.size()) > options_.max_views) {
     // Keep every second view (the first and the newest among them): the whole span stays,
     // evenly, at twice the spacing.
     std::vector<View> thinned;
+    std::vector<Matrix6> thinned_covariances;
     thinned.reserve(views_.size() / 2 + 1);
     for (size_t i = views_.size() % 2 == 0 ? 1 : 0; i < views_.size(); i += 2) {
       thinned.push_back(views_[i]);
+      thinned_covariances.push_back(view_covariances_[i]);
     }
     views_ = std::move(thinned);
+    view_covariances_ = std::move(thinned_covariances);
     interval_s_ *= 2.0;
   }
+}
+
+std::optional<Matrix6> HandEyeRefiner::CovarianceWithPoseNoise(
+    const BundleAdjustmentResult& result, double fit_sigma, const HandEyePrior& prior) const {
+  const int n = layout_.num_free();
+  const int m = n + 12;
+  const int p = layout_.num_points();
+  // The flange perturbation in C's terms: X_BE exp(d_E) X_EC = X_BE X_EC exp(A d_E) with
+  // omega_C = R_CE omega_E, t_C = R_CE (t_E + omega_E x p_EC).
+  const Matrix3 R_CE = result.X_EC.linear().transpose();
+  Matrix6 A = Matrix6::Zero();
+  A.topLeftCorner<3, 3>() = R_CE;
+  A.bottomLeftCorner<3, 3>() = -R_CE * Skew(result.X_EC.translation());
+  A.bottomRightCorner<3, 3>() = R_CE;
+  // First pass: the pose noise's share of the residuals, so that the pixels' own is not
+  // counted twice (the fit's sigma holds both).
+  struct ViewTerms {
+    Eigen::MatrixXd J, G;
+  };
+  std::vector<ViewTerms> terms(views_.size());
+  double pose_variance_sum = 0.0;
+  int coordinates = 0;
+  for (size_t k = 0; k < views_.size(); ++k) {
+    const View& view = views_[k];
+    const Pose X_BC = view.X_BE * result.X_EC;
+    std::vector<int> seen;
+    for (int j = 0; j < p; ++j) {
+      if (view.found[j] && view.uv_px.col(j).allFinite()) seen.push_back(j);
+    }
+    ViewTerms& t = terms[k];
+    t.J.resize(2 * static_cast<int>(seen.size()), m);
+    for (size_t i = 0; i < seen.size(); ++i) {
+      t.J.middleRows<2>(2 * static_cast<int>(i)) =
+          HandEyeProjectionJacobian(camera_, layout_, result.points_O, result.X_BO, X_BC, seen[i]);
+    }
+    // d(pixels)/d(flange pose): the X_EC columns (the camera moved in C) through A.
+    t.G = t.J.rightCols<6>() * A;
+    const Eigen::MatrixXd pose_part = t.G * view_covariances_[k] * t.G.transpose();
+    pose_variance_sum += pose_part.trace();
+    coordinates += static_cast<int>(pose_part.rows());
+  }
+  if (coordinates == 0) return std::nullopt;
+  const double pixel_variance = std::max(fit_sigma * fit_sigma - pose_variance_sum / coordinates,
+                                         0.01 * fit_sigma * fit_sigma);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, m);
+  for (size_t k = 0; k < views_.size(); ++k) {
+    const ViewTerms& t = terms[k];
+    if (t.J.rows() == 0) continue;
+    Eigen::MatrixXd C = t.G * view_covariances_[k] * t.G.transpose();
+    C.diagonal().array() += pixel_variance;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(C);
+    H.noalias() += t.J.transpose() * ldlt.solve(t.J);
+  }
+  Matrix6 J_prior;
+  HandEyePriorResidual(prior, result.X_EC, &J_prior);
+  H.bottomRightCorner<6, 6>() += J_prior.transpose() * prior.Weights().asDiagonal() * J_prior;
+  H = 0.5 * (H + H.transpose());
+  const InformationAnalysis analysis = AnalyseInformation(H, HandEyeUnknownNames(layout_));
+  if (!analysis.full_rank()) return std::nullopt;
+  return Matrix6(analysis.covariance.bottomRightCorner<6, 6>());
 }
 
 std::optional<HandEyeRefinement> HandEyeRefiner::MaybeRefine(int64_t utime,
@@ -158,6 +225,14 @@ std::optional<HandEyeRefinement> HandEyeRefiner::MaybeRefine(int64_t utime,
   refinement.X_EC = result.X_EC;
   refinement.translation_std = result.X_EC_translation_std;
   refinement.rotation_std = result.X_EC_rotation_std;
+  if (result.converged && result.observable()) {
+    const std::optional<Matrix6> honest =
+        CovarianceWithPoseNoise(result, std::min(sigma, pixel_std_), prior);
+    if (honest) {
+      refinement.rotation_std = honest->diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+      refinement.translation_std = honest->diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
+    }
+  }
   refinement.points_O = result.points_O;
   refinement.beta_O = result.beta_O;
   refinement.model_covariance = result.model_covariance;

@@ -22,6 +22,14 @@
 //     a-posteriori sigma = rms sqrt(2M / (2M - m)) of M features and m unknowns (thousands of
 //     residuals for 21 unknowns: a precise estimate), not at the configured pixel_std, which
 //     is a tracker's worst case: a camera better than that calibrates sooner.
+//   - ... and with every view's flange pose known only as well as the encoders give it: the
+//     adjustment takes X_BE as exact, but each view's X_BE carries the encoders' error
+//     (flange_pose_covariance, from the caller: quantisation through the arm's Jacobian),
+//     common to all of that view's points. The covariance reported is therefore
+//     (sum_k J_k^T C_k^-1 J_k + prior)^-1 with C_k = sigma^2 I + G_k Sigma_k G_k^T per view
+//     (G_k = d(pixels)/d(flange pose)), sigma the pixel part of the fit's noise: a view's 2n
+//     residuals are not 2n independent measurements of X_EC when a pose error moves them
+//     together.
 //   - Trusted when the adjustment converged, the views observe every unknown, every axis of
 //     X_EC's std is within trusted_translation_std / trusted_rotation_std, and the residuals
 //     fit the pixel noise (rms at most max_rms_ratio * pixel_std; larger means something else
@@ -36,12 +44,15 @@
 
 #include <Eigen/Core>
 
+#include "analysis/hand_eye_bound.h"
 #include "camera/pinhole_camera.h"
 #include "estimation/core/view.h"
 #include "geometry/pose.h"
 #include "target/target_layout.h"
 
 namespace pbvs {
+
+struct BundleAdjustmentResult;
 
 struct HandEyeRefinerOptions {
   bool enabled = false;
@@ -83,8 +94,10 @@ class HandEyeRefiner {
   HandEyeRefiner(const PinholeCamera& camera, const TargetLayout& layout, const Pose& X_EC_config,
                  double pixel_std, const HandEyeRefinerOptions& options);
 
-  // A processed view (image time order; older views are ignored).
-  void AddView(const View& view);
+  // A processed view (image time order; older views are ignored) and the covariance of its
+  // flange pose's error (6 x 6 over the perturbation X_BE exp(delta), delta = [omega (rad);
+  // t (m)] in E; zero: exact).
+  void AddView(const View& view, const Matrix6& flange_pose_covariance = Matrix6::Zero());
   // Forgets every view (the estimator restarted on another target, or after a long loss).
   void Clear();
   // Runs the adjustment if one is due at image time utime and there are enough views, from
@@ -97,12 +110,19 @@ class HandEyeRefiner {
   const HandEyeRefinerOptions& options() const { return options_; }
 
  private:
+  // X_EC's 6 x 6 covariance ([omega; t] in C) at the adjustment's estimate with every view's
+  // flange pose noise in its residuals' covariance (see the top); nothing if not full rank.
+  std::optional<Matrix6> CovarianceWithPoseNoise(const BundleAdjustmentResult& result,
+                                                 double fit_sigma,
+                                                 const HandEyePrior& prior) const;
+
   PinholeCamera camera_;
   TargetLayout layout_;
   Pose X_EC_config_;
   double pixel_std_;
   HandEyeRefinerOptions options_;
   std::vector<View> views_;
+  std::vector<Matrix6> view_covariances_;  // flange_pose_covariance per kept view
   double interval_s_;            // the current spacing (doubles as views are thinned)
   int64_t last_kept_utime_ = 0;
   int64_t last_refine_utime_ = 0;
