@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -21,6 +22,8 @@
 #include "config/bus_config.h"
 #include "config/camera_config.h"
 #include "config/robot_config.h"
+#include "evaluation/bus_log.h"
+#include "evaluation/refined_hand_eye.h"
 #include "lcm_bridge/image_translators.h"
 #include "lcm_bridge/robot_translators.h"
 #include "runtime/lcm_url.h"
@@ -33,6 +36,7 @@ namespace {
 constexpr const char* kName = "pbvs_calibrate_hand_eye";
 
 constexpr const char* kUsage = R"(usage: pbvs_calibrate_hand_eye --board SPEC [options]
+       pbvs_calibrate_hand_eye --from-target LOG [--camera FILE] [--out FILE] [--emc FILE]
 
 Eye-in-hand calibration of X_EC (the camera in the flange frame). Listens to ROBOT_STATUS
 and CAMERA_IMAGE; each time the arm comes to rest (every joint still for 0.5 s) with the
@@ -46,7 +50,13 @@ prints X_EC and its std (1 sigma, mm and deg: how good the calibration is), its 
 camera.yaml's, the reprojection RMS, the board's residuals in B and the spread of the
 rotation axes, and writes camera.yaml with the new X_EC (--out) and ViSP's eMc file (--emc).
 
+--from-target LOG reads a recorded run instead (lcm-logger's run.lcmlog): the X_EC the
+estimator refined from the servo target (the last TARGET_MODEL with hand_eye_state REFINED,
+docs/decoupled_ekf.md "Hand-eye refined online"), with its std, for the next run's
+camera.yaml. It exits 1, saying what the log holds instead, if no refinement was trusted.
+
 options:
+  --from-target LOG  take X_EC from a run's log (see above; no bus, no board)
   --board SPEC     chessboard:COLSxROWS:SPACING or circles:COLSxROWS:SPACING (required)
   --samples N      samples to take (default 12)
   --camera FILE    camera config: intrinsics and the X_EC to compare with (default
@@ -119,7 +129,51 @@ class Listener {
   int64_t last_sample_us_ = pbvs::MonotonicUtime();
 };
 
+void WriteOutputs(const pbvs::CommandLine& cli, const std::string& camera_file,
+                  const pbvs::Pose& X_EC, const std::string& note) {
+  if (cli.Has("out")) {
+    const std::string updated = pbvs::ReplaceCameraYamlXec(ReadFile(camera_file), X_EC, note);
+    const std::string out = cli.Get("out", "");
+    std::ofstream file(out);
+    if (!(file << updated)) throw std::runtime_error("cannot write '" + out + "'");
+    std::cerr << kName << ": wrote " << out << std::endl;
+  }
+  if (cli.Has("emc")) pbvs::WriteVispEmc(X_EC, cli.Get("emc", ""));
+}
+
+// --from-target: the estimator's refinement, read back from a recorded run.
+int FromTarget(const pbvs::CommandLine& cli) {
+  if (cli.Has("board")) {
+    throw pbvs::CommandLineError("--from-target: expected no --board (the log is the source), "
+                                 "received --board " + cli.Get("board", ""));
+  }
+  const std::string log_file = cli.Get("from-target", "");
+  const std::string camera_file = cli.Get("camera", pbvs::DefaultConfigPath("camera.yaml"));
+  const pbvs::CameraConfig camera = pbvs::LoadCameraConfig(camera_file);
+  const pbvs::BusLog log = pbvs::ReadBusLog(log_file);
+  std::string why_not;
+  const std::optional<pbvs::RefinedHandEye> refined = pbvs::LatestRefinedHandEye(log, &why_not);
+  if (!refined) {
+    std::cerr << kName << ": " << log_file << ": no refined X_EC: " << why_not << std::endl;
+    return 1;
+  }
+  const pbvs::Pose& X_EC = refined->model.X_EC;
+  std::cout << pbvs::DescribeRefinedHandEye(*refined) << "\n"
+            << "change from " << camera_file << "'s X_EC: " << std::fixed << std::setprecision(3)
+            << 1e3 * (X_EC.translation() - camera.X_EC.translation()).norm() << " mm, "
+            << Eigen::AngleAxisd(camera.X_EC.linear().transpose() * X_EC.linear()).angle() * 180.0 /
+                   M_PI
+            << " deg\n";
+  std::ostringstream note;
+  note << "refined from the servo target by the estimator (" << log_file << "), std "
+       << std::setprecision(3) << 1e3 * refined->model.std_p_EC.norm() << " mm / "
+       << refined->model.std_theta_EC.norm() * 180.0 / M_PI << " deg";
+  WriteOutputs(cli, camera_file, X_EC, note.str());
+  return 0;
+}
+
 int Run(const pbvs::CommandLine& cli, const std::string&) {
+  if (cli.Has("from-target")) return FromTarget(cli);
   if (!cli.Has("board")) throw pbvs::CommandLineError("--board: required, received none");
   pbvs::CalibrationBoard board;
   try {
@@ -187,19 +241,13 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
          << " deg\n";
   std::cout << report.str();
   if (cli.Has("report")) std::ofstream(cli.Get("report", "")) << report.str();
-  if (cli.Has("out")) {
-    std::ostringstream note;
-    note << "pbvs_calibrate_hand_eye, " << samples.size() << " samples";
-    if (result.refinement) {
-      note << std::setprecision(2) << ", std " << 1e3 * result.refinement->position_std_norm
-           << " mm / " << result.refinement->angle_std_norm * 180.0 / M_PI << " deg";
-    }
-    const std::string updated = pbvs::ReplaceCameraYamlXec(ReadFile(camera_file), result.X_EC, note.str());
-    const std::string out = cli.Get("out", "");
-    std::ofstream(out) << updated;
-    std::cerr << kName << ": wrote " << out << std::endl;
+  std::ostringstream note;
+  note << "pbvs_calibrate_hand_eye, " << samples.size() << " samples";
+  if (result.refinement) {
+    note << std::setprecision(2) << ", std " << 1e3 * result.refinement->position_std_norm
+         << " mm / " << result.refinement->angle_std_norm * 180.0 / M_PI << " deg";
   }
-  if (cli.Has("emc")) pbvs::WriteVispEmc(result.X_EC, cli.Get("emc", ""));
+  WriteOutputs(cli, camera_file, result.X_EC, note.str());
   return 0;
 }
 
@@ -207,6 +255,8 @@ int Run(const pbvs::CommandLine& cli, const std::string&) {
 
 int main(int argc, char** argv) {
   return pbvs::RunProcess(
-      {kName, kUsage, {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout", "solver"},
+      {kName, kUsage,
+       {"board", "samples", "camera", "robot", "bus", "out", "emc", "report", "timeout", "solver",
+        "from-target"},
        {"no-refine"}}, argc, argv, Run);
 }
