@@ -15,16 +15,30 @@ namespace {
 
 using test::ExpectThrowWithMessage;
 
+// The camera sim's chessboard scene without sensor noise (its 9 x 6 board, 9 mm, turned
+// 20 deg), and the board spec that finds it.
+struct ChessboardScene {
+  ChessboardScene() : config(Config()), sim(config) {}
+  static CameraSimConfig Config() {
+    CameraSimConfig c = LoadCameraSimConfig(test::SourceConfigDir() + "/camera_sim.yaml");
+    c.scene.mode = MarkerMode::kChessboard;
+    c.sensor.noise_std = 0.0;
+    return c;
+  }
+  CameraSimConfig config;
+  CameraSim sim;
+  CalibrationBoard board = ParseBoardSpec("chessboard:9x6:0.009");
+};
+
 // The study counts a view only if BoardOutlineInView says findChessboardCorners finds the
 // board in it. On the camera sim's renders of pbvs_calibration_poses' views with every roll
 // (several of them cut the board at the image's edge): found wherever the outline 0.25
 // squares out is in the image, and nowhere it is not at 0.125 (between the two, either).
 TEST(HandEyeStudyTest, TheOutlineRuleAgreesWithDetectionOnRenderedViews) {
-  CameraSimConfig config = LoadCameraSimConfig(test::SourceConfigDir() + "/camera_sim.yaml");
-  config.scene.mode = MarkerMode::kChessboard;
-  config.sensor.noise_std = 0.0;
-  CameraSim sim(config);
-  const CalibrationBoard board = ParseBoardSpec("chessboard:9x6:0.009");
+  ChessboardScene scene;
+  const CameraSimConfig& config = scene.config;
+  CameraSim& sim = scene.sim;
+  const CalibrationBoard& board = scene.board;
   ASSERT_EQ(config.scene.board_cols, board.cols);
   const PinholeCamera camera(config.camera.intrinsics);
   // The board frame of board.Points() on the sim's corners: origin at its first corner, x
@@ -59,6 +73,35 @@ TEST(HandEyeStudyTest, TheOutlineRuleAgreesWithDetectionOnRenderedViews) {
   }
   EXPECT_GE(found, 10);
   EXPECT_GE(missed, 5);
+}
+
+// Views rolled by +-90 deg and aimed back at the board (--centre-rolls) are found, and
+// OpenCV starts the corners from the same end in all of them: every view puts the board's
+// frame at the same place in B.
+TEST(HandEyeStudyTest, CentredRolledViewsOfTheSimsBoardAllStartFromTheSameCorner) {
+  ChessboardScene scene;
+  const CameraSimConfig& config = scene.config;
+  CameraSim& sim = scene.sim;
+  const CalibrationBoard& board = scene.board;
+  ViewPlanOptions plan;
+  plan.tilts_deg = {0, 15, 28};
+  plan.rolls_deg = {0, -45, 45, -90, 90};
+  plan.centre_rolled_views = true;
+  const std::vector<PlannedView> views = PlanCalibrationViews(
+      sim.arm(), config.camera.X_EC, Vector3(0.35, -0.07, 0.015), config.robot.home_position, plan);
+  ASSERT_GE(views.size(), 10u);
+  std::optional<Pose> first;
+  int seq = 0;
+  for (const PlannedView& view : views) {
+    const GrayImage image = sim.Capture(view.q, 1000000, ++seq).image;
+    const auto points = DetectBoard(image.pixels, image.width, image.height, board);
+    ASSERT_TRUE(points.has_value()) << "roll " << view.roll_deg << " tilt " << view.tilt_deg;
+    const Pose X_BO = sim.arm().ForwardKinematics(view.q) * config.camera.X_EC *
+                      EstimateBoardPose(*points, board, config.camera.intrinsics).value().X_CO;
+    if (!first) first = X_BO;
+    EXPECT_LT(test::TranslationError(X_BO, *first), 1e-3) << "roll " << view.roll_deg << " tilt " << view.tilt_deg;
+    EXPECT_LT(test::RotationError(X_BO, *first), 1.0 * M_PI / 180.0) << "roll " << view.roll_deg;
+  }
 }
 
 TEST(HandEyeStudyTest, ExactCornersGiveTheExactXecForEverySolver) {
