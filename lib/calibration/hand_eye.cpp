@@ -82,7 +82,7 @@ Pose FromCv(const cv::Mat& R, const cv::Mat& t) {
   return MakePose(R_eigen, Vector3(t.at<double>(0), t.at<double>(1), t.at<double>(2)));
 }
 
-// OpenCV's solvers (docs/hardware.md): gripper2base is X_BE, target2cam X_CO, cam2gripper
+// OpenCV's solvers, in calib3d.hpp's names: gripper2base is X_BE, target2cam X_CO, cam2gripper
 // X_EC; the robot-world ones take world2cam X_CO and base2gripper X_EB and give
 // gripper2cam X_CE with base2world X_OB.
 Pose SolveWithOpenCv(const std::vector<HandEyeSample>& samples, HandEyeSolver solver) {
