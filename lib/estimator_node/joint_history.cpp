@@ -1,5 +1,7 @@
 #include "estimator_node/joint_history.h"
 
+#include "robot/joint_interpolation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -90,29 +92,15 @@ JointQuery JointHistory::At(int64_t utime, int64_t max_extrapolation_us) const {
     return query;
   }
   const Sample& before = *(after - 1);
-  if (after - 1 != samples_.begin() && after + 1 != samples_.end()) {
-    // The cubic through the two samples around the query and their outer neighbours
-    // (Lagrange): exact for motion up to a constant jerk, where the straight line between
-    // two reads misses an accelerating arm by a h^2 / 8 (5 rad/s^2 at h = 10 ms: 6e-5 rad,
-    // 0.03 mm at a 0.5 m lever, a bias along the motion that the hand-eye refinement from
-    // the servo target reads as an X_EC error of 0.1-0.25 mm; docs/decoupled_ekf.md).
-    const Sample* s[4] = {&*(after - 2), &before, &*after, &*(after + 1)};
-    double t[4];
-    for (int i = 0; i < 4; ++i) t[i] = 1e-6 * static_cast<double>(s[i]->utime - before.utime);
-    const double x = 1e-6 * static_cast<double>(utime - before.utime);
-    query.position = JointVector::Zero(num_joints_);
-    for (int i = 0; i < 4; ++i) {
-      double weight = 1.0;
-      for (int j = 0; j < 4; ++j) {
-        if (j != i) weight *= (x - t[j]) / (t[i] - t[j]);
-      }
-      query.position += weight * s[i]->position;
-    }
-    return query;
-  }
-  const double s =
-      static_cast<double>(utime - before.utime) / static_cast<double>(after->utime - before.utime);
-  query.position = before.position + s * (after->position - before.position);
+  // The cubic through the bracket and its outer neighbours where they are evenly spaced,
+  // else the straight line (robot/joint_interpolation.h).
+  const JointRead none;
+  const JointRead outer_before =
+      after - 1 != samples_.begin() ? JointRead{(after - 2)->utime, &(after - 2)->position} : none;
+  const JointRead outer_after =
+      after + 1 != samples_.end() ? JointRead{(after + 1)->utime, &(after + 1)->position} : none;
+  query.position = InterpolateJoints(outer_before, {before.utime, &before.position},
+                                     {after->utime, &after->position}, outer_after, utime);
   return query;
 }
 

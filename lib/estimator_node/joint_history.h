@@ -5,8 +5,8 @@
 // with an encoder read. Positions are interpolated linearly in time between the two samples
 // around the query; joint angles are not wrapped (every joint has limits inside (-pi, pi], see
 // config/robot.yaml), so the straight line between two reads is the motion between them.
-// With a sample on either side of those two, the cubic through all four is used instead:
-// an accelerating arm leaves the straight line (joint_history.cpp says by how much).
+// With a sample on either side of those two, evenly spaced, the cubic through all four is
+// used instead: an accelerating arm leaves the straight line (robot/joint_interpolation.h).
 
 #include <cstdint>
 #include <deque>

@@ -1,5 +1,7 @@
 #include "sim/camera/joint_truth_buffer.h"
 
+#include "robot/joint_interpolation.h"
+
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
@@ -65,9 +67,16 @@ std::optional<Eigen::VectorXd> JointTruthBuffer::Interpolate(int64_t utime) cons
   const SimRobotTruth& after = samples_[index];
   if (after.utime == utime) return after.position;
   const SimRobotTruth& before = samples_[index - 1];
-  const double s = static_cast<double>(utime - before.utime) /
-                   static_cast<double>(after.utime - before.utime);
-  return Eigen::VectorXd((1.0 - s) * before.position + s * after.position);
+  // As the estimator interpolates its encoders (robot/joint_interpolation.h): the rendered
+  // truth is the arm's smooth motion, not a straight line between 100 Hz samples.
+  const JointRead none;
+  const JointRead outer_before =
+      index >= 2 ? JointRead{samples_[index - 2].utime, &samples_[index - 2].position} : none;
+  const JointRead outer_after =
+      index + 1 < samples_.size() ? JointRead{samples_[index + 1].utime, &samples_[index + 1].position}
+                                  : none;
+  return InterpolateJoints(outer_before, {before.utime, &before.position},
+                           {after.utime, &after.position}, outer_after, utime);
 }
 
 std::string JointTruthBuffer::WhyNotCovered(int64_t utime) const {

@@ -1,6 +1,7 @@
 #pragma once
 // A short history of the robot sim's true joint angles (SIM_ROBOT_TRUTH), so the camera can
-// take q at its exposure time: linear interpolation between the two samples that bracket it.
+// take q at its exposure time: interpolated between the two samples that bracket it (the
+// cubic through them and their neighbours, robot/joint_interpolation.h, as the estimator does).
 // A time is "covered" only if such samples exist and lie at most max_gap apart; the camera
 // sim never extrapolates.
 
