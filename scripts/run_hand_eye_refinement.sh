@@ -65,7 +65,7 @@ done
 [ -d "$build" ] || die "--build-dir: expected the build directory, received '$build' (not found)"
 build="$(cd "$build" && pwd)"
 for tool in pbvs_estimator pbvs_controller pbvs_camera_sim pbvs_evaluate; do
-  [ -x "$build/bin/$tool" ] || die "expected $build/bin/$tool: build first (flock /tmp/pbvs_build.lock ninja -C $build -j2)"
+  [ -x "$build/bin/$tool" ] || die "expected $build/bin/$tool: build first (scripts/build.sh)"
 done
 [ -f "$build/lcm_types/python/pbvs/__init__.py" ] || die "expected the generated Python types in $build/lcm_types/python (build first)"
 python3 -c 'import yaml' 2>/dev/null || die "expected PyYAML for python3 (Debian: python3-yaml)"
