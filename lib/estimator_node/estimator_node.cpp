@@ -471,7 +471,7 @@ void EstimatorNode::RefineHandEye(const View& view, const JointVector& q, int64_
   }
   refiner_.AddView(view, flange_covariance);
   const Pose X_BO = view.X_BE * estimator_.X_EO();
-  std::optional<HandEyeRefinement> refinement =
+  std::optional<TargetHandEyeRefinement> refinement =
       refiner_.MaybeRefine(view.utime, estimator_.points_O(), X_BO, estimator_.X_EC());
   if (!refinement) return;
   ++counters_.hand_eye_refinements;

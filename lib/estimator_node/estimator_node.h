@@ -163,7 +163,7 @@ class EstimatorNode {
   // The X_EC in use (camera.yaml's until a refinement is applied) and how it came to be.
   const Pose& X_EC() const { return estimator_.X_EC(); }
   HandEyeState hand_eye_state() const { return hand_eye_state_; }
-  const std::optional<HandEyeRefinement>& latest_refinement() const { return refinement_; }
+  const std::optional<TargetHandEyeRefinement>& latest_refinement() const { return refinement_; }
   PoseEstimateStatus status() const;
   int num_waiting_frames() const { return static_cast<int>(waiting_.size()); }
   const EstimatorNodeOptions& options() const { return options_; }
@@ -214,8 +214,8 @@ class EstimatorNode {
   HandEyeRefiner refiner_;
   double encoder_resolution_ = 0.0;  // rad, robot.yaml's: the views' flange pose noise
   HandEyeState hand_eye_state_ = HandEyeState::kConfig;
-  std::optional<HandEyeRefinement> refinement_;  // the latest
-  std::optional<HandEyeRefinement> applied_;     // the one in use
+  std::optional<TargetHandEyeRefinement> refinement_;  // the latest
+  std::optional<TargetHandEyeRefinement> applied_;     // the one in use
 };
 
 }  // namespace pbvs

@@ -167,7 +167,7 @@ std::optional<Matrix6> HandEyeRefiner::CovarianceWithPoseNoise(
   return Matrix6(analysis.covariance.bottomRightCorner<6, 6>());
 }
 
-std::optional<HandEyeRefinement> HandEyeRefiner::MaybeRefine(int64_t utime,
+std::optional<TargetHandEyeRefinement> HandEyeRefiner::MaybeRefine(int64_t utime,
                                                              const Eigen::Matrix3Xd& points_O,
                                                              const Pose& X_BO, const Pose& X_EC) {
   if (!options_.enabled || static_cast<int>(views_.size()) < options_.min_views) {
@@ -178,7 +178,7 @@ std::optional<HandEyeRefinement> HandEyeRefiner::MaybeRefine(int64_t utime,
     return std::nullopt;
   }
   last_refine_utime_ = utime;
-  HandEyeRefinement refinement;
+  TargetHandEyeRefinement refinement;
   refinement.utime = views_.back().utime;
   refinement.num_views = static_cast<int>(views_.size());
   BundleAdjustmentOptions ba;

@@ -72,7 +72,7 @@ struct HandEyeRefinerOptions {
   void Validate() const;
 };
 
-struct HandEyeRefinement {
+struct TargetHandEyeRefinement {
   int64_t utime = 0;             // image time of the newest view used
   Pose X_EC = Pose::Identity();  // the adjustment's X_EC
   Vector3 translation_std = Vector3::Zero();  // m, along x_C, y_C, z_C (NaN: unobserved)
@@ -103,7 +103,7 @@ class HandEyeRefiner {
   // Runs the adjustment if one is due at image time utime and there are enough views, from
   // the estimate given (the model, the target in B, the X_EC in use). Never throws for the
   // views' geometry: a failed adjustment is a refinement with trusted = false and its reason.
-  std::optional<HandEyeRefinement> MaybeRefine(int64_t utime, const Eigen::Matrix3Xd& points_O,
+  std::optional<TargetHandEyeRefinement> MaybeRefine(int64_t utime, const Eigen::Matrix3Xd& points_O,
                                                const Pose& X_BO, const Pose& X_EC);
 
   int num_views() const { return static_cast<int>(views_.size()); }

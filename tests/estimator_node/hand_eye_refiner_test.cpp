@@ -72,7 +72,7 @@ HandEyeRefinerOptions Enabled() {
   return options;
 }
 
-std::optional<HandEyeRefinement> RefineOver(HandEyeRefiner* refiner, const std::vector<View>& views,
+std::optional<TargetHandEyeRefinement> RefineOver(HandEyeRefiner* refiner, const std::vector<View>& views,
                                             const Eigen::Matrix3Xd& points_O, const Pose& X_BO,
                                             const Pose& X_EC) {
   for (const View& view : views) refiner->AddView(view);
@@ -137,6 +137,30 @@ TEST(HandEyeRefinerTest, AConeAtConstantDepthIsNotTrusted) {
   // far that the rank test sees the gauge), or left at the prior's order.
   EXPECT_FALSE(refinement->translation_std.z() <= 1e-3) << refinement->message;
   EXPECT_TRUE(test::Contains(refinement->message, "X_EC.t_z[C]")) << refinement->message;
+}
+
+TEST(HandEyeRefinerTest, TheViewsPoseNoiseWidensTheStd) {
+  // The same noisy views, once with exact flange poses and once with each pose known to
+  // 0.1 mm and 0.1 mrad (common to the view's points): the reported std must grow, since a
+  // view's residuals then move together and are not independent measurements of X_EC.
+  const std::vector<View> views = ExcitingViews(600, 0.5, 5);
+  Matrix6 pose_noise = Matrix6::Zero();
+  pose_noise.diagonal() << 1e-8, 1e-8, 1e-8, 1e-8, 1e-8, 1e-8;
+  HandEyeRefiner exact(TestCamera(), PaperLayout(), WrongX_EC(), 0.5, Enabled());
+  HandEyeRefiner noisy(TestCamera(), PaperLayout(), WrongX_EC(), 0.5, Enabled());
+  for (const View& view : views) {
+    exact.AddView(view);
+    noisy.AddView(view, pose_noise);
+  }
+  const auto a = exact.MaybeRefine(views.back().utime, PaperPointsO(), TrueX_BO(), WrongX_EC());
+  const auto b = noisy.MaybeRefine(views.back().utime, PaperPointsO(), TrueX_BO(), WrongX_EC());
+  ASSERT_TRUE(a && b);
+  // The same estimate (the adjustment itself takes the poses as exact), a wider std.
+  EXPECT_TRUE(a->X_EC.isApprox(b->X_EC, 1e-12));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(b->translation_std[i], 1.05 * a->translation_std[i]) << i;
+    EXPECT_GT(b->rotation_std[i], 1.05 * a->rotation_std[i]) << i;
+  }
 }
 
 TEST(HandEyeRefinerTest, KeepsAnEvenSpreadOfAtMostMaxViews) {
