@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "analysis/bundle_adjustment.h"
+#include "config/option_checks.h"
 #include "geometry/so3.h"
 
 namespace pbvs {
@@ -16,11 +17,9 @@ namespace {
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / M_PI;
 
+// The project's options check, every field named under hand_eye. (config/option_checks.h).
 void Require(bool ok, const char* field, const char* expected, double received) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "hand_eye." << field << ": expected " << expected << ", received " << received;
-  throw std::invalid_argument(msg.str());
+  RequireOption(ok, std::string("hand_eye.") + field, expected, received);
 }
 
 bool Positive(double x) { return std::isfinite(x) && x > 0.0; }
